@@ -18,7 +18,9 @@ smoothed Coulomb) are added the same way where the platform has them (``platform
 ``actuator.viscous_friction`` and ``coulomb_friction``), following ``hexamodel.leg_dynamics``
 and ``hexamodel.friction``. Physics this fast path does not model is detected when the model is
 made: :func:`step_model` checks the fast path against the core at a few states and falls back to
-the core, one sample at a time, if they disagree.
+the core, one sample at a time, if they disagree. :mod:`hexamodel.native_step` runs the same
+step compiled (``hexastep.c``), where a build put the library; :func:`step_model` checks it the
+same way.
 """
 
 from __future__ import annotations
@@ -169,6 +171,24 @@ class StepModel:
             rows.reshape(48), rows[:7], rows[:6].T, rows[7])
         self._products = np.zeros((7, 6))
         self._gram = self._products[:6]
+
+    def packed_constants(self) -> tuple[float, ...]:
+        """The platform's constants in the layout of the compiled step (``hexastep.c``).
+
+        Returns
+        -------
+        tuple of 60 float
+            Per leg the base and platform joints (36), the payload's mass, inertia and
+            centre (7), gravity, the platform scale, the five leg terms of
+            :meth:`_leg_constants`, whether the legs have mass, the viscous and Coulomb
+            friction and the smoothing velocity, whether there is friction, and the limits
+            (minimum and maximum length, speed, force, singularity threshold).
+        """
+        limits = self._limits
+        return (*(c for joint in self._joints for c in joint), self._mass, *self._inertia,
+                *self._com, self._gravity, self._scale, *self._leg_terms,
+                float(self._massive_legs), *self._friction, float(self._has_friction),
+                limits.low, limits.high, limits.speed, limits.force, limits.threshold)
 
     def _leg_constants(self) -> tuple[float, ...]:
         """Constants of the legs' inertia and weight terms (hexamodel.leg_dynamics).
@@ -410,15 +430,37 @@ class CoreStepModel:
 
 
 def step_model(platform: Platform, singularity_threshold: float = SINGULARITY_THRESHOLD,
-               tolerance: float = 1e-9) -> StepModel | CoreStepModel:
+               tolerance: float = 1e-9, kernel=None):
     """The fastest single-sample model that agrees with the core for ``platform``.
 
-    :class:`StepModel` is checked against the batched core at the neutral pose and at a few
-    seeded random states with velocities and accelerations; if any leg force differs by more
-    than ``tolerance`` relative to the largest force, the platform has physics the fast path
-    lacks and a :class:`CoreStepModel` is returned instead.
+    The candidates, fastest first: the compiled step (:class:`hexamodel.native_step.
+    NativeStepModel`, if ``kernel`` is given), then :class:`StepModel`. Each is checked against
+    the batched core at the neutral pose and at a few seeded random states with velocities and
+    accelerations; the first whose leg forces all agree to ``tolerance`` relative to the
+    largest force, and whose lengths and condition number agree as closely, is returned. If
+    none does, the platform has physics the fast paths lack and a :class:`CoreStepModel` is
+    returned.
+
+    Parameters
+    ----------
+    platform : Platform
+    singularity_threshold : float
+        Condition number above which ``limits_ok`` is false.
+    tolerance : float
+        Relative agreement required of a fast path.
+    kernel : hexamodel.native_step.StepKernel, optional
+        A loaded compiled step (:func:`hexamodel.native_step.load_kernel`).
+
+    Returns
+    -------
+    NativeStepModel, StepModel or CoreStepModel
     """
-    fast = StepModel(platform, singularity_threshold)
+    candidates = []
+    if kernel is not None:
+        from .native_step import NativeStepModel  # here: native_step imports this module
+
+        candidates.append(NativeStepModel(platform, kernel, singularity_threshold))
+    candidates.append(StepModel(platform, singularity_threshold))
     rng = np.random.default_rng(20261214)
     neutral = platform.neutral_pose
     spread = np.array([0.05, 0.05, 0.05, 0.05, 0.05, 0.05])
@@ -426,10 +468,21 @@ def step_model(platform: Platform, singularity_threshold: float = SINGULARITY_TH
     rates = np.vstack([np.zeros(6), rng.uniform(-0.3, 0.3, (3, 6))])
     accelerations = np.vstack([np.zeros(6), rng.uniform(-2.0, 2.0, (3, 6))])
     expected = platform.inverse_dynamics(poses, rates, accelerations)
-    for pose, rate, acceleration, reference in zip(poses, rates, accelerations, expected,
-                                                    strict=True):
-        forces = np.array(fast.evaluate(pose.tolist(), rate.tolist(),
-                                        acceleration.tolist()).forces)
-        if not np.max(np.abs(forces - reference)) <= tolerance * np.max(np.abs(reference)):
-            return CoreStepModel(platform, singularity_threshold)
-    return fast
+    lengths = platform.inverse_kinematics(poses)
+    conditions = condition_number(platform, poses)
+    for candidate in candidates:
+        if all(_agrees(candidate.evaluate(pose.tolist(), rate.tolist(), acceleration.tolist()),
+                       forces, length, condition, tolerance)
+               for pose, rate, acceleration, forces, length, condition
+               in zip(poses, rates, accelerations, expected, lengths, conditions, strict=True)):
+            return candidate
+    return CoreStepModel(platform, singularity_threshold)
+
+
+def _agrees(result: StepResult, forces, lengths, condition, tolerance: float) -> bool:
+    """Whether a fast path's ``result`` matches the core's forces, lengths and condition."""
+    return bool(
+        np.max(np.abs(np.array(result.forces) - forces)) <= tolerance * np.max(np.abs(forces))
+        and np.max(np.abs(np.array(result.lengths) - lengths)) <= tolerance * np.max(lengths)
+        and abs(result.condition - condition) <= tolerance * condition
+    )

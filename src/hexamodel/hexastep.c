@@ -1,0 +1,314 @@
+/* One sample of the platform's legs in compiled code: hexamodel.realtime.StepModel in C.
+
+   The same mathematics as StepModel._evaluate, term for term (see realtime.py for the
+   derivations); hexamodel.native_step loads this file's shared library with ctypes and checks
+   it against the batched core before using it. Stateless: every call reads the platform's
+   constants and one state and writes one result, so any number of instances may share it.
+
+   constants[HEXA_CONSTANTS], in the order of hexamodel.realtime.StepModel.packed_constants:
+     0-35   per leg: base joint b (3), platform joint a in the platform frame (3)         [m]
+     36     payload mass [kg]; 37-39 its principal inertia [kg m^2]; 40-42 its centre [m]
+     43     gravity [m/s^2]; 44 platform scale (joint-circle radius) [m]
+     45-49  leg terms m_2, m_2 e_2, K, (m_1 e_1 - m_2 e_2) g, m_2 g; 50 legs have mass (0/1)
+     51-53  viscous [N s/m], Coulomb friction [N], smoothing velocity [m/s]; 54 friction (0/1)
+     55-59  limits: min and max length [m], max speed [m/s], max force [N], max condition
+   state[19]: pose [x y z roll pitch yaw], its rate, its acceleration, height added to z [m]
+   out[19]:   6 lengths [m], 6 speeds [m/s], 6 forces [N], the condition number
+   Returns 1 when every leg is within its limits and the pose is not near-singular, else 0. */
+
+#include <math.h>
+
+#define HEXA_CONSTANTS 60
+#define HEXA_LAYOUT 1
+
+int hexastep_constants(void) { return HEXA_CONSTANTS; }
+
+int hexastep_layout(void) { return HEXA_LAYOUT; }
+
+/* The condition number of the 6x6 matrix with these rows: the square root of the ratio of
+   the extreme eigenvalues of its Gram matrix G = rows rows^T (as StepModel does with LAPACK;
+   relative error about eps * condition^2). G is reduced to tridiagonal form by Householder
+   reflections, whose eigenvalues implicit QR steps with Wilkinson shifts then find. */
+static double condition_of_rows(const double rows[6][6])
+{
+    double g[6][6];
+    for (int i = 0; i < 6; ++i)
+        for (int j = i; j < 6; ++j) {
+            double sum = 0.0;
+            for (int k = 0; k < 6; ++k)
+                sum += rows[i][k] * rows[j][k];
+            g[i][j] = g[j][i] = sum;
+        }
+    double d[6], e[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    /* Householder: column k below the subdiagonal reflected onto e[k] = alpha. */
+    for (int k = 0; k < 4; ++k) {
+        double v[6], norm = 0.0;
+        for (int i = k + 1; i < 6; ++i) {
+            v[i] = g[i][k];
+            norm += v[i] * v[i];
+        }
+        norm = sqrt(norm);
+        const double alpha = v[k + 1] > 0.0 ? -norm : norm;
+        v[k + 1] -= alpha;
+        double vv = 0.0;
+        for (int i = k + 1; i < 6; ++i)
+            vv += v[i] * v[i];
+        e[k] = alpha;
+        if (vv == 0.0) {
+            e[k] = g[k + 1][k];
+            continue;
+        }
+        /* A <- H A H on the trailing block, H = I - 2 v v^T / (v^T v):
+           p = 2 A v / vv, q = p - (v^T p / vv) v, A <- A - v q^T - q v^T. */
+        double p[6], vp = 0.0;
+        for (int i = k + 1; i < 6; ++i) {
+            double sum = 0.0;
+            for (int j = k + 1; j < 6; ++j)
+                sum += g[i][j] * v[j];
+            p[i] = 2.0 * sum / vv;
+            vp += v[i] * p[i];
+        }
+        const double factor = vp / vv;
+        for (int i = k + 1; i < 6; ++i)
+            p[i] -= factor * v[i];
+        for (int i = k + 1; i < 6; ++i)
+            for (int j = k + 1; j < 6; ++j)
+                g[i][j] -= v[i] * p[j] + p[i] * v[j];
+    }
+    e[4] = g[5][4];
+    for (int i = 0; i < 6; ++i)
+        d[i] = g[i][i];
+
+    int hi = 5;
+    for (int iteration = 0; hi > 0; ++iteration) {
+        if (iteration > 200 || d[hi] != d[hi])
+            return NAN;
+        for (int i = 0; i < hi; ++i)
+            if (fabs(e[i]) <= 2.220446049250313e-16 * (fabs(d[i]) + fabs(d[i + 1])))
+                e[i] = 0.0;
+        if (e[hi - 1] == 0.0) {
+            --hi;
+            continue;
+        }
+        int lo = hi - 1;
+        while (lo > 0 && e[lo - 1] != 0.0)
+            --lo;
+        /* Wilkinson shift: the eigenvalue of the trailing 2x2 nearer its last entry. */
+        const double delta = 0.5 * (d[hi - 1] - d[hi]), off = e[hi - 1];
+        const double root = sqrt(delta * delta + off * off);
+        const double mu = d[hi] - off * off / (delta + (delta >= 0.0 ? root : -root));
+        double x = d[lo] - mu, z = e[lo];
+        for (int k = lo; k < hi; ++k) {
+            /* The rotation of rows and columns k, k+1 that zeroes z below x. */
+            const double r = sqrt(x * x + z * z);
+            const double c = r > 0.0 ? x / r : 1.0, s = r > 0.0 ? z / r : 0.0;
+            if (k > lo)
+                e[k - 1] = r;
+            const double a = d[k], b = e[k], cc = d[k + 1];
+            d[k] = c * c * a + 2.0 * c * s * b + s * s * cc;
+            d[k + 1] = s * s * a - 2.0 * c * s * b + c * c * cc;
+            e[k] = c * s * (cc - a) + (c * c - s * s) * b;
+            if (k < hi - 1) {
+                z = s * e[k + 1]; /* the bulge at (k + 2, k) */
+                e[k + 1] *= c;
+                x = e[k];
+            }
+        }
+    }
+    double largest = d[0], smallest = d[0];
+    for (int i = 1; i < 6; ++i) {
+        if (d[i] > largest)
+            largest = d[i];
+        if (d[i] < smallest)
+            smallest = d[i];
+    }
+    return smallest > 0.0 ? sqrt(largest / smallest) : INFINITY;
+}
+
+/* Solve sum_i x_i rows[i] = rhs (the transpose of `rows` times x) by Gaussian elimination
+   with partial pivoting; NaN where a pivot is exactly zero (as numpy's solve, which refuses). */
+static void solve_transposed(const double rows[6][6], const double rhs[6], double x[6])
+{
+    double a[6][7];
+    for (int j = 0; j < 6; ++j) {
+        for (int i = 0; i < 6; ++i)
+            a[j][i] = rows[i][j];
+        a[j][6] = rhs[j];
+    }
+    for (int col = 0; col < 6; ++col) {
+        int pivot = col;
+        for (int r = col + 1; r < 6; ++r)
+            if (fabs(a[r][col]) > fabs(a[pivot][col]))
+                pivot = r;
+        if (a[pivot][col] == 0.0) {
+            for (int i = 0; i < 6; ++i)
+                x[i] = NAN;
+            return;
+        }
+        if (pivot != col)
+            for (int k = col; k < 7; ++k) {
+                double swap = a[col][k];
+                a[col][k] = a[pivot][k];
+                a[pivot][k] = swap;
+            }
+        for (int r = col + 1; r < 6; ++r) {
+            double factor = a[r][col] / a[col][col];
+            for (int k = col; k < 7; ++k)
+                a[r][k] -= factor * a[col][k];
+        }
+    }
+    for (int r = 5; r >= 0; --r) {
+        double sum = a[r][6];
+        for (int k = r + 1; k < 6; ++k)
+            sum -= a[r][k] * x[k];
+        x[r] = sum / a[r][r];
+    }
+}
+
+int hexastep_evaluate(const double *constants, const double *state, double *out)
+{
+    const double x = state[0], y = state[1], z = state[2] + state[18];
+    const double roll = state[3], pitch = state[4], yaw = state[5];
+    const double vx = state[6], vy = state[7], vz = state[8];
+    const double droll = state[9], dpitch = state[10], dyaw = state[11];
+    const double ax = state[12], ay = state[13], az = state[14];
+    const double ddroll = state[15], ddpitch = state[16], ddyaw = state[17];
+    const double cr = cos(roll), sr = sin(roll), cp = cos(pitch), sp = sin(pitch);
+    const double cy = cos(yaw), sy = sin(yaw);
+    const double r00 = cy * cp, r01 = cy * sp * sr - sy * cr, r02 = cy * sp * cr + sy * sr;
+    const double r10 = sy * cp, r11 = sy * sp * sr + cy * cr, r12 = sy * sp * cr - cy * sr;
+    const double r20 = -sp, r21 = cp * sr, r22 = cp * cr;
+    /* omega = E q'_angles and alpha = E q''_angles + E' q'_angles (rotation.py). */
+    const double wx = cy * cp * droll - sy * dpitch;
+    const double wy = sy * cp * droll + cy * dpitch;
+    const double wz = -sp * droll + dyaw;
+    const double alx = cy * cp * ddroll - sy * ddpitch
+        + (-sy * cp * dyaw - cy * sp * dpitch) * droll - cy * dyaw * dpitch;
+    const double aly = sy * cp * ddroll + cy * ddpitch
+        + (cy * cp * dyaw - sy * sp * dpitch) * droll - sy * dyaw * dpitch;
+    const double alz = -sp * ddroll + ddyaw - cp * dpitch * droll;
+
+    const double scale = constants[44], inverse_scale = 1.0 / scale;
+    const int massive = constants[50] != 0.0;
+    const double m2 = constants[45], m2e2 = constants[46], k = constants[47];
+    const double lift = constants[48], weight2 = constants[49];
+    double rows[6][6], along[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double lfx = 0.0, lfy = 0.0, lfz = 0.0, lmx = 0.0, lmy = 0.0, lmz = 0.0;
+    for (int leg = 0; leg < 6; ++leg) {
+        const double *joint = constants + 6 * leg;
+        const double px = joint[3], py = joint[4], pz = joint[5];
+        const double ex = r00 * px + r01 * py + r02 * pz;
+        const double ey = r10 * px + r11 * py + r12 * pz;
+        const double ez = r20 * px + r21 * py + r22 * pz;
+        const double sx = x + ex - joint[0], sy_ = y + ey - joint[1], sz = z + ez - joint[2];
+        const double length = sqrt(sx * sx + sy_ * sy_ + sz * sz);
+        const double inverse = 1.0 / length;
+        const double ux = sx * inverse, uy = sy_ * inverse, uz = sz * inverse;
+        out[leg] = length;
+        rows[leg][0] = ux;
+        rows[leg][1] = uy;
+        rows[leg][2] = uz;
+        rows[leg][3] = (ey * uz - ez * uy) * inverse_scale;
+        rows[leg][4] = (ez * ux - ex * uz) * inverse_scale;
+        rows[leg][5] = (ex * uy - ey * ux) * inverse_scale;
+        if (massive) {
+            /* Platform joint velocity and acceleration, v + w x e and a + al x e + w x (w x e). */
+            const double oex = wy * ez - wz * ey, oey = wz * ex - wx * ez, oez = wx * ey - wy * ex;
+            const double sdx = vx + oex, sdy = vy + oey, sdz = vz + oez;
+            const double sddx = ax + (aly * ez - alz * ey) + (wy * oez - wz * oey);
+            const double sddy = ay + (alz * ex - alx * ez) + (wz * oex - wx * oez);
+            const double sddz = az + (alx * ey - aly * ex) + (wx * oey - wy * oex);
+            const double ld = ux * sdx + uy * sdy + uz * sdz;
+            const double along_acceleration = ux * sddx + uy * sddy + uz * sddz;
+            const double spin = (sdx * sdx + sdy * sdy + sdz * sdz - ld * ld) * inverse;
+            const double rate_ratio = ld * inverse;
+            const double stiff = k * inverse - m2e2, soft = stiff - m2e2;
+            const double alpha = m2 + soft * inverse;
+            const double beta = -2.0 * rate_ratio * stiff * inverse;
+            const double gamma = lift * inverse + weight2;
+            along[leg] = (m2e2 * spin - soft * along_acceleration - lift * uz) * inverse
+                - beta * ld;
+            const double fx = alpha * sddx + beta * sdx;
+            const double fy = alpha * sddy + beta * sdy;
+            const double fz = alpha * sddz + beta * sdz + gamma;
+            lfx += fx;
+            lfy += fy;
+            lfz += fz;
+            lmx += ey * fz - ez * fy;
+            lmy += ez * fx - ex * fz;
+            lmz += ex * fy - ey * fx;
+        }
+    }
+
+    /* Payload wrench (dynamics.payload_generalized_forces): r = R c. */
+    const double cx = constants[40], cy_ = constants[41], cz = constants[42];
+    const double rx = r00 * cx + r01 * cy_ + r02 * cz;
+    const double ry = r10 * cx + r11 * cy_ + r12 * cz;
+    const double rz = r20 * cx + r21 * cy_ + r22 * cz;
+    const double wrx = wy * rz - wz * ry, wry = wz * rx - wx * rz, wrz = wx * ry - wy * rx;
+    const double acx = ax + (aly * rz - alz * ry) + (wy * wrz - wz * wry);
+    const double acy = ay + (alz * rx - alx * rz) + (wz * wrx - wx * wrz);
+    const double acz = az + (alx * ry - aly * rx) + (wx * wry - wy * wrx);
+    const double m = constants[36];
+    double fx = m * acx, fy = m * acy, fz = m * (acz + constants[43]);
+    /* N = R (I alpha_b + omega_b x I omega_b) in the platform frame. */
+    const double ix = constants[37], iy = constants[38], iz = constants[39];
+    const double wbx = r00 * wx + r10 * wy + r20 * wz;
+    const double wby = r01 * wx + r11 * wy + r21 * wz;
+    const double wbz = r02 * wx + r12 * wy + r22 * wz;
+    const double hx = ix * wbx, hy = iy * wby, hz = iz * wbz;
+    const double nbx = ix * (r00 * alx + r10 * aly + r20 * alz) + (wby * hz - wbz * hy);
+    const double nby = iy * (r01 * alx + r11 * aly + r21 * alz) + (wbz * hx - wbx * hz);
+    const double nbz = iz * (r02 * alx + r12 * aly + r22 * alz) + (wbx * hy - wby * hx);
+    const double nx = r00 * nbx + r01 * nby + r02 * nbz;
+    const double ny = r10 * nbx + r11 * nby + r12 * nbz;
+    const double nz = r20 * nbx + r21 * nby + r22 * nbz;
+    double mx = ry * fz - rz * fy + nx, my = rz * fx - rx * fz + ny, mz = rx * fy - ry * fx + nz;
+    if (massive) {
+        fx += lfx;
+        fy += lfy;
+        fz += lfz;
+        mx += lmx;
+        my += lmy;
+        mz += lmz;
+    }
+
+    /* Leg speeds u_i . v + m_i . omega, from the scaled rows and the scaled twist. */
+    const double twist[6] = {vx, vy, vz, wx * scale, wy * scale, wz * scale};
+    for (int leg = 0; leg < 6; ++leg) {
+        double speed = 0.0;
+        for (int c = 0; c < 6; ++c)
+            speed += rows[leg][c] * twist[c];
+        out[6 + leg] = speed;
+    }
+    /* sum_i tau_i [u_i; m_i / scale] = [F; M / scale] */
+    const double wrench[6] = {fx, fy, fz, mx * inverse_scale, my * inverse_scale,
+                              mz * inverse_scale};
+    double forces[6];
+    solve_transposed((const double (*)[6])rows, wrench, forces);
+    const double condition = condition_of_rows((const double (*)[6])rows);
+
+    const int friction = constants[54] != 0.0;
+    const double viscous = constants[51], coulomb = constants[52], smoothing = constants[53];
+    for (int leg = 0; leg < 6; ++leg) {
+        double force = forces[leg] + along[leg];
+        if (friction) {
+            const double speed = out[6 + leg];
+            force += viscous * speed + coulomb * tanh(speed / smoothing);
+        }
+        out[12 + leg] = force;
+    }
+    out[18] = condition;
+
+    const double low = constants[55], high = constants[56];
+    const double max_speed = constants[57], max_force = constants[58];
+    if (!(condition <= constants[59]))
+        return 0;
+    for (int leg = 0; leg < 6; ++leg) {
+        const double length = out[leg], speed = out[6 + leg], force = out[12 + leg];
+        if (!(length >= low && length <= high && speed >= -max_speed && speed <= max_speed
+              && force >= -max_force && force <= max_force))
+            return 0;
+    }
+    return 1;
+}

@@ -1,0 +1,191 @@
+"""The compiled step (hexastep.c) computes what the batched core computes, and is refused when
+it cannot be trusted."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from hexamodel import Platform
+from hexamodel.motion import platform_motion
+from hexamodel.native_step import (
+    CONSTANTS,
+    KernelError,
+    NativeStepModel,
+    StepKernel,
+    compile_kernel,
+    find_compiler,
+    kernel_filename,
+    load_kernel,
+)
+from hexamodel.realtime import StepModel, step_model
+
+SPREAD = np.array([0.3, 0.3, 0.2, 0.25, 0.25, 0.35])
+DEFAULT = Platform.default()
+
+
+@pytest.fixture(scope="module")
+def kernel(tmp_path_factory):
+    if find_compiler() is None:
+        pytest.skip("no C compiler here: the compiled step is optional (the Python step runs)")
+    return load_kernel(compile_kernel(tmp_path_factory.mktemp("kernel")))
+
+
+def random_states(platform, seed, count, spread=SPREAD):
+    rng = np.random.default_rng(seed)
+    pose = platform.neutral_pose + rng.uniform(-1, 1, (count, 6)) * spread
+    rate = rng.uniform(-1.0, 1.0, (count, 6))
+    acceleration = rng.uniform(-10.0, 10.0, (count, 6))
+    return pose, rate, acceleration
+
+
+def assert_matches_core(model, platform, pose, rate, acceleration):
+    motion = platform_motion(platform, pose, rate, acceleration)
+    forces = platform.inverse_dynamics(pose, rate, acceleration)
+    condition = platform.condition_number(pose)
+    for k in range(len(pose)):
+        result = model.evaluate(pose[k].tolist(), rate[k].tolist(), acceleration[k].tolist())
+        np.testing.assert_allclose(result.lengths, motion.legs.lengths[k], rtol=1e-12)
+        scale = np.max(np.abs(motion.leg_velocities[k])) + 1e-300
+        np.testing.assert_allclose(result.velocities, motion.leg_velocities[k], rtol=0,
+                                   atol=1e-12 * scale)
+        np.testing.assert_allclose(result.forces, forces[k], rtol=0,
+                                   atol=1e-12 * np.max(np.abs(forces[k])))
+        assert result.condition == pytest.approx(condition[k], rel=1e-12)
+
+
+def seed_model(platform):
+    return platform.seed_model()
+
+
+def friction_only(platform):
+    return platform.replace(**{name: 0.0 for name in (
+        "leg.cylinder_mass", "leg.cylinder_com", "leg.cylinder_inertia", "leg.piston_mass",
+        "leg.piston_com", "leg.piston_inertia")})
+
+
+def legs_only(platform):
+    return platform.replace(**{"actuator.viscous_friction": 0.0,
+                               "actuator.coulomb_friction": 0.0})
+
+
+def other_geometry(platform):
+    return platform.replace(**{"payload.com_x": 0.2, "payload.com_y": -0.1,
+                               "payload.Ixx": 1200.0, "platform.joint_depth": 0.1,
+                               "base.joint_height": 0.05, "gravity": 9.81})
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_compiled_step_equals_the_core_for_the_full_model(kernel, seed):
+    pose, rate, acceleration = random_states(DEFAULT, seed, 8)
+    assert_matches_core(NativeStepModel(DEFAULT, kernel), DEFAULT, pose, rate, acceleration)
+
+
+@pytest.mark.parametrize("variant", [seed_model, friction_only, legs_only, other_geometry])
+def test_compiled_step_equals_the_core_for_other_models(kernel, variant):
+    platform = variant(DEFAULT)
+    pose, rate, acceleration = random_states(platform, 11, 30, spread=0.5 * SPREAD)
+    assert_matches_core(NativeStepModel(platform, kernel), platform, pose, rate, acceleration)
+
+
+def test_compiled_step_flags_the_same_limits_as_the_python_step(kernel):
+    # States of which about half break the stroke, speed or force limits.
+    pose, rate, acceleration = random_states(DEFAULT, 5, 3000, spread=0.5 * SPREAD)
+    rate = 0.5 * rate
+    native, python = NativeStepModel(DEFAULT, kernel), StepModel(DEFAULT)
+    flags = []
+    for k in range(len(pose)):
+        state = (pose[k].tolist(), rate[k].tolist(), acceleration[k].tolist())
+        flags.append((native.evaluate(*state).limits_ok, python.evaluate(*state).limits_ok))
+    flags = np.array(flags)
+    np.testing.assert_array_equal(flags[:, 0], flags[:, 1])
+    assert 0.1 < flags[:, 0].mean() < 0.9  # both outcomes were exercised
+
+
+def test_condition_near_and_at_a_singular_pose(kernel):
+    # Yawed by 90 degrees the default platform is singular (its legs lose the yaw stiffness).
+    model = NativeStepModel(DEFAULT, kernel)
+    zero = [0.0] * 6
+    for degrees in (80.0, 89.0, 89.9):
+        pose = DEFAULT.neutral_pose + [0, 0, 0, 0, 0, math.radians(degrees)]
+        expected = float(DEFAULT.condition_number(pose))
+        # The Gram matrix's eigenvalues lose about eps * condition^2 relatively.
+        got = model.evaluate(pose.tolist(), zero, zero).condition
+        assert got == pytest.approx(expected, rel=1e-13 * max(1.0, expected**2))
+    pose = DEFAULT.neutral_pose + [0, 0, 0, 0, 0, math.pi / 2]
+    result = model.evaluate(pose.tolist(), zero, zero)
+    assert result.condition > 1e7 and not result.limits_ok
+
+
+def test_relative_pose_is_about_neutral(kernel):
+    model = NativeStepModel(DEFAULT, kernel)
+    relative = [0.05, -0.02, 0.1, 0.02, -0.03, 0.1]
+    rate, acceleration = [0.1, 0.0, -0.2, 0.05, 0.0, 0.1], [1.0, -2.0, 0.5, 0.3, -0.1, 0.2]
+    absolute = DEFAULT.absolute_pose(relative).tolist()
+    assert model.evaluate_relative(relative, rate, acceleration) == pytest.approx(
+        model.evaluate(absolute, rate, acceleration))
+    out = [math.nan] * 20
+    ok = model.evaluate_relative_into(out, relative, rate, acceleration)
+    result = model.evaluate_relative(relative, rate, acceleration)
+    assert out[:19] == [*result.lengths, *result.velocities, *result.forces, result.condition]
+    assert math.isnan(out[19]) and ok == result.limits_ok
+
+
+def test_step_model_picks_the_compiled_step_when_it_agrees(kernel):
+    model = step_model(DEFAULT, kernel=kernel)
+    assert isinstance(model, NativeStepModel)
+    assert isinstance(step_model(DEFAULT), StepModel)  # no kernel given: the Python step
+
+
+def write_library(tmp_path, body, name="faulty"):
+    """A shared library built from ``body`` (C), named like the kernel."""
+    source = tmp_path / f"{name}.c"
+    source.write_text(body)
+    folder = tmp_path / name
+    folder.mkdir()
+    import subprocess
+
+    target = folder / kernel_filename()
+    subprocess.run([*find_compiler(), "-shared", "-fPIC", "-o", str(target), str(source)],
+                   check=True)
+    return target
+
+
+def test_a_kernel_that_disagrees_with_the_core_is_not_used(kernel, tmp_path):
+    # A build that computes something else (here: zero forces) has the right layout and
+    # loads, but step_model's check against the core turns it down.
+    wrong = write_library(tmp_path, f"""
+        int hexastep_constants(void) {{ return {CONSTANTS}; }}
+        int hexastep_layout(void) {{ return 1; }}
+        int hexastep_evaluate(const double *c, const double *s, double *o)
+        {{ for (int i = 0; i < 19; ++i) o[i] = 1.0; return 1; }}
+    """)
+    assert isinstance(step_model(DEFAULT, kernel=StepKernel(wrong)), StepModel)
+
+
+def test_a_kernel_of_another_layout_is_refused(kernel, tmp_path):
+    other = write_library(tmp_path, """
+        int hexastep_constants(void) { return 61; }
+        int hexastep_layout(void) { return 1; }
+        int hexastep_evaluate(const double *c, const double *s, double *o) { return 0; }
+    """)
+    with pytest.raises(KernelError, match="another layout"):
+        load_kernel(other)
+
+
+def test_missing_or_foreign_libraries_are_refused_with_the_reason(tmp_path):
+    with pytest.raises(KernelError, match="no compiled step at"):
+        load_kernel(tmp_path / kernel_filename())
+    text = tmp_path / "not_a_library.so"
+    text.write_text("not machine code")
+    with pytest.raises(KernelError, match="cannot load the compiled step"):
+        load_kernel(text)
+
+
+def test_a_missing_compiler_is_reported(tmp_path):
+    with pytest.raises(KernelError, match="cannot run the C compiler"):
+        compile_kernel(tmp_path, compiler=[str(tmp_path / "no-such-cc")])
+    assert not (tmp_path / kernel_filename()).exists()
