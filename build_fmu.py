@@ -16,12 +16,20 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--dest", type=Path, metavar="FILE.fmu",
                         help="where to write the FMU (default: dist/HexaPlatform.fmu)")
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--native", action="store_true", default=None,
+                       help="require the compiled step (fail without a C compiler)")
+    group.add_argument("--no-native", dest="native", action="store_false",
+                       help="leave the compiled step out (the FMU steps in Python)")
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT / "src"))  # this checkout's package, not another install
-    from hexamodel.fmu_build import build_fmu
+    from hexamodel.fmu_build import build_fmu, bundled_kernel
 
-    path = build_fmu(args.dest, root=ROOT)
+    path = build_fmu(args.dest, root=ROOT, native=args.native)
+    kernel = bundled_kernel(path)
     print(f"built {path}")
+    print(f"compiled step: {kernel.rsplit('/', 1)[1]}" if kernel else
+          "compiled step: none (no working C compiler, or --no-native): the FMU steps in Python")
     return 0
 
 

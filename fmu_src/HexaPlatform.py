@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 import traceback
+from pathlib import Path
 
 from hexaplatform_variables import VARIABLES, add_units_and_initial_unknowns
 from pythonfmu import (
@@ -46,6 +47,7 @@ from pythonfmu.enums import Fmi2Status
 
 from hexamodel import PARAMETERS, MotionCueing, Platform, WashoutParameters
 from hexamodel.estimation import PoseDerivativeEstimator
+from hexamodel.native_step import NativeStepModel, kernel_filename, load_kernel
 from hexamodel.realtime import CoreStepModel, step_model
 from hexamodel.washout_parameters import WASHOUT_PARAMETERS
 
@@ -176,11 +178,13 @@ class HexaPlatform(Fmi2Slave):
                 self._failure = f"initialisation failed: impossible platform: {error}"
                 self.log(self._failure, Fmi2Status.error)
                 return
-            self._model = step_model(platform)
+            self._model = step_model(platform, kernel=self._load_kernel())
             if isinstance(self._model, CoreStepModel):
                 self.log("these parameters use physics the fast step path lacks: stepping "
                          "with the batched core (correct, about 50 times slower)",
                          Fmi2Status.warning)
+            elif isinstance(self._model, NativeStepModel):
+                self.log(f"stepping with the compiled step {self._model.kernel.path.name}")
             self._estimator = PoseDerivativeEstimator()
             if not self._start_cueing(platform):
                 return
@@ -195,6 +199,20 @@ class HexaPlatform(Fmi2Slave):
         except Exception:  # noqa: BLE001
             self._failure = "initialisation failed: internal error"
             self._log_exception("exitInitializationMode")
+
+    def _load_kernel(self):
+        """The compiled step bundled in this FMU's resources (hexamodel.native_step), or None.
+
+        Looked up in the resources, not beside the imported ``hexamodel``: in a Python host
+        that has imported another copy of the package, that copy is the one the slave runs.
+        """
+        if not self.resources:  # instantiated outside an FMU (no resources folder)
+            return None
+        try:
+            return load_kernel(Path(self.resources) / "hexamodel" / kernel_filename())
+        except OSError as error:  # none for this host: the Python step, a few times slower
+            self.log(f"stepping in Python: {error}")
+            return None
 
     def do_step(self, current_time, step_size):
         try:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from fmu_support import built_fmu, slave_class  # noqa: F401 - FMU fixtures (tests/fmu_support.py)
+from fmu_support import built_fmu, python_step_fmu, slave_class  # noqa: F401 - FMU fixtures (tests/fmu_support.py)
 from hypothesis import strategies as st
 
 from hexamodel import Platform

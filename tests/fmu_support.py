@@ -47,3 +47,14 @@ def built_fmu(tmp_path_factory) -> Path:
     from hexamodel.fmu_build import build_fmu
 
     return build_fmu(tmp_path_factory.mktemp("fmu") / "HexaPlatform.fmu", root=ROOT)
+
+
+@pytest.fixture(scope="session")
+def python_step_fmu(tmp_path_factory) -> Path:
+    """HexaPlatform.fmu built without the compiled step: it steps in Python on any host."""
+    pytest.importorskip("pythonfmu")
+    pytest.importorskip("fmpy")
+    from hexamodel.fmu_build import build_fmu
+
+    return build_fmu(tmp_path_factory.mktemp("fmu_python") / "HexaPlatform.fmu", root=ROOT,
+                     native=False)

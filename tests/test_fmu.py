@@ -14,6 +14,8 @@ import pytest
 from fmu_support import ROOT, run_script
 
 from hexamodel import Platform, simulate
+from hexamodel.fmu_build import bundled_kernel
+from hexamodel.native_step import find_compiler, kernel_filename
 from hexamodel.trajectory import AXES, sine
 
 fmpy = pytest.importorskip("fmpy")
@@ -40,6 +42,8 @@ def test_fmu_validates_and_bundles_the_package(built_fmu):
     assert "resources/hexamodel/realtime.py" in names
     assert "resources/requirements.txt" in names
     assert "resources/HexaPlatform.py" in names
+    if find_compiler() is not None:  # the build compiles the step where it can
+        assert bundled_kernel(built_fmu) == f"resources/hexamodel/{kernel_filename()}"
     description = fmpy.read_model_description(str(built_fmu))
     assert description.defaultExperiment.stopTime == "10.0"
     assert float(description.defaultExperiment.stepSize) == 1e-3
@@ -62,7 +66,13 @@ def test_start_values_change_results_as_the_library_predicts(built_fmu):
     assert np.all(np.abs(forces[-1] - default) > 100.0)  # the start values did change them
 
 
-def test_outputs_equal_the_library_over_a_trajectory(built_fmu):
+#: The FMU as built here (with the compiled step where a C compiler is found) and without it.
+BOTH_STEPS = pytest.mark.parametrize("fmu_fixture", ["built_fmu", "python_step_fmu"])
+
+
+@BOTH_STEPS
+def test_outputs_equal_the_library_over_a_trajectory(fmu_fixture, request):
+    built_fmu = request.getfixturevalue(fmu_fixture)
     platform = Platform.default()
     motion = multi_axis_sine(platform)
     names = ([f"pose.{a}" for a in AXES] + [f"vel.{a}" for a in AXES]
@@ -92,7 +102,9 @@ def test_outputs_equal_the_library_over_a_trajectory(built_fmu):
     np.testing.assert_array_equal(fmu["limits.ok"], library.limits_ok[:count])
 
 
-def test_estimated_derivatives_meet_the_force_bound(built_fmu):
+@BOTH_STEPS
+def test_estimated_derivatives_meet_the_force_bound(fmu_fixture, request):
+    built_fmu = request.getfixturevalue(fmu_fixture)
     from hexamodel.fmu_host import co_simulate
 
     platform = Platform.default()
@@ -104,6 +116,17 @@ def test_estimated_derivatives_meet_the_force_bound(built_fmu):
     amplitude = np.max(np.abs(exact - static))
     settled = motion.time >= 0.1
     assert np.max(np.abs(run.forces - exact)[settled]) <= 0.01 * amplitude
+
+
+def test_the_slave_says_which_step_it_runs(built_fmu, python_step_fmu):
+    from hexamodel.fmu_host import co_simulate
+
+    motion = multi_axis_sine(Platform.default(), duration=0.01)
+    compiled = " ".join(m for _, _, m in co_simulate(built_fmu, motion).messages)
+    python = " ".join(m for _, _, m in co_simulate(python_step_fmu, motion).messages)
+    assert "stepping in Python: no compiled step at" in python
+    if bundled_kernel(built_fmu) is not None:
+        assert f"stepping with the compiled step {kernel_filename()}" in compiled
 
 
 def failure(built_fmu, case):
@@ -179,7 +202,7 @@ def test_a_long_run_does_not_grow_in_memory(built_fmu):
     assert completed.returncode == 0, completed.stderr[-2000:]
     report = json.loads(completed.stdout)
     early, late = report["rss_kb"][str(steps // 10)], report["rss_kb"][str(steps)]
-    assert report["messages"] == []
+    assert report["messages"] == []  # no warning or error in the whole run
     # 90 000 steps after warm-up: well under a byte per step (a leak of one float per step
     # would be 2 MB).
     assert late - early < 1024, report

@@ -5,11 +5,16 @@ built from the repository, like any artefact; an installed wheel carries no ``fm
 the editable install of the README (``pip install -e ".[fmu]"``) the package sits in
 ``<checkout>/src/hexamodel``, so the checkout is found from the package itself.
 
+The build also compiles the single-sample step (``hexastep.c``, :mod:`hexamodel.native_step`)
+into the FMU's copy of the package when the machine has a C compiler; the FMU then steps
+about five times faster on hosts of the same kind, and falls back to the Python path on others.
+
 pythonfmu is imported only when a build runs: ``import hexamodel`` never loads it.
 """
 
 from __future__ import annotations
 
+import shutil
 import sys
 import tempfile
 import zipfile
@@ -47,6 +52,7 @@ def sources(root: Path | None = None) -> list[Path]:
     root = _require_root(root)
     files = sorted((root / "fmu_src").glob("*.py"))
     files += sorted((root / "src" / "hexamodel").rglob("*.py"))
+    files += sorted((root / "src" / "hexamodel").rglob("*.c"))
     return files
 
 
@@ -64,7 +70,8 @@ def is_stale(fmu: Path, root: Path | None = None) -> bool:
     return any(path.stat().st_mtime > built for path in sources(root))
 
 
-def build_fmu(dest: Path | None = None, root: Path | None = None) -> Path:
+def build_fmu(dest: Path | None = None, root: Path | None = None,
+              native: bool | None = None) -> Path:
     """Build the FMU, bundling ``src/hexamodel`` and a ``requirements.txt`` in its resources.
 
     Parameters
@@ -73,13 +80,19 @@ def build_fmu(dest: Path | None = None, root: Path | None = None) -> Path:
         The ``.fmu`` file to write (default: :func:`default_fmu_path`).
     root : path, optional
         The source checkout (default: found from this package).
+    native : bool, optional
+        Whether to compile the step (:mod:`hexamodel.native_step`) into the bundled package:
+        None (default) where a C compiler is found, True always (a failure raises
+        :class:`~hexamodel.native_step.KernelError`), False never.
 
     Returns
     -------
     Path
-        The FMU written.
+        The FMU written; :func:`bundled_kernel` tells whether it has the compiled step.
     """
     from pythonfmu import FmuBuilder  # lazily: an optional dependency
+
+    from .native_step import compile_kernel, find_compiler
 
     root = _require_root(root)
     dest = default_fmu_path(root) if dest is None else Path(dest)
@@ -94,13 +107,32 @@ def build_fmu(dest: Path | None = None, root: Path | None = None) -> Path:
         with tempfile.TemporaryDirectory(prefix="hexamodel_fmu_") as temp:
             requirements = Path(temp) / "requirements.txt"
             requirements.write_text(REQUIREMENTS)
+            # The package as bundled: a copy, so that the compiled step lands beside its
+            # loader (native_step.default_kernel_path) without touching the checkout.
+            package = Path(temp) / "hexamodel"
+            shutil.copytree(root / "src" / "hexamodel", package,
+                            ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "_hexastep-*"))
+            if native or (native is None and find_compiler() is not None):
+                try:
+                    compile_kernel(package)
+                except OSError:
+                    if native:
+                        raise
             built = FmuBuilder.build_FMU(
-                script, dest=dest,
-                project_files=[root / "src" / "hexamodel", requirements, *helpers],
+                script, dest=dest, project_files=[package, requirements, *helpers],
             )
     finally:
         sys.path[:] = saved_path
     return Path(built)
+
+
+def bundled_kernel(fmu: Path) -> str | None:
+    """The compiled step inside ``fmu`` (its path in the archive), or None if it has none."""
+    with zipfile.ZipFile(fmu) as archive:
+        for name in archive.namelist():
+            if name.startswith("resources/hexamodel/_hexastep-"):
+                return name
+    return None
 
 
 def ensure_fmu(fmu: Path | None = None, root: Path | None = None) -> tuple[Path, bool]:

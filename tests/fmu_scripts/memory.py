@@ -37,7 +37,8 @@ def main(fmu, steps):
         if k + 1 in (steps // 10, steps):
             samples[k + 1] = rss_kb()
     session.close()
-    print(json.dumps({"rss_kb": samples, "messages": [m[2] for m in session.messages]}))
+    problems = [m[2] for m in session.messages if m[0] != 0]  # warnings and errors
+    print(json.dumps({"rss_kb": samples, "messages": problems}))
 
 
 if __name__ == "__main__":
