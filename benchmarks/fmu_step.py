@@ -4,9 +4,11 @@ One step is what a host does every communication point: set the inputs, ``doStep
 outputs of pose input (19 Reals, a Boolean, an Integer; the motion-cueing outputs of
 ``input_mode`` 1, ``command.*``, ``cue.*`` and ``cueing.limited``, are not read, as the empty
 FMU has no counterpart of them). The empty FMU (``benchmarks/EmptyPlatform.py``) has
-the same variables and does nothing in ``doStep``; both are built in this run and measured in
+the same variables and does nothing in ``doStep``; all are built in this run and measured in
 interleaved rounds, and the best round of each is kept, so the difference is HexaPlatform's own
-cost per step.
+cost per step. HexaPlatform is measured as built here (with the compiled step,
+``hexamodel.native_step``, when a C compiler is found) and built without it (the Python step
+every host can run).
 
 Usage: ``python benchmarks/fmu_step.py [--steps N] [--rounds R]``
 """
@@ -23,7 +25,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from hexamodel.fmu_build import build_fmu  # noqa: E402
+from hexamodel.fmu_build import build_fmu, bundled_kernel  # noqa: E402
 from hexamodel.fmu_host import FmuSession  # noqa: E402
 
 #: Parameters that make the default platform the seed's model (massless legs, no friction).
@@ -86,40 +88,52 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--rounds", type=int, default=10, help="interleaved rounds")
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory() as temp:
-        platform_fmu = build_fmu(Path(temp) / "HexaPlatform.fmu", root=ROOT)
+        platform_fmu = build_fmu(Path(temp) / "compiled" / "HexaPlatform.fmu", root=ROOT)
+        python_fmu = build_fmu(Path(temp) / "python" / "HexaPlatform.fmu", root=ROOT,
+                               native=False)
+        step = "compiled step" if bundled_kernel(platform_fmu) else "Python step (no compiler)"
         baseline_fmu = empty_fmu(Path(temp))
-        cases = {
-            "empty FMU, 6 inputs": Stepper(baseline_fmu, 6, None),
-            "HexaPlatform, 6 pose inputs (estimated rates)": Stepper(platform_fmu, 6, False),
-            "the same, seed model (massless legs, no friction)":
-                Stepper(platform_fmu, 6, False, seed_model=True),
-            "empty FMU, 18 inputs": Stepper(baseline_fmu, 18, None),
-            "HexaPlatform, 18 inputs (derivatives_from_inputs)": Stepper(platform_fmu, 18, True),
-            "the same, seed model": Stepper(platform_fmu, 18, True, seed_model=True),
-        }
-        best = {name: math.inf for name in cases}
-        for stepper in cases.values():
+        groups = [
+            [("empty FMU, 6 inputs", Stepper(baseline_fmu, 6, None)),
+             (f"HexaPlatform, 6 pose inputs (estimated rates), {step}",
+              Stepper(platform_fmu, 6, False)),
+             (f"the same, seed model (massless legs, no friction), {step}",
+              Stepper(platform_fmu, 6, False, seed_model=True)),
+             ("HexaPlatform, 6 pose inputs (estimated rates), Python step",
+              Stepper(python_fmu, 6, False)),
+             ("the same, seed model, Python step",
+              Stepper(python_fmu, 6, False, seed_model=True))],
+            [("empty FMU, 18 inputs", Stepper(baseline_fmu, 18, None)),
+             (f"HexaPlatform, 18 inputs (derivatives_from_inputs), {step}",
+              Stepper(platform_fmu, 18, True)),
+             (f"the same, seed model, {step}", Stepper(platform_fmu, 18, True, seed_model=True)),
+             ("HexaPlatform, 18 inputs (derivatives_from_inputs), Python step",
+              Stepper(python_fmu, 18, True)),
+             ("the same, seed model, Python step",
+              Stepper(python_fmu, 18, True, seed_model=True))],
+        ]
+        steppers = [stepper for group in groups for _, stepper in group]
+        best = {id(stepper): math.inf for stepper in steppers}
+        for stepper in steppers:
             stepper.run(500)  # warm up
-        counts = {(len(s.reals), len(s.booleans), len(s.integers)) for s in cases.values()}
+        counts = {(len(s.reals), len(s.booleans), len(s.integers)) for s in steppers}
         if len(counts) != 1:
             raise RuntimeError(f"the cases read different outputs: {counts}")
         for _ in range(args.rounds):
-            for name, stepper in cases.items():
-                best[name] = min(best[name], stepper.run(args.steps))
-        for stepper in cases.values():
+            for stepper in steppers:
+                best[id(stepper)] = min(best[id(stepper)], stepper.run(args.steps))
+        for stepper in steppers:
             stepper.session.close()
-    names = list(cases)
     print(f"one set-doStep-get through FMPy's FMU2Slave (best of {args.rounds} rounds of "
           f"{args.steps} steps)\n")
     print("| case | per step [µs] | over the empty FMU [µs] | real-time factor at 1 kHz |")
     print("|---|---:|---:|---:|")
-    for group in (names[:3], names[3:]):
-        baseline = group[0]
-        for name in group:
-            extra = best[name] - best[baseline]
-            print(f"| {name} | {best[name] * 1e6:.1f} | "
-                  f"{'' if name == baseline else f'{extra * 1e6:.1f}'} | "
-                  f"{1e-3 / best[name]:.0f}x |")
+    for group in groups:
+        baseline = best[id(group[0][1])]
+        for index, (name, stepper) in enumerate(group):
+            cost = best[id(stepper)]
+            extra = "" if index == 0 else f"{(cost - baseline) * 1e6:.1f}"
+            print(f"| {name} | {cost * 1e6:.1f} | {extra} | {1e-3 / cost:.0f}x |")
     return 0
 
 
