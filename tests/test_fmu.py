@@ -225,3 +225,25 @@ def test_the_fmu_runs_its_bundled_package(built_fmu, tmp_path):
     assert completed.returncode == 0, completed.stderr
     loaded = completed.stdout.strip().splitlines()[-1]
     assert "/resources/hexamodel/__init__.py" in loaded and str(ROOT) not in loaded
+
+
+def test_a_host_session_sets_integer_parameters_for_motion_cueing(built_fmu):
+    # input_mode is an Integer parameter: the host helper sets it as one (a Real setter would
+    # be refused as fatal). An aircraft at rest (specific force -g along body z, no rotation)
+    # asks for no motion: the platform holds neutral with its static leg forces.
+    from hexamodel.fmu_host import FmuSession
+
+    platform = Platform.default()
+    session = FmuSession(built_fmu, {"input_mode": 1})
+    try:
+        fmu, refs = session.fmu, session.refs
+        fmu.setReal(refs(["aircraft.f_z"]), [-platform.gravity])
+        for k in range(200):
+            fmu.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)  # raises
+        commands = fmu.getReal(refs([f"command.{a}" for a in AXES]))
+        forces = fmu.getReal(refs(LEG_FORCES))
+    finally:
+        session.close()
+    np.testing.assert_allclose(commands, 0.0, atol=1e-12)
+    np.testing.assert_allclose(forces, platform.static_leg_forces(), rtol=1e-9)
+    assert [m for status, _, m in session.messages if status >= 2] == []  # no error logged

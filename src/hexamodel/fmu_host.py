@@ -103,8 +103,9 @@ class FmuSession:
         types = {v.name: v.type for v in self.model_description.modelVariables}
 
         def log(environment, instance, status, category, message):
-            self.messages.append((int(status), category.decode(errors="replace"),
-                                  message.decode(errors="replace")))
+            # A slave may pass NULL for the category (or the message): ctypes gives None.
+            self.messages.append((int(status), (category or b"").decode(errors="replace"),
+                                  (message or b"").decode(errors="replace")))
 
         self._callbacks = fmi2CallbackFunctions()
         self._callbacks.logger = fmi2CallbackLoggerTYPE(log)
@@ -123,6 +124,8 @@ class FmuSession:
             for name, value in (start_values or {}).items():
                 if types[name] == "Boolean":
                     self.fmu.setBoolean([self.references[name]], [bool(value)])
+                elif types[name] == "Integer":
+                    self.fmu.setInteger([self.references[name]], [int(value)])
                 else:
                     self.fmu.setReal([self.references[name]], [float(value)])
             self.fmu.exitInitializationMode()
