@@ -27,6 +27,7 @@ def test_demo_cosimulates_a_given_fmu_and_writes_results(built_fmu, tmp_path):
     assert f"using {fmu}" in first.stdout
     assert "feasible: every leg inside" in first.stdout
     assert "the FMU counted 0 steps outside them" in first.stdout
+    assert "the FMU says: stepping " in first.stdout  # compiled or Python, it says which
     for leg in range(1, 7):
         assert f"\n  {leg} " in first.stdout
     with (output / "demo_results.csv").open() as handle:

@@ -78,6 +78,9 @@ def run(args: argparse.Namespace) -> int:
     if run_.failed_at is not None:
         detail = "; ".join(m[2] for m in run_.messages if m[0] >= 3) or "no message"
         raise ValueError(f"the FMU refused the step at t = {run_.failed_at} s: {detail}")
+    for _, _, message in run_.messages:  # which step the FMU runs (compiled, Python, core)
+        if message.startswith("stepping") or "fast step path" in message:
+            print(f"the FMU says: {message}")
     shown = dataclasses.replace(trajectory, name=f"{trajectory.name} through {fmu.name}")
     result = run_.to_simulation_result(shown, platform)
     print(result.summary().to_text())
