@@ -12,6 +12,7 @@ from hexamodel import Platform
 from hexamodel.motion import platform_motion
 from hexamodel.native_step import (
     CONSTANTS,
+    KERNEL_SOURCE,
     KernelError,
     NativeStepModel,
     StepKernel,
@@ -115,9 +116,20 @@ def test_condition_near_and_at_a_singular_pose(kernel):
         # The Gram matrix's eigenvalues lose about eps * condition^2 relatively.
         got = model.evaluate(pose.tolist(), zero, zero).condition
         assert got == pytest.approx(expected, rel=1e-13 * max(1.0, expected**2))
+    # At the singular pose itself the condition number is rounding noise (the Gram matrix
+    # squares it): it must only say "singular" and fail the limits.
     pose = DEFAULT.neutral_pose + [0, 0, 0, 0, 0, math.pi / 2]
     result = model.evaluate(pose.tolist(), zero, zero)
-    assert result.condition > 1e7 and not result.limits_ok
+    assert result.condition > 1e6 and not result.limits_ok
+
+
+def test_a_wrong_number_of_components_is_refused(kernel):
+    model = NativeStepModel(DEFAULT, kernel)
+    six = [0.0] * 6
+    with pytest.raises(ValueError, match="rate must have 6 components, got 5"):
+        model.evaluate_relative(six, [0.0] * 5, six)
+    with pytest.raises(ValueError, match="pose must have 6 components, got 7"):
+        model.evaluate(six + [0.0], [0.0] * 5, six)
 
 
 def test_relative_pose_is_about_neutral(kernel):
@@ -164,6 +176,31 @@ def test_a_kernel_that_disagrees_with_the_core_is_not_used(kernel, tmp_path):
         {{ for (int i = 0; i < 19; ++i) o[i] = 1.0; return 1; }}
     """)
     assert isinstance(step_model(DEFAULT, kernel=StepKernel(wrong)), StepModel)
+
+
+@pytest.mark.parametrize("defect, replacement", [
+    ("out[6 + leg] = speed;", "out[6 + leg] = -speed;"),  # speeds of the wrong sign
+    ("speed >= -max_speed && speed <= max_speed", "1"),  # the speed limit forgotten
+])
+def test_a_kernel_wrong_in_speeds_or_limits_alone_is_not_used(kernel, tmp_path, defect,
+                                                              replacement):
+    # Without friction the speeds do not enter the forces: only checking the speeds and the
+    # limit flags themselves catches these.
+    source = KERNEL_SOURCE.read_text()
+    assert defect in source
+    wrong = write_library(tmp_path, source.replace(defect, replacement))
+    frictionless = legs_only(DEFAULT)
+    assert isinstance(step_model(frictionless, kernel=kernel), NativeStepModel)
+    assert isinstance(step_model(frictionless, kernel=StepKernel(wrong)), StepModel)
+
+
+def test_fast_math_from_the_environment_is_overridden(kernel, tmp_path, monkeypatch):
+    # The limit check relies on NaN comparing false; CC="cc -ffast-math" must not break it.
+    monkeypatch.setenv("CC", f"{find_compiler()[0]} -ffast-math")
+    model = NativeStepModel(DEFAULT, load_kernel(compile_kernel(tmp_path)))
+    zero = [0.0] * 6
+    assert not model.evaluate_relative(zero, [math.nan] * 6, zero).limits_ok
+    assert model.evaluate_relative(zero, zero, zero).limits_ok
 
 
 def test_a_kernel_of_another_layout_is_refused(kernel, tmp_path):

@@ -152,3 +152,14 @@ def test_evaluate_into_writes_what_evaluate_returns(model_class):
     out = [0.0] * 19
     zero = [0.0] * 6
     assert not model.evaluate_relative_into(out, [0, 0, 0.6, 0, 0, 0], zero, zero)
+
+
+@pytest.mark.filterwarnings("ignore:invalid value encountered")
+def test_a_leg_of_zero_length_is_not_within_limits_and_raises_nothing():
+    # The platform joint on its base joint: no direction for the leg, so no force balance.
+    platform = Platform.default()
+    pose = [*(platform.base_joints[0] - platform.platform_joints[0]).tolist(), 0.0, 0.0, 0.0]
+    result = StepModel(platform).evaluate(pose, [0.0] * 6, [0.0] * 6)
+    assert result.lengths[0] == 0.0
+    assert not result.limits_ok
+    assert not all(map(math.isfinite, result.forces))

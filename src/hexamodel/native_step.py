@@ -39,9 +39,10 @@ if TYPE_CHECKING:
 KERNEL_SOURCE = Path(__file__).with_name("hexastep.c")
 #: What the compiled kernel must report from ``hexastep_constants`` and ``hexastep_layout``.
 CONSTANTS, LAYOUT = 60, 1
-#: Compiler flags: optimised, position independent, IEEE arithmetic kept (no fast-math: the
-#: step relies on NaN and infinity tests).
-CFLAGS = ("-O2", "-std=c99", "-fPIC", "-shared")
+#: Compiler flags: optimised and position independent, with IEEE arithmetic enforced after
+#: whatever ``$CC`` carries: no fast-math (the limit check relies on NaN comparing false) and
+#: no fused multiply-adds (results as the Python step's, on any machine).
+CFLAGS = ("-O2", "-std=c99", "-fPIC", "-shared", "-fno-fast-math", "-ffp-contract=off")
 
 
 class KernelError(OSError):
@@ -193,6 +194,7 @@ class NativeStepModel:
                  acceleration: Sequence[float]) -> StepResult:
         """See :meth:`hexamodel.realtime.StepModel.evaluate`."""
         constants, _, state, out = self._addresses
+        _check_lengths(pose, rate, acceleration)
         self._absolute_state[:18] = (*pose, *rate, *acceleration)
         ok = self.kernel.evaluate(constants, state, out) == 1
         values = self._out.tolist()
@@ -203,7 +205,15 @@ class NativeStepModel:
                                rate: Sequence[float], acceleration: Sequence[float]) -> bool:
         """See :meth:`hexamodel.realtime.StepModel.evaluate_relative_into`."""
         constants, state, _, result = self._addresses
+        if not len(relative_pose) == len(rate) == len(acceleration) == 6:
+            _check_lengths(relative_pose, rate, acceleration)
         self._relative_state[:18] = (*relative_pose, *rate, *acceleration)
         ok = self.kernel.evaluate(constants, state, result) == 1
         out[0:19] = self._out.tolist()
         return ok
+
+
+def _check_lengths(pose, rate, acceleration) -> None:
+    for name, values in (("pose", pose), ("rate", rate), ("acceleration", acceleration)):
+        if len(values) != 6:
+            raise ValueError(f"{name} must have 6 components, got {len(values)}")

@@ -78,10 +78,12 @@ class StepResult(NamedTuple):
     Attributes
     ----------
     lengths, velocities, forces : tuple of 6 float
-        Leg lengths [m], speeds [m/s] and actuator forces [N] (+ = pushing; NaN at an exactly
+        Leg lengths [m], speeds [m/s] and actuator forces [N] (+ = pushing; NaN or huge at a
         singular pose).
     condition : float
-        Condition number of the scaled twist Jacobian.
+        Condition number of the scaled twist Jacobian (from the eigenvalues of the legs' Gram
+        matrix: relative error about ``eps * condition**2``, so above about 1e7 it says only
+        "singular").
     limits_ok : bool
         Every leg within stroke, speed and force limits and the pose not near-singular, as
         :attr:`hexamodel.simulation.SimulationResult.limits_ok`.
@@ -291,7 +293,7 @@ class StepModel:
             sx, sy_, sz = x + ex - bx, y + ey - by, z + ez - bz
             length = hypot(sx, sy_, sz)
             lengths.append(length)
-            inverse = 1.0 / length
+            inverse = 1.0 / length if length > 0.0 else math.nan  # NaN, as hexastep.c
             ux, uy, uz = sx * inverse, sy_ * inverse, sz * inverse
             columns += (ux, uy, uz, (ey * uz - ez * uy) * inverse_scale,
                         (ez * ux - ex * uz) * inverse_scale, (ex * uy - ey * ux) * inverse_scale)
@@ -435,10 +437,10 @@ def step_model(platform: Platform, singularity_threshold: float = SINGULARITY_TH
 
     The candidates, fastest first: the compiled step (:class:`hexamodel.native_step.
     NativeStepModel`, if ``kernel`` is given), then :class:`StepModel`. Each is checked against
-    the batched core at the neutral pose and at a few seeded random states with velocities and
-    accelerations; the first whose leg forces all agree to ``tolerance`` relative to the
-    largest force, and whose lengths and condition number agree as closely, is returned. If
-    none does, the platform has physics the fast paths lack and a :class:`CoreStepModel` is
+    the batched core (:class:`CoreStepModel`) at :func:`check_states`: the first whose leg
+    lengths, speeds and forces and condition number all agree to ``tolerance`` (relative to the
+    largest of each) and whose ``limits_ok`` is the same at every state is returned. If none
+    does, the platform has physics the fast paths lack and a :class:`CoreStepModel` is
     returned.
 
     Parameters
@@ -461,28 +463,49 @@ def step_model(platform: Platform, singularity_threshold: float = SINGULARITY_TH
 
         candidates.append(NativeStepModel(platform, kernel, singularity_threshold))
     candidates.append(StepModel(platform, singularity_threshold))
+    core = CoreStepModel(platform, singularity_threshold)
+    states = check_states(platform)
+    expected = [core.evaluate(*state) for state in states]
+    for candidate in candidates:
+        if all(_agrees(candidate.evaluate(*state), reference, tolerance)
+               for state, reference in zip(states, expected, strict=True)):
+            return candidate
+    return core
+
+
+def check_states(platform: Platform) -> list[tuple[list[float], list[float], list[float]]]:
+    """The states at which :func:`step_model` checks a fast path: ``(pose, rate, acceleration)``.
+
+    The neutral pose at rest; three seeded random states near it with rates and
+    accelerations; three that break, on the default platform, the stroke, the speed and the
+    force limit; one with a NaN rate (which must not pass as within limits).
+    """
     rng = np.random.default_rng(20261214)
     neutral = platform.neutral_pose
-    spread = np.array([0.05, 0.05, 0.05, 0.05, 0.05, 0.05])
-    poses = np.vstack([neutral, neutral + rng.uniform(-1, 1, (3, 6)) * spread])
-    rates = np.vstack([np.zeros(6), rng.uniform(-0.3, 0.3, (3, 6))])
-    accelerations = np.vstack([np.zeros(6), rng.uniform(-2.0, 2.0, (3, 6))])
-    expected = platform.inverse_dynamics(poses, rates, accelerations)
-    lengths = platform.inverse_kinematics(poses)
-    conditions = condition_number(platform, poses)
-    for candidate in candidates:
-        if all(_agrees(candidate.evaluate(pose.tolist(), rate.tolist(), acceleration.tolist()),
-                       forces, length, condition, tolerance)
-               for pose, rate, acceleration, forces, length, condition
-               in zip(poses, rates, accelerations, expected, lengths, conditions, strict=True)):
-            return candidate
-    return CoreStepModel(platform, singularity_threshold)
+    zero = np.zeros(6)
+    states = [(neutral, zero, zero)]
+    for _ in range(3):
+        states.append((neutral + rng.uniform(-0.05, 0.05, 6), rng.uniform(-0.3, 0.3, 6),
+                       rng.uniform(-2.0, 2.0, 6)))
+    heave = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+    speed = 2.0 * float(platform.actuator.max_velocity)
+    states += [(neutral + 0.6 * heave, zero, zero), (neutral, speed * heave, zero),
+               (neutral, zero, 80.0 * heave), (neutral, np.full(6, np.nan), zero)]
+    return [(pose.tolist(), rate.tolist(), acceleration.tolist())
+            for pose, rate, acceleration in states]
 
 
-def _agrees(result: StepResult, forces, lengths, condition, tolerance: float) -> bool:
-    """Whether a fast path's ``result`` matches the core's forces, lengths and condition."""
-    return bool(
-        np.max(np.abs(np.array(result.forces) - forces)) <= tolerance * np.max(np.abs(forces))
-        and np.max(np.abs(np.array(result.lengths) - lengths)) <= tolerance * np.max(lengths)
-        and abs(result.condition - condition) <= tolerance * condition
-    )
+def _agrees(result: StepResult, reference: StepResult, tolerance: float) -> bool:
+    """Whether a fast path's ``result`` matches the core's ``reference`` at one state."""
+    if result.limits_ok != reference.limits_ok:
+        return False
+    for got, expected in ((result.lengths, reference.lengths),
+                          (result.velocities, reference.velocities),
+                          (result.forces, reference.forces),
+                          ((result.condition,), (reference.condition,))):
+        expected = np.asarray(expected)
+        if not np.all(np.isfinite(expected)):  # the NaN state: only the flag is compared
+            continue
+        if not np.max(np.abs(np.asarray(got) - expected)) <= tolerance * np.max(np.abs(expected)):
+            return False
+    return True
