@@ -24,8 +24,13 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT / "src"))  # this checkout's package, not another install
     from hexamodel.fmu_build import build_fmu, bundled_kernel
+    from hexamodel.native_step import KernelError
 
-    path = build_fmu(args.dest, root=ROOT, native=args.native)
+    try:
+        path = build_fmu(args.dest, root=ROOT, native=args.native)
+    except KernelError as error:  # --native without a working compiler
+        print(f"build_fmu.py: error: {error}", file=sys.stderr)
+        return 2
     kernel = bundled_kernel(path)
     print(f"built {path}")
     print(f"compiled step: {kernel.rsplit('/', 1)[1]}" if kernel else

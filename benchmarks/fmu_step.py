@@ -84,8 +84,8 @@ class Stepper:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--steps", type=int, default=5000, help="steps per round")
-    parser.add_argument("--rounds", type=int, default=10, help="interleaved rounds")
+    parser.add_argument("--steps", type=int, default=3000, help="steps per round")
+    parser.add_argument("--rounds", type=int, default=25, help="interleaved rounds")
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory() as temp:
         platform_fmu = build_fmu(Path(temp) / "compiled" / "HexaPlatform.fmu", root=ROOT)

@@ -7,6 +7,7 @@ over a subset, extrapolated per point, so that both columns come from one run on
 
 from __future__ import annotations
 
+import argparse
 import tempfile
 from pathlib import Path
 
@@ -18,7 +19,8 @@ from hexamodel.generators import multisine
 from hexamodel.workspace import constant_orientation_workspace, reachability
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)  # --help
     platform = Platform.default()
     rows = []
 

@@ -247,3 +247,18 @@ def test_a_host_session_sets_integer_parameters_for_motion_cueing(built_fmu):
     np.testing.assert_allclose(commands, 0.0, atol=1e-12)
     np.testing.assert_allclose(forces, platform.static_leg_forces(), rtol=1e-9)
     assert [m for status, _, m in session.messages if status >= 2] == []  # no error logged
+
+
+def test_build_script_requiring_the_compiled_step_without_a_compiler_fails_in_one_line(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "CC": str(tmp_path / "no-such-cc")}
+    completed = subprocess.run(
+        [sys.executable, str(ROOT / "build_fmu.py"), "--native", "--dest", str(tmp_path / "x.fmu")],
+        env=env, capture_output=True, text=True, timeout=120)
+    assert completed.returncode == 2
+    (line,) = completed.stderr.strip().splitlines()
+    assert line.startswith("build_fmu.py: error: cannot run the C compiler")
+    assert not (tmp_path / "x.fmu").exists()

@@ -137,8 +137,13 @@ def test_relative_pose_is_about_neutral(kernel):
     relative = [0.05, -0.02, 0.1, 0.02, -0.03, 0.1]
     rate, acceleration = [0.1, 0.0, -0.2, 0.05, 0.0, 0.1], [1.0, -2.0, 0.5, 0.3, -0.1, 0.2]
     absolute = DEFAULT.absolute_pose(relative).tolist()
-    assert model.evaluate_relative(relative, rate, acceleration) == pytest.approx(
-        model.evaluate(absolute, rate, acceleration))
+    about_neutral = model.evaluate_relative(relative, rate, acceleration)
+    absolute_result = model.evaluate(absolute, rate, acceleration)
+    for field in ("lengths", "velocities", "forces"):
+        np.testing.assert_allclose(getattr(about_neutral, field),
+                                   getattr(absolute_result, field), rtol=1e-14)
+    assert about_neutral.condition == pytest.approx(absolute_result.condition, rel=1e-14)
+    assert about_neutral.limits_ok == absolute_result.limits_ok
     out = [math.nan] * 20
     ok = model.evaluate_relative_into(out, relative, rate, acceleration)
     result = model.evaluate_relative(relative, rate, acceleration)

@@ -13,6 +13,10 @@ import sys
 
 from .errors import ConvergenceError
 
+#: Optional packages the commands import when they need them, and the extra that installs each.
+EXTRAS = {"jsbsim": "cosim", "libcosimpy": "cosim", "fmpy": "fmu", "pythonfmu": "fmu",
+          "matplotlib": "fmu", "PySide6": "gui", "pyqtgraph": "gui", "OpenGL": "gui"}
+
 #: Sub-command modules, in the order ``--help`` lists them.
 COMMAND_MODULES = ("demo", "info", "simulate", "cue", "envelope", "workspace", "manoeuvres",
                    "gui")
@@ -41,6 +45,13 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.run(args) or 0)
     except (ValueError, OSError, ConvergenceError) as error:
         print(f"hexamodel {args.command}: error: {error}", file=sys.stderr)
+        return 2
+    except ModuleNotFoundError as error:
+        package = (error.name or "").split(".")[0]
+        if package not in EXTRAS:
+            raise  # not an optional dependency: a real bug, keep the traceback
+        print(f"hexamodel {args.command}: error: this needs {package}, which is not installed: "
+              f"pip install 'hexamodel[{EXTRAS[package]}]'", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"hexamodel {args.command}: interrupted", file=sys.stderr)
