@@ -13,7 +13,7 @@ from __future__ import annotations
 from pyqtgraph.parametertree import Parameter, ParameterTree
 from PySide6.QtCore import QSize, QTimer
 from PySide6.QtGui import QBrush, QColor
-from PySide6.QtWidgets import QHeaderView, QLabel, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QHeaderView, QLabel, QStyle, QVBoxLayout, QWidget
 
 from hexamodel import PARAMETERS, Platform, WashoutParameters
 from hexamodel.washout_parameters import WASHOUT_PARAMETERS
@@ -24,6 +24,8 @@ from .session import Session
 PRETTY_UNITS = {"kg.m2": "kg·m²", "m/s2": "m/s²", "N.s/m": "N·s/m", "1": ""}
 #: Units of quantities that are never negative: their fields stop at zero.
 NON_NEGATIVE_UNITS = {"kg", "kg.m2", "N", "m/s", "m/s2", "N.s/m"}
+#: Column of the tree with the value fields and their reset buttons.
+VALUE_COLUMN = 1
 #: Column of the tree where a refusal's message goes.
 MESSAGE_COLUMN = 2
 _GROUP_TITLES = {"": "general", "washout": "washout (motion cueing)"}
@@ -100,6 +102,7 @@ class ParameterPanel(QWidget):
         self._session = session
         self._syncing = False
         self._pending = 0
+        self._messages: set[str] = set()  # names whose message column is not empty
         self.root = Parameter.create(name="platform", type="group",
                                      children=tree_structure(_values(session), _defaults()))
         self.tree = ParameterTree(showHeader=True)
@@ -112,9 +115,7 @@ class ParameterPanel(QWidget):
         self.refusal.setWordWrap(True)
         self.refusal.setStyleSheet("color: #c0201e;")
         self.refusal.hide()
-        self.tree.setMinimumWidth(300)
-        self.tree.header().setSectionResizeMode(MESSAGE_COLUMN, QHeaderView.ResizeMode.Interactive)
-        self.tree.header().resizeSection(MESSAGE_COLUMN, 400)
+        self._lay_out_columns()
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.tree)
@@ -135,6 +136,24 @@ class ParameterPanel(QWidget):
     def _item(self, name: str):
         return next(iter(self.leaf(name).items.keys()))
 
+    def _lay_out_columns(self) -> None:
+        """Names and values (with their reset buttons) always fit in the tree's viewport.
+
+        The value column fills the width the names leave; the message column, to the right of
+        the reset buttons, is shown only while some field has a message. The tree is never
+        narrower than names, values and the vertical scroll bar, so no reset button hides
+        under the scroll bar or beyond the viewport.
+        """
+        tree = self.tree
+        tree.header().setStretchLastSection(False)  # it only ever widens: stretch the values
+        tree.header().setSectionResizeMode(MESSAGE_COLUMN,
+                                           QHeaderView.ResizeMode.ResizeToContents)
+        self._show_message_column(False)
+        scroll_bar = tree.style().pixelMetric(QStyle.PixelMetric.PM_ScrollBarExtent, None, tree)
+        values = max(self._item(info.name).sizeHint(VALUE_COLUMN).width() for info in TABLE)
+        tree.setMinimumWidth(tree.sizeHintForColumn(0) + values + scroll_bar
+                             + 2 * tree.frameWidth())
+
     def _set_message(self, name: str, text: str) -> None:
         if text and self.leaf(name).opts.get("enabled", True):
             self.refusal.setText(f"Refused: {text}")
@@ -143,6 +162,17 @@ class ParameterPanel(QWidget):
         item.setText(MESSAGE_COLUMN, text)
         item.setToolTip(MESSAGE_COLUMN, text)
         item.setForeground(MESSAGE_COLUMN, QBrush(QColor(200, 30, 30)))
+        had_messages = bool(self._messages)
+        (self._messages.add if text else self._messages.discard)(name)
+        if bool(self._messages) != had_messages:
+            self._show_message_column(bool(self._messages))
+
+    def _show_message_column(self, shown: bool) -> None:
+        """Show the message column (after the values), or hide it and stretch the values."""
+        mode = QHeaderView.ResizeMode
+        self.tree.header().setSectionResizeMode(VALUE_COLUMN, mode.ResizeToContents if shown
+                                                else mode.Stretch)
+        self.tree.setColumnHidden(MESSAGE_COLUMN, not shown)
 
     def _changed(self, root, changes) -> None:
         if self._syncing:

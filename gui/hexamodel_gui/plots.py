@@ -184,9 +184,10 @@ class PlotPanel(QWidget):
     # -- hover -------------------------------------------------------------------------------
 
     def values_text(self, key: str, time: float) -> str:
-        """The text hovering at ``time`` over plot ``key``: the time and every curve's value."""
+        """The text hovering at ``time`` over plot ``key``: the time and every curve's value at
+        the sample nearest ``time``."""
         plot = self.plots[key]
-        index = int(np.clip(np.searchsorted(self._time, time), 0, len(self._time) - 1))
+        index = int(np.argmin(np.abs(self._time - time)))
         values = self._values[key][index]
         unit = f" {plot.unit}" if plot.unit else ""
         lines = [f"t = {self._time[index]:.2f} s"]

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from hexamodel import PARAMETERS, Platform, simulate
+from hexamodel.washout_parameters import WASHOUT_PARAMETERS
 
 
 def test_the_tree_has_every_parameter_of_the_core_with_its_unit(window):
@@ -70,3 +71,40 @@ def test_reset_brings_back_the_default_platform(window):
     window.reset_platform()
     assert window.session.platform == Platform.default()
     assert window.parameters.leaf("gravity").value() == Platform.default().gravity
+
+
+def _hidden_reset_buttons(panel) -> list[str]:
+    """The fields whose reset button is not wholly inside the tree's viewport (under the
+    scroll bar, or beyond the right edge) once the tree has scrolled down to the field."""
+    from PySide6.QtCore import QPoint, QRect
+    from PySide6.QtWidgets import QApplication
+
+    viewport = panel.tree.viewport()
+    hidden = []
+    for info in PARAMETERS + WASHOUT_PARAMETERS:
+        item = next(iter(panel.leaf(info.name).items))
+        panel.tree.scrollToItem(item)
+        QApplication.processEvents()
+        button = item.defaultBtn
+        where = QRect(button.mapTo(viewport, QPoint(0, 0)), button.size())
+        if not (button.isVisible() and viewport.rect().contains(where)):
+            hidden.append(f"{info.name}: {where} in {viewport.rect()}")
+    return hidden
+
+
+@pytest.mark.parametrize("case", ["default size", "narrowest dock", "with a message"])
+def test_every_reset_button_is_wholly_inside_the_tree(window, qtbot, case):
+    from PySide6.QtCore import Qt
+    from PySide6.QtWidgets import QDockWidget
+
+    panel = window.parameters
+    if case == "narrowest dock":
+        dock = window.findChild(QDockWidget, "parameters")
+        window.resizeDocks([dock], [1], Qt.Orientation.Horizontal)
+        qtbot.waitUntil(lambda: dock.width() < 450)
+    elif case == "with a message":  # the refusal's column opens to the right of the buttons
+        panel.leaf("payload.Izz").setValue(5000.0)
+        qtbot.waitUntil(lambda: not panel.busy)
+        assert panel.message("payload.Izz")
+    assert panel.tree.verticalScrollBar().isVisible()  # the tree is longer than the window
+    assert _hidden_reset_buttons(panel) == []
