@@ -1,13 +1,16 @@
 """How fast the GUI answers: a parameter edit on a 60 s, 100 Hz trajectory, and playback frames.
 
-Run with ``QT_QPA_PLATFORM=offscreen python benchmarks/gui_response.py`` (or under Xvfb with
-``QT_QPA_PLATFORM=xcb``). An edit is timed from the new value to the repainted window: the
-core's batch simulation, the ``setData`` of every curve and the repaint of the plots. The target
-(issue 6) is 0.2 s per edit.
+Run with ``python benchmarks/gui_response.py``: on the display there is, or under Xvfb with
+``DISPLAY=:99 QT_QPA_PLATFORM=xcb`` (the 3D view on). With no display (neither ``DISPLAY`` nor
+``WAYLAND_DISPLAY``) and ``QT_QPA_PLATFORM`` unset, it chooses Qt's offscreen platform itself
+and says so (the 3D view is then off, so frames cost less than on a screen). An edit is timed
+from the new value to the repainted window: the core's batch simulation, the ``setData`` of
+every curve and the repaint of the plots. The target (issue 6) is 0.2 s per edit.
 """
 
 from __future__ import annotations
 
+import os
 import statistics
 import sys
 import time
@@ -20,7 +23,7 @@ import numpy as np  # noqa: E402
 
 from hexamodel import Platform, simulate  # noqa: E402
 from hexamodel.trajectory import sine  # noqa: E402
-from hexamodel_gui.app import application  # noqa: E402
+from hexamodel_gui.app import application, headless_reason  # noqa: E402
 from hexamodel_gui.session import Session  # noqa: E402
 from hexamodel_gui.sources import TrajectorySource  # noqa: E402
 from hexamodel_gui.window import MainWindow  # noqa: E402
@@ -39,6 +42,10 @@ def repaint(app, window) -> None:
 
 
 def main() -> None:
+    reason = headless_reason()
+    if reason is not None:  # Qt would abort trying to load xcb
+        os.environ["QT_QPA_PLATFORM"] = "offscreen"
+        print(f"{reason}: using Qt's offscreen platform (QT_QPA_PLATFORM=offscreen)")
     app = application()
     platform = Platform.default()
     session = Session(platform, TrajectorySource("60 s sines", sixty_seconds))
