@@ -122,7 +122,9 @@ class ParameterPanel(QWidget):
         layout.addWidget(self.refusal)
         self.root.sigTreeStateChanged.connect(self._changed)
         session.platformChanged.connect(self._show_platform)
-        session.washoutChanged.connect(lambda washout: self._show_platform(session.platform))
+        # A bound method, not a lambda: a lambda capturing self and the session would keep both
+        # alive through the session's own connection (PySide holds lambdas strongly).
+        session.washoutChanged.connect(self._show_washout)
         self._show_platform(session.platform)
 
     def leaf(self, name: str) -> Parameter:
@@ -207,6 +209,9 @@ class ParameterPanel(QWidget):
         item = next(iter(self.root.child(group).items.keys()))
         item.setExpanded(True)
         self.tree.scrollToItem(item, ParameterTree.ScrollHint.PositionAtTop)
+
+    def _show_washout(self, washout) -> None:
+        self._show_platform(self._session.platform)
 
     def _show_platform(self, platform: Platform) -> None:
         """Show the values of ``platform`` and the session's washout (after a load, a reset or

@@ -75,9 +75,14 @@ class TransportBar(QWidget):
         self.loop.toggled.connect(lambda on: setattr(playback, "loop", on))
         playback.playingChanged.connect(self._show_playing)
         session.timeChanged.connect(self._show_time)
-        session.resultChanged.connect(lambda result: self._show_trajectory())
+        # Bound methods, not lambdas, on the session's signals: PySide holds a lambda strongly,
+        # and one capturing self would keep this widget's Python side alive with the session.
+        session.resultChanged.connect(self._show_result)
         self._show_trajectory()
         self._show_playing(False)
+
+    def _show_result(self, result) -> None:
+        self._show_trajectory()
 
     def _show_trajectory(self) -> None:
         trajectory = self._session.trajectory

@@ -7,6 +7,7 @@ same code whether or not the project is installed.
 
 from __future__ import annotations
 
+import gc
 import os
 import shutil
 import subprocess
@@ -45,6 +46,7 @@ def child_env():
 @pytest.fixture
 def window(qtbot):
     """A main window over the default platform and trajectory, closed after the test."""
+    from PySide6.QtCore import QEvent
     from PySide6.QtWidgets import QApplication
 
     from hexamodel_gui.jobs import Worker
@@ -59,6 +61,14 @@ def window(qtbot):
     QApplication.processEvents()
     assert not [worker for worker in main.findChildren(Worker) if worker.isRunning()]
     assert not [widget for widget in QApplication.topLevelWidgets() if widget.isVisible()]
+    # Destroy the window now, and its Python side with it. Left to pytest-qt's deleteLater, it
+    # is destroyed whenever the next test first spins the event loop, typically while that
+    # test builds its own window, and PySide may then hand out a stale wrapper for a new object
+    # at a freed address (seen as a rare crash or a QMenu coming back as a QTreeWidgetItem).
+    main.deleteLater()
+    QApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
+    del main
+    gc.collect()
 
 
 @pytest.fixture(scope="session")

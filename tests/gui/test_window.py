@@ -126,3 +126,32 @@ def test_the_screenshot_offscreen_is_not_blank(window, tmp_path):
     grey = np.array([[image.pixelColor(x, y).lightness() for x in range(0, image.width(), 5)]
                      for y in range(0, image.height(), 5)], dtype=float)
     assert grey.std() > 10.0
+
+
+def test_a_closed_window_leaves_no_python_objects_behind(qtbot):
+    # A lambda on the session's signals that captured a widget kept the session, the widgets'
+    # Python side and pyqtgraph's tree items alive after the window was destroyed; a stale
+    # tree-item wrapper then came back for a new object at the freed address (crashes).
+    import gc
+
+    import shiboken6
+    from PySide6.QtCore import QEvent, QObject
+    from PySide6.QtWidgets import QApplication
+
+    from hexamodel_gui.session import Session
+    from hexamodel_gui.window import MainWindow
+
+    gc.collect()
+    before = {id(wrapper) for wrapper in shiboken6.getAllValidWrappers()}
+    main = MainWindow()
+    main.show()
+    qtbot.waitExposed(main)
+    main.close()
+    main.deleteLater()
+    QApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
+    del main
+    gc.collect()
+    left = [w for w in shiboken6.getAllValidWrappers() if id(w) not in before]
+    assert not [w for w in left if isinstance(w, Session)]
+    assert not [type(w).__name__ for w in left if isinstance(w, QObject)
+                and not isinstance(w, QApplication)]
