@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from step_reference import SPREAD, assert_matches_core, random_states
 
 from hexamodel import Platform
-from hexamodel.motion import platform_motion
 from hexamodel.native_step import (
     CONSTANTS,
     KERNEL_SOURCE,
@@ -23,7 +23,6 @@ from hexamodel.native_step import (
 )
 from hexamodel.realtime import StepModel, step_model
 
-SPREAD = np.array([0.3, 0.3, 0.2, 0.25, 0.25, 0.35])
 DEFAULT = Platform.default()
 
 
@@ -32,29 +31,6 @@ def kernel(tmp_path_factory):
     if find_compiler() is None:
         pytest.skip("no C compiler here: the compiled step is optional (the Python step runs)")
     return load_kernel(compile_kernel(tmp_path_factory.mktemp("kernel")))
-
-
-def random_states(platform, seed, count, spread=SPREAD):
-    rng = np.random.default_rng(seed)
-    pose = platform.neutral_pose + rng.uniform(-1, 1, (count, 6)) * spread
-    rate = rng.uniform(-1.0, 1.0, (count, 6))
-    acceleration = rng.uniform(-10.0, 10.0, (count, 6))
-    return pose, rate, acceleration
-
-
-def assert_matches_core(model, platform, pose, rate, acceleration):
-    motion = platform_motion(platform, pose, rate, acceleration)
-    forces = platform.inverse_dynamics(pose, rate, acceleration)
-    condition = platform.condition_number(pose)
-    for k in range(len(pose)):
-        result = model.evaluate(pose[k].tolist(), rate[k].tolist(), acceleration[k].tolist())
-        np.testing.assert_allclose(result.lengths, motion.legs.lengths[k], rtol=1e-12)
-        scale = np.max(np.abs(motion.leg_velocities[k])) + 1e-300
-        np.testing.assert_allclose(result.velocities, motion.leg_velocities[k], rtol=0,
-                                   atol=1e-12 * scale)
-        np.testing.assert_allclose(result.forces, forces[k], rtol=0,
-                                   atol=1e-12 * np.max(np.abs(forces[k])))
-        assert result.condition == pytest.approx(condition[k], rel=1e-12)
 
 
 def seed_model(platform):

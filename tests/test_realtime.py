@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from step_reference import assert_matches_core, random_states
 
 from hexamodel import Platform
 from hexamodel.motion import platform_motion
@@ -25,36 +26,12 @@ def payload_only(platform):
 
 
 PLATFORM = payload_only(Platform.default())
-SPREAD = np.array([0.3, 0.3, 0.2, 0.25, 0.25, 0.35])
-
-
-def random_states(seed, count):
-    rng = np.random.default_rng(seed)
-    pose = PLATFORM.neutral_pose + rng.uniform(-1, 1, (count, 6)) * SPREAD
-    rate = rng.uniform(-1.0, 1.0, (count, 6))
-    acceleration = rng.uniform(-10.0, 10.0, (count, 6))
-    return pose, rate, acceleration
-
-
-def assert_matches_core(model, platform, pose, rate, acceleration):
-    motion = platform_motion(platform, pose, rate, acceleration)
-    forces = platform.inverse_dynamics(pose, rate, acceleration)
-    condition = platform.condition_number(pose)
-    for k in range(len(pose)):
-        result = model.evaluate(pose[k].tolist(), rate[k].tolist(), acceleration[k].tolist())
-        np.testing.assert_allclose(result.lengths, motion.legs.lengths[k], rtol=1e-12)
-        scale = np.max(np.abs(motion.leg_velocities[k])) + 1e-300
-        np.testing.assert_allclose(result.velocities, motion.leg_velocities[k], rtol=0,
-                                   atol=1e-12 * scale)
-        np.testing.assert_allclose(result.forces, forces[k], rtol=0,
-                                   atol=1e-12 * np.max(np.abs(forces[k])))
-        assert result.condition == pytest.approx(condition[k], rel=1e-12)
 
 
 @settings(max_examples=25, deadline=None)
 @given(st.integers(0, 2**32 - 1))
 def test_fast_path_equals_batched_core(seed):
-    pose, rate, acceleration = random_states(seed, 8)
+    pose, rate, acceleration = random_states(PLATFORM, seed, 8)
     assert_matches_core(StepModel(PLATFORM), PLATFORM, pose, rate, acceleration)
 
 
@@ -62,13 +39,13 @@ def test_fast_path_equals_core_for_an_off_centre_payload_and_other_geometry():
     platform = PLATFORM.replace(**{"payload.com_x": 0.2, "payload.com_y": -0.1,
                                    "payload.Ixx": 1200.0, "platform.joint_depth": 0.1,
                                    "base.joint_height": 0.05, "gravity": 9.81})
-    pose, rate, acceleration = random_states(7, 20)
+    pose, rate, acceleration = random_states(PLATFORM, 7, 20)
     pose = platform.neutral_pose + (pose - PLATFORM.neutral_pose) * 0.5
     assert_matches_core(StepModel(platform), platform, pose, rate, acceleration)
 
 
 def test_core_step_model_equals_core():
-    pose, rate, acceleration = random_states(3, 4)
+    pose, rate, acceleration = random_states(PLATFORM, 3, 4)
     assert_matches_core(CoreStepModel(PLATFORM), PLATFORM, pose, rate, acceleration)
 
 
@@ -113,7 +90,7 @@ def test_step_model_picks_the_fast_path_when_it_agrees():
 
 def test_whatever_step_model_picks_equals_the_core_for_the_default_platform():
     platform = Platform.default()
-    pose, rate, acceleration = random_states(13, 4)
+    pose, rate, acceleration = random_states(PLATFORM, 13, 4)
     assert_matches_core(step_model(platform), platform, pose, rate, acceleration)
 
 
@@ -125,7 +102,7 @@ def test_fast_path_with_leg_masses_and_friction_equals_core(keep):
             if (name.startswith("leg.") and keep == "friction")
             or (name.startswith("actuator.") and keep == "legs")}
     platform = platform.replace(**zero)
-    pose, rate, acceleration = random_states(21, 30)
+    pose, rate, acceleration = random_states(PLATFORM, 21, 30)
     model = step_model(platform)
     assert isinstance(model, StepModel)
     assert_matches_core(model, platform, pose, rate, acceleration)
@@ -136,7 +113,7 @@ def test_evaluate_into_writes_what_evaluate_returns(model_class):
     # The step's hot path (the FMU) fills a list; it must hold the result's fields in order.
     platform = Platform.default()
     model = model_class(platform)
-    pose, rate, acceleration = random_states(5, 3)
+    pose, rate, acceleration = random_states(PLATFORM, 5, 3)
     relative = pose - platform.neutral_pose
     for k in range(len(pose)):
         out = [math.nan] * 20
