@@ -419,16 +419,33 @@ class CoreStepModel:
     def evaluate(self, pose: Sequence[float], rate: Sequence[float],
                  acceleration: Sequence[float]) -> StepResult:
         """See :meth:`StepModel.evaluate`."""
+        (result,) = self.evaluate_batch([pose], [rate], [acceleration])
+        return result
+
+    def evaluate_batch(self, poses, rates, accelerations) -> list[StepResult]:
+        """:meth:`evaluate` at many states in one batched call of the core.
+
+        Parameters
+        ----------
+        poses, rates, accelerations : array_like, shape (N, 6)
+            Absolute poses and their first and second derivatives (SI).
+        """
         from .motion import platform_motion
 
         platform = self.platform
-        motion = platform_motion(platform, pose, rate, acceleration)
-        lengths = tuple(motion.legs.lengths.tolist())
-        velocities = tuple(motion.leg_velocities.tolist())
-        forces = tuple(platform.inverse_dynamics(pose, rate, acceleration).tolist())
-        condition = float(condition_number(platform, pose))
-        return StepResult(lengths, velocities, forces, condition,
-                          self._limits.ok(lengths, velocities, forces, condition))
+        poses, rates, accelerations = (np.asarray(a, dtype=float)
+                                       for a in (poses, rates, accelerations))
+        motion = platform_motion(platform, poses, rates, accelerations)
+        forces = platform.inverse_dynamics(poses, rates, accelerations)
+        conditions = condition_number(platform, poses).tolist()
+        results = []
+        for lengths, velocities, force, condition in zip(
+                motion.legs.lengths.tolist(), motion.leg_velocities.tolist(), forces.tolist(),
+                conditions, strict=True):  # packing the batch's rows, not computing
+            lengths, velocities, force = tuple(lengths), tuple(velocities), tuple(force)
+            results.append(StepResult(lengths, velocities, force, condition,
+                                      self._limits.ok(lengths, velocities, force, condition)))
+        return results
 
 
 def step_model(platform: Platform, singularity_threshold: float = SINGULARITY_THRESHOLD,
@@ -465,7 +482,7 @@ def step_model(platform: Platform, singularity_threshold: float = SINGULARITY_TH
     candidates.append(StepModel(platform, singularity_threshold))
     core = CoreStepModel(platform, singularity_threshold)
     states = check_states(platform)
-    expected = [core.evaluate(*state) for state in states]
+    expected = core.evaluate_batch(*zip(*states, strict=True))
     for candidate in candidates:
         if all(_agrees(candidate.evaluate(*state), reference, tolerance)
                for state, reference in zip(states, expected, strict=True)):
