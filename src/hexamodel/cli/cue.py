@@ -130,9 +130,9 @@ def run(args: argparse.Namespace) -> int:
     if args.score:
         print(f"perceived cueing score (total, lower is better): {score.total:.3f}")
         print("axis   rms          correlation  delay [s]  false cue [s]")
-        for name, axis in score.axes.items():
-            unit = "m/s2 " if name.startswith("f") else "rad/s"
-            print(f"{name:<5}  {axis.rms:9.4f} {unit}  {axis.correlation:10.3f}  "
+        for axis_name, axis in score.axes.items():
+            unit = "m/s2 " if axis_name.startswith("f") else "rad/s"
+            print(f"{axis_name:<5}  {axis.rms:9.4f} {unit}  {axis.correlation:10.3f}  "
                   f"{axis.delay_s:9.2f}  {axis.false_cue_s:13.2f}")
     if args.out is not None:
         write_results(legs, args.out, cueing=result, motion=motion)

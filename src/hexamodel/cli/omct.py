@@ -8,6 +8,8 @@ import html
 import json
 from pathlib import Path
 
+import numpy as np
+
 from hexamodel.cli.common import add_config_argument, load_config
 
 
@@ -49,6 +51,44 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(run=run)
 
 
+#: Width of a table cell: a gain's ``.3g`` (at most 9 characters, ``-1.23e-05``), the mark
+#: of a limited point and a space before it, so no two values touch.
+CELL = 11
+#: What a frequency that ran for some tests but not for this one shows.
+NOT_RUN = "not run"
+
+
+def table_lines(result) -> list[str]:
+    """The text table of an OMCT: per test a row of gains (``*`` where a limit acted) and a
+    row of phases [deg], one column per frequency that was run (those not run for any test
+    are left out and named below; a point not run in a column that was shows ``not run``)."""
+    measured = np.isfinite(result.gain)
+    columns = [k for k in range(len(result.frequencies)) if measured[:, k].any()]
+    lines = [f"OMCT, {result.chain} chain, {result.algorithm} cueing: gain (output/input, "
+             "SI) and phase [deg] in (-180, 180]; * = a limit acted",
+             f"{'test':<16}" + "".join(f"{result.frequencies[k]:>{CELL - 1}.3g} "
+                                       for k in columns)]
+    for i, test in enumerate(result.tests):
+        gains, phases = [], []
+        for k in columns:
+            if not measured[i, k]:
+                gains.append(f"{NOT_RUN:>{CELL - 1}} ")
+                phases.append(" " * CELL)
+                continue
+            mark = "*" if result.limited[i, k] else " "
+            gains.append(f"{result.gain[i, k]:>{CELL - 1}.3g}{mark}")
+            phases.append(f"{result.phase_deg[i, k]:>{CELL - 2}.0f}° ")
+        lines.append(f"{f'{test.number:>2} {test.input}->{test.output}':<16}" + "".join(gains))
+        lines.append(" " * 16 + "".join(phases))
+    skipped = [k for k in range(len(result.frequencies)) if k not in columns]
+    if not columns:
+        lines.append("no frequency was run")
+    elif skipped:
+        lines.append("not run: " + ", ".join(f"{result.frequencies[k]:.3g}" for k in skipped)
+                     + " rad/s (k = " + " ".join(str(k) for k in skipped) + ")")
+    return [line.rstrip() for line in lines]
+
+
 def write_csv(path: Path, result) -> None:
     with open(path, "w", newline="", encoding="utf-8") as stream:
         writer = csv.writer(stream)
@@ -64,13 +104,16 @@ def write_csv(path: Path, result) -> None:
 
 
 def write_html(path: Path, result, regions, title: str) -> None:
+    measured = np.isfinite(result.gain)
+    columns = [k for k in range(len(result.frequencies)) if measured[:, k].any()]
     rows = []
     for i, test in enumerate(result.tests):
         cells = "".join(
             f"<td class='{'lim' if result.limited[i, k] else ''}'>{result.gain[i, k]:.3g}<br>"
-            f"{result.phase_deg[i, k]:.0f}°</td>" for k in range(len(result.frequencies)))
+            f"{result.phase_deg[i, k]:.0f}°</td>" if measured[i, k] else f"<td>{NOT_RUN}</td>"
+            for k in columns)
         rows.append(f"<tr><th>{test.number}: {test.input} → {test.output}</th>{cells}</tr>")
-    head = "".join(f"<th>{w:.3g}</th>" for w in result.frequencies)
+    head = "".join(f"<th>{result.frequencies[k]:.3g}</th>" for k in columns)
     source = html.escape(regions.source) if regions.defined() else (
         "none: no published region could be obtained (docs/omct.md)")
     text = f"""<!DOCTYPE html>
@@ -80,8 +123,9 @@ table{{border-collapse:collapse;font-size:12px}}td,th{{border:1px solid #ccc;pad
 text-align:right}}td.lim{{background:#fdd}}img{{max-width:100%}}</style></head><body>
 <h1>{html.escape(title.split(' | ')[0])}</h1>
 <p>Chain: <b>{result.chain}</b>. Gain: output over input amplitude (SI: rad, m/s²); phase
-in degrees. Red cells: a limit acted (safety layer, tilt angle or rate, leg force or
-stroke). Input {html.escape(title.split(' | ')[-1])}. Fidelity regions:
+in degrees, in (−180°, 180°]; frequencies not run are left out. Red cells: a limit
+acted (safety layer, tilt angle or rate, leg force or stroke).
+Input {html.escape(title.split(' | ')[-1])}. Fidelity regions:
 {source}.</p>
 <table><tr><th>test \\ ω [rad/s]</th>{head}</tr>{''.join(rows)}</table>
 <h2>Bode plots</h2><img src="omct.png" alt="OMCT Bode plots">
@@ -130,17 +174,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(data))
     else:
-        print(f"OMCT, {args.chain} chain, {args.algorithm} cueing: gain (output/input, SI) "
-              f"and phase [deg]; "
-              f"* = a limit acted")
-        print("test            " + "".join(f"{w:>9.3g}" for w in result.frequencies))
-        for i, test in enumerate(result.tests):
-            label = f"{test.number:>2} {test.input}->{test.output}"
-            print(f"{label:<16}" + "".join(
-                f"{result.gain[i, k]:>8.3g}{'*' if result.limited[i, k] else ' '}"
-                for k in range(12)))
-            print(f"{'':<16}" + "".join(f"{result.phase_deg[i, k]:>8.0f}°"
-                                        for k in range(12)))
+        print("\n".join(table_lines(result)))
     if args.out is not None:
         from hexamodel.plotting.omct import omct_figure
 

@@ -14,12 +14,23 @@ from hexamodel.plotting.base import LEG_COLOURS, new_figure
 
 def plot_cueing(path, time, aircraft_force, aircraft_rate, cue_force, cue_rate, leg_force,
                 leg_length, limited, platform, title="", perceived=None) -> Path:
-    """Write a PNG: specific force and body rates (flight model vs cue), leg forces and
-    lengths against their limits, and where the safety layer acted.
+    """Write :func:`cueing_figure` of these arguments to the PNG ``path``; returns it."""
+    figure = cueing_figure(time, aircraft_force, aircraft_rate, cue_force, cue_rate, leg_force,
+                           leg_length, limited, platform, title, perceived)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=90)
+    return path
+
+
+def cueing_figure(time, aircraft_force, aircraft_rate, cue_force, cue_rate, leg_force,
+                  leg_length, limited, platform, title="", perceived=None):
+    """A matplotlib Figure: specific force and body rates (flight model vs cue), leg forces
+    (a key naming the legs above them) and lengths against their limits, and where the
+    safety layer acted.
 
     Parameters
     ----------
-    path : str or Path
     time : (T,)
         [s].
     aircraft_force, cue_force : (T, 3)
@@ -57,7 +68,8 @@ def plot_cueing(path, time, aircraft_force, aircraft_rate, cue_force, cue_rate, 
         axes[2].plot(time, leg_force[:, leg] / 1e3, lw=1, color=LEG_COLOURS[leg],
                      label=f"leg {leg + 1}")
     for sign in (1, -1):
-        axes[2].axhline(sign * actuator.max_force / 1e3, color="red", ls=":", lw=1.2)
+        axes[2].axhline(sign * actuator.max_force / 1e3, color="red", ls=":", lw=1.2,
+                        label="force limit" if sign > 0 else None)
     axes[2].set_ylabel("leg force [kN]")
     low, high = float(np.min(leg_force)), float(np.max(leg_force))
     pad = max(0.5, 0.3 * (high - low) / 1e3)
@@ -100,8 +112,9 @@ def plot_cueing(path, time, aircraft_force, aircraft_rate, cue_force, cue_rate, 
         ax.grid(alpha=0.3)
     if title:
         axes[0].set_title(title)
+    # the legs' key in a row just above their panel, outside it (it covers no curve); the
+    # lengths below share the colours
+    axes[2].legend(ncol=7, fontsize=8, loc="lower center", bbox_to_anchor=(0.5, 1.0),
+                   frameon=False, borderaxespad=0.2)
     figure.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=90)
-    return path
+    return figure

@@ -1,5 +1,11 @@
 """Bode plots of an OMCT (:func:`hexamodel.cueing.omct.run_omct`): gain and phase per test,
-fidelity regions where known, limited points marked."""
+fidelity regions where known, limited points marked.
+
+The phase is drawn as the result, the table and the files give it, wrapped to (−180°, 180°]
+(the line is broken where it wraps, not drawn across the plot); the figure's legend says so.
+The key sits above the plots, so it covers no point, and each gain axis is scaled to hold all
+of its points with a margin.
+"""
 
 from __future__ import annotations
 
@@ -8,6 +14,106 @@ import numpy as np
 from hexamodel.plotting.base import new_figure
 
 _LABELS = {"phi": "φ", "theta": "θ", "psi": "ψ", "f_x": "f_x", "f_y": "f_y", "f_z": "f_z"}
+_UNITS = {"rad": "rad", "m/s2": "m/s²"}
+#: The phase convention, as the legend states it.
+PHASE_CONVENTION = "phase wrapped to (−180°, 180°], as in the table"
+#: Margin around a gain axis's points, in decades (at least), so no marker sits on the edge.
+GAIN_MARGIN_DECADES = 0.12
+
+
+def gain_unit(test) -> str:
+    """The unit of a test's gain, output over input: ``"1"`` when they agree, else e.g.
+    ``"(m/s²)/rad"`` or ``"rad/(m/s²)"`` (a compound unit in parentheses)."""
+    out, inp = _UNITS[test.output_unit], _UNITS[test.input_unit]
+    if out == inp:
+        return "1"
+
+    def wrap(unit: str) -> str:
+        return f"({unit})" if "/" in unit else unit
+
+    return f"{wrap(out)}/{wrap(inp)}"
+
+
+def panel_title(test) -> str:
+    """``"test 1: θ → θ"``."""
+    return f"test {test.number}: {_LABELS[test.input]} → {_LABELS[test.output]}"
+
+
+def wrapped_phase_line(phase_deg: np.ndarray) -> np.ndarray:
+    """``phase_deg`` (in (−180, 180]) with a NaN put between two neighbours more than 180°
+    apart, where the phase wrapped: a line through it breaks there instead of crossing the
+    plot. Shape (n,) to (n + wraps,)."""
+    phase = np.asarray(phase_deg, dtype=float)
+    wraps = np.flatnonzero(np.abs(np.diff(phase)) > 180.0) + 1
+    return np.insert(phase, wraps, np.nan)
+
+
+def _insert_breaks(values: np.ndarray, phase_deg: np.ndarray) -> np.ndarray:
+    """``values`` with NaN at the places :func:`wrapped_phase_line` breaks ``phase_deg``."""
+    wraps = np.flatnonzero(np.abs(np.diff(phase_deg)) > 180.0) + 1
+    return np.insert(np.asarray(values, dtype=float), wraps, np.nan)
+
+
+def gain_limits(values: np.ndarray) -> tuple[float, float]:
+    """Log-axis limits holding every positive finite value of ``values`` with a margin of
+    at least :data:`GAIN_MARGIN_DECADES` (one decade around 1 when there is none)."""
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values) & (values > 0)]
+    if not values.size:
+        return 0.1, 10.0
+    low, high = np.log10(values.min()), np.log10(values.max())
+    margin = max(GAIN_MARGIN_DECADES, 0.08 * (high - low))
+    return 10.0 ** (low - margin), 10.0 ** (high + margin)
+
+
+def _axes(figure, count: int):
+    """``count`` pairs (gain axis, phase axis), five rows of two columns of tests."""
+    grid = figure.add_gridspec(10, 2, hspace=0.45, wspace=0.18)
+    pairs = []
+    for i in range(count):
+        row, column = (i % 5) * 2, i // 5
+        gain_axis = figure.add_subplot(grid[row, column])
+        phase_axis = figure.add_subplot(grid[row + 1, column], sharex=gain_axis)
+        pairs.append((gain_axis, phase_axis))
+    return pairs
+
+
+def _draw(gain_axis, phase_axis, omega, gain, phase, limited, colour: str, mark: str):
+    """One result's points of one test, limited points as crosses of the colour ``mark``;
+    returns the line (for the key)."""
+    (line,) = gain_axis.loglog(omega, gain, "o-", color=colour, ms=4, lw=1.2)
+    phase_axis.semilogx(_insert_breaks(omega, phase), wrapped_phase_line(phase), "o-",
+                        color=colour, ms=4, lw=1.2)
+    if limited.any():
+        for axis, values in ((gain_axis, gain), (phase_axis, phase)):
+            axis.plot(omega[limited], values[limited], "x", color=mark, ms=8, mew=2,
+                      zorder=3)
+    return line
+
+
+def _finish(gain_axis, phase_axis, test, gains, last_row: bool) -> None:
+    gain_axis.set_ylim(*gain_limits(gains))
+    gain_axis.set_ylabel(f"gain [{gain_unit(test)}]", fontsize=8)
+    phase_axis.set_ylim(-195, 195)
+    phase_axis.set_yticks([-180, -90, 0, 90, 180])
+    phase_axis.set_ylabel("phase [°]", fontsize=8)
+    gain_axis.set_title(panel_title(test), fontsize=10)
+    for axis in (gain_axis, phase_axis):
+        axis.tick_params(labelsize=8)
+        axis.grid(alpha=0.3, which="both")
+    if last_row:
+        phase_axis.set_xlabel("ω [rad/s]")
+
+
+def _key(figure, handles, labels) -> None:
+    """The key above the plots, in one row (it covers none of them)."""
+    figure.legend(handles, labels, loc="upper center", ncol=len(handles), fontsize=9,
+                  bbox_to_anchor=(0.5, 0.983), frameon=False)
+
+
+def _limited_handle(axis, colour: str = "red"):
+    (handle,) = axis.plot([], [], "x", color=colour, ms=8, mew=2)
+    return handle
 
 
 def omct_figure(result, regions=None, title: str = ""):
@@ -21,55 +127,42 @@ def omct_figure(result, regions=None, title: str = ""):
     title : str
     """
     figure = new_figure(figsize=(14, 19))
-    grid = figure.add_gridspec(10, 2, hspace=0.45, wspace=0.18)
     w = result.frequencies
-    for i, test in enumerate(result.tests):
-        row, column = (i % 5) * 2, i // 5
-        gain_axis = figure.add_subplot(grid[row, column])
-        phase_axis = figure.add_subplot(grid[row + 1, column], sharex=gain_axis)
-        # unwrapped for reading (the result keeps (-180, 180]); frequencies not run left out
+    handles, labels = [], []
+    for i, (test, (gain_axis, phase_axis)) in enumerate(
+            zip(result.tests, _axes(figure, len(result.tests)), strict=True)):
         ran = np.isfinite(result.gain[i]) & np.isfinite(result.phase_deg[i])
-        gain = result.gain[i][ran]
-        phase = np.degrees(np.unwrap(np.radians(result.phase_deg[i][ran])))
-        limited = result.limited[i][ran]
-        gain_axis.loglog(w[ran], gain, "o-", color="tab:blue", ms=4, lw=1.2)
-        phase_axis.semilogx(w[ran], phase, "o-", color="tab:blue", ms=4, lw=1.2)
-        if limited.any():
-            gain_axis.loglog(w[ran][limited], gain[limited], "x", color="red", ms=8, mew=2,
-                             label="a limit acted")
-            phase_axis.semilogx(w[ran][limited], phase[limited], "x", color="red", ms=8,
-                                mew=2)
-            gain_axis.legend(fontsize=7, loc="lower right")
+        gain, phase, limited = result.gain[i][ran], result.phase_deg[i][ran], \
+            result.limited[i][ran]
+        line = _draw(gain_axis, phase_axis, w[ran], gain, phase, limited, "tab:blue",
+                     "red")
+        if not handles:
+            handles, labels = [line], [f"gain, {PHASE_CONVENTION}"]
+        if limited.any() and len(handles) == 1:
+            handles.append(_limited_handle(gain_axis))
+            labels.append("a limit acted")
+        shown = [gain]
         if regions is not None:
             for axis, low, high in ((gain_axis, regions.gain_min[i], regions.gain_max[i]),
                                     (phase_axis, regions.phase_min_deg[i],
                                      regions.phase_max_deg[i])):
                 both = np.isfinite(low) & np.isfinite(high)
                 if both.any():
-                    axis.fill_between(w, np.where(both, low, np.nan),
-                                      np.where(both, high, np.nan), color="tab:green",
-                                      alpha=0.2, label="region")
+                    band = axis.fill_between(w, np.where(both, low, np.nan),
+                                             np.where(both, high, np.nan), color="tab:green",
+                                             alpha=0.2)
+                    if "fidelity region" not in labels:
+                        handles.append(band)
+                        labels.append("fidelity region")
                 for bound in (low, high):
                     if np.isfinite(bound).any():
                         axis.plot(w, bound, "--", color="tab:green", lw=1)
-        unit = f"{test.output_unit}/{test.input_unit}"
-        gain_axis.set_ylabel(f"gain [{unit}]" if unit != "rad/rad" and unit != "m/s2/m/s2"
-                             else "gain [1]", fontsize=8)
-        phase_axis.set_ylabel("phase [°]", fontsize=8)
-        gain_axis.set_title(f"test {test.number}: {_LABELS[test.input]} → "
-                            f"{_LABELS[test.output]}", fontsize=10)
-        gain_axis.tick_params(labelsize=8)
-        phase_axis.tick_params(labelsize=8)
-        if phase.size:
-            low, high = np.min(phase), np.max(phase)
-            phase_axis.set_yticks(np.arange(90 * np.floor(low / 90),
-                                            90 * np.ceil(high / 90) + 1, 90))
-        for axis in (gain_axis, phase_axis):
-            axis.grid(alpha=0.3, which="both")
-        if row == 8:
-            phase_axis.set_xlabel("ω [rad/s]")
-    figure.suptitle(title or f"OMCT, {result.chain} chain", y=0.995)
-    figure.subplots_adjust(top=0.975, bottom=0.03, left=0.07, right=0.98)
+                        if axis is gain_axis:
+                            shown.append(bound)
+        _finish(gain_axis, phase_axis, test, np.concatenate(shown), last_row=i % 5 == 4)
+    figure.suptitle(title or f"OMCT, {result.chain} chain", y=0.997)
+    _key(figure, handles, labels)
+    figure.subplots_adjust(top=0.955, bottom=0.03, left=0.07, right=0.98)
     return figure
 
 
@@ -86,45 +179,28 @@ def omct_comparison_figure(results: dict, title: str = ""):
     title : str
     """
     figure = new_figure(figsize=(14, 19))
-    grid = figure.add_gridspec(10, 2, hspace=0.45, wspace=0.18)
     colours = ("tab:blue", "tab:orange", "tab:green", "tab:purple")
     first = next(iter(results.values()))
-    for i, test in enumerate(first.tests):
-        row, column = (i % 5) * 2, i // 5
-        gain_axis = figure.add_subplot(grid[row, column])
-        phase_axis = figure.add_subplot(grid[row + 1, column], sharex=gain_axis)
-        phases = []
+    handles, labels = {}, {}
+    for i, (test, (gain_axis, phase_axis)) in enumerate(
+            zip(first.tests, _axes(figure, len(first.tests)), strict=True)):
+        gains = []
         for n, (label, result) in enumerate(results.items()):
             colour = colours[n % len(colours)]
-            ran = np.isfinite(result.gain[i])
-            w, gain = result.frequencies[ran], result.gain[i][ran]
-            phase = np.degrees(np.unwrap(np.radians(result.phase_deg[i][ran])))
+            ran = np.isfinite(result.gain[i]) & np.isfinite(result.phase_deg[i])
+            gain, phase = result.gain[i][ran], result.phase_deg[i][ran]
             limited = result.limited[i][ran]
-            phases.append(phase)
-            gain_axis.loglog(w, gain, "o-", color=colour, ms=4, lw=1.2, label=label)
-            phase_axis.semilogx(w, phase, "o-", color=colour, ms=4, lw=1.2)
+            gains.append(gain)
+            line = _draw(gain_axis, phase_axis, result.frequencies[ran], gain, phase, limited,
+                         colour, colour)
+            handles.setdefault(label, line)
+            labels.setdefault(label, label)
             if limited.any():
-                gain_axis.loglog(w[limited], gain[limited], "x", color=colour, ms=9, mew=2,
-                                 label=f"{label}: a limit acted")
-                phase_axis.semilogx(w[limited], phase[limited], "x", color=colour, ms=9,
-                                    mew=2)
-        gain_axis.legend(fontsize=6, loc="lower right")
-        unit = f"{test.output_unit}/{test.input_unit}"
-        gain_axis.set_ylabel(f"gain [{unit}]" if unit != "rad/rad" and unit != "m/s2/m/s2"
-                             else "gain [1]", fontsize=8)
-        phase_axis.set_ylabel("phase [°]", fontsize=8)
-        gain_axis.set_title(f"test {test.number}: {_LABELS[test.input]} → "
-                            f"{_LABELS[test.output]}", fontsize=10)
-        for axis in (gain_axis, phase_axis):
-            axis.tick_params(labelsize=8)
-            axis.grid(alpha=0.3, which="both")
-        every = np.concatenate(phases) if phases else np.zeros(1)
-        if every.size:
-            low, high = np.nanmin(every), np.nanmax(every)
-            phase_axis.set_yticks(np.arange(90 * np.floor(low / 90),
-                                            90 * np.ceil(high / 90) + 1, 90))
-        if row == 8:
-            phase_axis.set_xlabel("ω [rad/s]")
-    figure.suptitle(title or "OMCT", y=0.995)
-    figure.subplots_adjust(top=0.975, bottom=0.03, left=0.07, right=0.98)
+                handles.setdefault(f"{label}!", _limited_handle(gain_axis, colour))
+                labels.setdefault(f"{label}!", f"{label}: a limit acted")
+        _finish(gain_axis, phase_axis, test, np.concatenate(gains), last_row=i % 5 == 4)
+    figure.suptitle((title or "OMCT") + f"; {PHASE_CONVENTION}", y=0.997)
+    order = [key for label in results for key in (label, f"{label}!") if key in handles]
+    _key(figure, [handles[k] for k in order], [labels[k] for k in order])
+    figure.subplots_adjust(top=0.955, bottom=0.03, left=0.07, right=0.98)
     return figure
