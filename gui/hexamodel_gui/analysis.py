@@ -8,7 +8,6 @@ from PySide6.QtCore import Qt, QTimer, Signal
 from PySide6.QtWidgets import (
     QAbstractItemView,
     QHBoxLayout,
-    QHeaderView,
     QLabel,
     QProgressBar,
     QPushButton,
@@ -31,19 +30,19 @@ SETTLE_MS = 300
 
 
 class TablePanel(QWidget):
-    """A read-only table with a verdict line above it; columns share the width, or with
-    ``fit_contents`` fit their text (scrolling sideways when needed)."""
+    """A read-only table with a verdict line above it. Every column is at least as wide as
+    its widest text (none is cut short, scrolling sideways when the table needs more room
+    than it has); the room left over is shared among the columns, or with ``fit_contents``
+    left free."""
 
     def __init__(self, fit_contents: bool = False, parent=None) -> None:
         super().__init__(parent)
+        self.fit_contents = fit_contents
         self.verdict = QLabel("")
         self.verdict.setWordWrap(True)
         self.table = QTableWidget()
         self.table.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
         self.table.verticalHeader().setVisible(False)
-        header = self.table.horizontalHeader()
-        header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents if fit_contents
-                                    else QHeaderView.ResizeMode.Stretch)
         self.table.horizontalHeader().setMinimumSectionSize(30)
         self.table.setStyleSheet("QTableWidget { font-size: 8pt; } "
                                  "QHeaderView::section { font-size: 8pt; padding: 1px; }")
@@ -68,6 +67,27 @@ class TablePanel(QWidget):
                 item.setToolTip(text)
                 self.table.setItem(r, c, item)
         self.table.resizeRowsToContents()
+        self._fit_columns()
+
+    def resizeEvent(self, event) -> None:  # noqa: N802 - Qt's name
+        super().resizeEvent(event)
+        self._fit_columns()
+
+    def _fit_columns(self) -> None:
+        """Each column as wide as its text, and the spare width shared among them."""
+        table = self.table
+        columns = table.columnCount()
+        if not columns:
+            return
+        table.resizeColumnsToContents()
+        if self.fit_contents:
+            return
+        widths = [table.columnWidth(c) for c in range(columns)]
+        spare = table.viewport().width() - sum(widths)
+        if spare > 0:
+            for c, width in enumerate(widths):
+                table.setColumnWidth(c, width + spare // columns
+                                     + (1 if c < spare % columns else 0))
 
     def cell(self, row: int, column: int) -> str:
         return self.table.item(row, column).text()

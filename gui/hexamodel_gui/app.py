@@ -53,12 +53,14 @@ def application() -> QApplication:
 
 def build_window(platform: Platform | None = None, trajectory: str | None = None,
                  aircraft: str | None = None, washout: WashoutParameters | None = None,
-                 duration: float = 60.0, tab: str | None = None) -> MainWindow:
+                 duration: float = 60.0, tab: str | None = None,
+                 design: str | Path | None = None) -> MainWindow:
     """A window over ``platform`` (default: the default platform) and ``washout`` playing
     ``trajectory`` (a built-in name or a CSV path; default: the default built-in) or cueing
     ``aircraft`` (a flight CSV, or ``jsbsim:SCRIPT[:VARIANT]`` flown for ``duration`` seconds
-    on a worker: see :attr:`MainWindow.flight_pending`), with the tab ``tab`` in front
-    (:meth:`MainWindow.show_tab`)."""
+    on a worker: see :attr:`MainWindow.flight_pending`), with the design result ``design``
+    (a ``hexamodel design --out`` folder) in the *Design* tab, and the tab ``tab`` in front
+    (:meth:`MainWindow.show_tab`; the *Design* tab when ``design`` is given)."""
     platform = Platform.default() if platform is None else platform
     if trajectory is not None and aircraft is not None:
         raise ValueError("--trajectory and --aircraft: give one of them")
@@ -73,6 +75,9 @@ def build_window(platform: Platform | None = None, trajectory: str | None = None
     else:
         source = sources.from_spec(trajectory, platform)
     window = MainWindow(Session(platform, source, washout))
+    if design is not None and not window.open_design_result(design):
+        window.close()
+        raise ValueError(f"--design: {window.last_error}")
     if aircraft is not None and flight is None:
         window._show_cueing_tabs()
     if flight is not None and not window.fly_jsbsim(*flight, duration):
@@ -127,7 +132,7 @@ def play_once_and_save(window: MainWindow, path: str | Path,
 def run(platform: Platform | None = None, trajectory: str | None = None,
         screenshot: str | Path | None = None, aircraft: str | None = None,
         washout: WashoutParameters | None = None, duration: float = 60.0,
-        tab: str | None = None) -> int:
+        tab: str | None = None, design: str | Path | None = None) -> int:
     """Open the window (until it is closed) or, with ``screenshot``, save it and return.
 
     Returns the exit status (0 on success). Without a display, a screenshot is made on Qt's
@@ -145,7 +150,7 @@ def run(platform: Platform | None = None, trajectory: str | None = None,
     elif reason is not None:
         os.environ["QT_QPA_PLATFORM"] = "offscreen"
     app = application()
-    window = build_window(platform, trajectory, aircraft, washout, duration, tab)
+    window = build_window(platform, trajectory, aircraft, washout, duration, tab, design)
     window.show()
     if screenshot is not None:
         _settle(app, 200)

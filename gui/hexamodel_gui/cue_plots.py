@@ -30,6 +30,7 @@ from hexamodel.cueing.pipeline import CueingResult
 
 from . import reports
 from .analysis import TablePanel
+from .axes import fitting_title
 from .mpc_runner import MpcRunner
 from .plots import CURSOR_PEN
 
@@ -38,12 +39,12 @@ ALGORITHMS = (("classical washout", "classical"), ("MPC", "mpc"))
 
 #: (key, title, unit) of each plot, aircraft axes; rates are shown in degrees per second.
 LAYOUT = (
-    ("f_x", "Specific force f_x (forward)", "m/s²"),
-    ("p", "Roll rate p", "deg/s"),
-    ("f_y", "Specific force f_y (right)", "m/s²"),
-    ("q", "Pitch rate q", "deg/s"),
-    ("f_z", "Specific force f_z (down)", "m/s²"),
-    ("r", "Yaw rate r", "deg/s"),
+    ("f_x", "f_x, forward", "m/s²"),
+    ("p", "p, roll rate", "deg/s"),
+    ("f_y", "f_y, right", "m/s²"),
+    ("q", "q, pitch rate", "deg/s"),
+    ("f_z", "f_z, down", "m/s²"),
+    ("r", "r, yaw rate", "deg/s"),
 )
 AIRCRAFT_PEN = pg.mkPen((110, 110, 110), width=1.2, style=Qt.PenStyle.DashLine)
 CUE_PEN = pg.mkPen((31, 119, 180), width=1.6)
@@ -65,25 +66,30 @@ def perceived_motion(force: np.ndarray, rate: np.ndarray, step: float,
     return perceive(force, rate, step, gravity)
 
 
+#: The score's measures per axis, as the table's rows name them: (label, format).
+MEASURES = (("RMS error", "{:.3f}"), ("correlation", "{:+.2f}"), ("delay [s]", "{:+.2f}"),
+            ("false cue [s]", "{:.1f}"))
+
+
 def score_table(scores: dict[str, CueScore]) -> reports.Table:
-    """Per axis and algorithm: RMS error of the perceived cue (m/s², rates in deg/s),
-    correlation, delay [s], false-cue time [s]; the totals in the last row."""
-    headers = ["axis"]
-    for name in scores:
-        headers += [f"{name}\nRMS err.", "corr.", "delay\n[s]", "false\ncue [s]"]
+    """Per algorithm four rows, one per measure (RMS error of the perceived cue in m/s² or
+    deg/s, correlation, delay [s], false-cue time [s]), one column per axis, and the
+    algorithm's total beside its RMS errors: a further algorithm adds rows, not columns."""
+    headers = ["algorithm", "measure",
+               *(axis + ("\n[m/s²]" if axis.startswith("f_") else "\n[deg/s]") for axis in AXES),
+               "total\n(lower is better)"]
     rows = []
-    for axis in AXES:
-        row = [axis + (" [m/s²]" if axis.startswith("f_") else " [deg/s]")]
-        for score in scores.values():
-            a = score.axes[axis]
-            rms = a.rms if axis.startswith("f_") else np.degrees(a.rms)
-            row += [f"{rms:.3f}", f"{a.correlation:+.2f}", f"{a.delay_s:+.2f}",
-                    f"{a.false_cue_s:.1f}"]
-        rows.append(row)
-    total = ["total (lower is better)"]
-    for score in scores.values():
-        total += [f"{score.total:.3f}", "", "", ""]
-    rows.append(total)
+    for name, score in scores.items():
+        for k, (measure, form) in enumerate(MEASURES):
+            row = [name if k == 0 else "", measure]
+            for axis in AXES:
+                a = score.axes[axis]
+                value = (a.rms, a.correlation, a.delay_s, a.false_cue_s)[k]
+                if k == 0 and not axis.startswith("f_"):
+                    value = np.degrees(value)
+                row.append(form.format(value))
+            row.append(f"{score.total:.3f}" if k == 0 else "")
+            rows.append(row)
     verdict = "Perception score: " + ", ".join(f"{name} {score.total:.3f}"
                                                for name, score in scores.items())
     if len(scores) > 1:
@@ -141,7 +147,7 @@ class CuePanel(QWidget):
         splitter.addWidget(self.scores)
         splitter.setStretchFactor(0, 3)
         splitter.setStretchFactor(1, 1)
-        splitter.setSizes([600, 215])  # the score table's seven rows fit
+        splitter.setSizes([600, 215])  # the score table's header and eight rows fit
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addLayout(controls)
@@ -192,13 +198,12 @@ class CuePanel(QWidget):
 
     def _plot_item(self, key: str, title: str, row: int, column: int) -> pg.PlotItem:
         item = self.canvas.addPlot(row=row, col=column)
-        item.setTitle(title, size="8pt")
+        fitting_title(item, title)
         item.showGrid(x=True, y=True, alpha=0.25)
         item.setDownsampling(auto=True, mode="peak")
         item.setClipToView(True)
         item.setMenuEnabled(False)
         item.getAxis("left").setWidth(AXIS_WIDTH)  # the linked time axes line up
-        item.titleLabel.setMinimumWidth(10)
         item.setMinimumWidth(60)
         if row == 2:
             item.setLabel("bottom", "time", units="s")

@@ -1,5 +1,6 @@
-"""A ``hexamodel design --out DIR`` folder: its Pareto front as a scatter of two objectives,
-the starting design marked; clicking a design loads its ``design-NNN.toml`` into the editor.
+"""A ``hexamodel design --out DIR`` folder in the *Design* tab: its Pareto front as a scatter
+of two objectives, the starting design marked; clicking a design loads its ``design-NNN.toml``
+into the editor.
 
 The folder is read as :meth:`hexamodel.analysis.design.DesignResult.save` writes it:
 ``pareto.csv`` (one row per Pareto design: file, variables, objectives, dominates_start) and
@@ -17,7 +18,15 @@ from pathlib import Path
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Signal
-from PySide6.QtWidgets import QComboBox, QDialog, QHBoxLayout, QLabel, QVBoxLayout
+from PySide6.QtWidgets import (
+    QComboBox,
+    QHBoxLayout,
+    QLabel,
+    QPushButton,
+    QSizePolicy,
+    QVBoxLayout,
+    QWidget,
+)
 
 START_BRUSH = pg.mkBrush(220, 120, 0)
 FRONT_BRUSH = pg.mkBrush(31, 119, 180)
@@ -79,22 +88,29 @@ def read_design_folder(folder: str | Path) -> DesignFolder:
                         np.array(dominating, dtype=bool), start)
 
 
-class DesignDialog(QDialog):
-    """The Pareto front of a design folder. ``designChosen(path)`` when a design is clicked
-    (the window opens it as a configuration)."""
+#: What the tab says before a folder is opened.
+EMPTY_HINT = ("No design result open: <i>Open…</i> (or <i>Design → Open design result…</i>) "
+              "a <tt>hexamodel design --out DIR</tt> folder, or start the GUI with "
+              "<tt>--design DIR</tt>.")
+
+
+class DesignPanel(QWidget):
+    """The *Design* tab: the Pareto front of a design folder. ``designChosen(path)`` when a
+    design is clicked (the window opens it as a configuration); ``openRequested()`` when
+    *Open…* is pressed (the window asks for the folder)."""
 
     designChosen = Signal(object)
+    openRequested = Signal()
 
-    def __init__(self, design: DesignFolder, parent=None) -> None:
+    def __init__(self, parent=None) -> None:
         super().__init__(parent)
-        self.design = design
-        self.setWindowTitle(f"Design result: {design.folder}")
+        self.design: DesignFolder | None = None
         self.x_axis, self.y_axis = QComboBox(), QComboBox()
-        for k in range(len(design.objectives)):
-            self.x_axis.addItem(design.label(k), k)
-            self.y_axis.addItem(design.label(k), k)
-        self.y_axis.setCurrentIndex(min(1, len(design.objectives) - 1))
-        self.info = QLabel("")
+        self.open_button = QPushButton("Open…")
+        self.open_button.setToolTip("Open a 'hexamodel design --out' folder")
+        self.folder = QLabel("")
+        self.folder.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
+        self.info = QLabel(EMPTY_HINT)
         self.info.setWordWrap(True)
         self.plot = pg.PlotWidget(background="w")
         self.plot.showGrid(x=True, y=True, alpha=0.25)
@@ -109,7 +125,10 @@ class DesignDialog(QDialog):
         for item in (self.front, self.start, self.chosen):
             self.plot.addItem(item)
         self.front.sigClicked.connect(self._clicked)
+        self.open_button.clicked.connect(self.openRequested)
         axes = QHBoxLayout()
+        axes.addWidget(self.open_button)
+        axes.addWidget(self.folder, stretch=2)
         axes.addWidget(QLabel("x:"))
         axes.addWidget(self.x_axis, stretch=1)
         axes.addWidget(QLabel("y:"))
@@ -119,7 +138,9 @@ class DesignDialog(QDialog):
                      "<span style='color:#1f77b4'>&#9679; other Pareto designs</span> &nbsp; "
                      "click a design to load it into the editor")
         key.setWordWrap(True)
+        key.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
         layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
         layout.addLayout(axes)
         layout.addWidget(key)
         layout.addWidget(self.plot, stretch=1)
@@ -127,8 +148,28 @@ class DesignDialog(QDialog):
         self.x_axis.currentIndexChanged.connect(self._draw)
         self.y_axis.currentIndexChanged.connect(self._draw)
         self.chosen_index: int | None = None
-        self.resize(640, 520)
+        self._show_axes(False)
+
+    def _show_axes(self, shown: bool) -> None:
+        for box in (self.x_axis, self.y_axis):
+            box.setEnabled(shown)
+
+    def show_design(self, design: DesignFolder) -> None:
+        """Show the Pareto front of ``design`` (a read folder)."""
+        self.design = design
+        self.chosen_index = None
+        self.folder.setText(str(design.folder))
+        self.folder.setToolTip(str(design.folder))
+        for box in (self.x_axis, self.y_axis):
+            box.blockSignals(True)
+            box.clear()
+            for k in range(len(design.objectives)):
+                box.addItem(design.label(k), k)
+            box.blockSignals(False)
+        self.y_axis.setCurrentIndex(min(1, len(design.objectives) - 1))
+        self._show_axes(True)
         self._draw()
+        self.plot.autoRange()
         self.info.setText(f"{len(design.files)} Pareto designs, "
                           f"{int(design.dominates_start.sum())} dominate the start.")
 
@@ -138,6 +179,8 @@ class DesignDialog(QDialog):
 
     def _draw(self, _index: int = 0) -> None:
         design = self.design
+        if design is None:
+            return
         kx, ky = self.axes()
         brushes = [DOMINATING_BRUSH if better else FRONT_BRUSH
                    for better in design.dominates_start]
@@ -151,7 +194,7 @@ class DesignDialog(QDialog):
 
     def _mark(self) -> None:
         k = self.chosen_index
-        if k is None:
+        if k is None or self.design is None:
             self.chosen.setData([], [])
             return
         kx, ky = self.axes()

@@ -43,14 +43,20 @@ from hexamodel.cueing.omct import (
     read_regions,
     run_omct,
 )
+from hexamodel.plotting.omct import (
+    PHASE_CONVENTION,
+    gain_limits,
+    gain_unit,
+    unwrapped_steps,
+)
 
+from .axes import LogAxis, fitting_title
 from .jobs import Worker
 
 #: Quiet time after a change before the OMCT is run again [ms].
 SETTLE_MS = 600
 #: How the signals are written in the titles.
 SYMBOLS = {"phi": "φ", "theta": "θ", "psi": "ψ", "f_x": "f_x", "f_y": "f_y", "f_z": "f_z"}
-UNITS = {"rad": "rad", "m/s2": "m/s²"}
 GAIN_PEN = pg.mkPen((31, 119, 180), width=1.6)
 LIMITED_PEN = pg.mkPen((200, 30, 30), width=1.5)
 REGION_PEN = pg.mkPen((40, 150, 60), width=1.2, style=Qt.PenStyle.DashLine)
@@ -59,17 +65,15 @@ TICK_FONT = QFont()
 TICK_FONT.setPointSize(7)
 #: Columns of the grid of tests (each test: gain above phase).
 COLUMNS = 5
+#: Room left of the lowest and right of the highest frequency, in decades.
+X_MARGIN_DECADES = 0.2
+#: Width of the value axes [px]: the widest label, ``0.001`` or ``10⁻⁴``, fits.
+AXIS_WIDTH = 36
 
 
 def title(test) -> str:
     """``"1: θ → θ"``."""
     return f"{test.number}: {SYMBOLS[test.input]} → {SYMBOLS[test.output]}"
-
-
-def gain_unit(test) -> str:
-    """The gain's unit, output per input (``"1"`` when they agree)."""
-    out, inp = UNITS[test.output_unit], UNITS[test.input_unit]
-    return "1" if out == inp else f"({out})/{inp}"
 
 
 def omct_job(platform: Platform, washout: WashoutParameters, chain: str,
@@ -119,6 +123,8 @@ class OmctPanel(QWidget):
         for widget in (self.chain, self.progress, self.run_button, self.cancel):
             controls.addWidget(widget)
         self.key = QLabel("")
+        self.key.setWordWrap(True)  # never wider than the tab
+        self.key.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
         self.canvas = pg.GraphicsLayoutWidget()
         self.canvas.setBackground("w")
         layout = QVBoxLayout(self)
@@ -158,9 +164,11 @@ class OmctPanel(QWidget):
             item.setXLink(first)
 
     def _make_plots(self, test, row: int, column: int) -> None:
-        gain = self.canvas.addPlot(row=row, col=column)
-        phase = self.canvas.addPlot(row=row + 1, col=column)
-        gain.setTitle(f"{title(test)} [{gain_unit(test)}]", size="8pt")
+        gain = self.canvas.addPlot(row=row, col=column, axisItems={
+            "left": LogAxis("left"), "bottom": LogAxis("bottom")})
+        phase = self.canvas.addPlot(row=row + 1, col=column,
+                                    axisItems={"bottom": LogAxis("bottom")})
+        fitting_title(gain, f"{title(test)}<br>gain [{gain_unit(test)}]")
         for item, what in ((gain, f"gain [{gain_unit(test)}]"), (phase, "phase [deg]")):
             item.showGrid(x=True, y=True, alpha=0.25)
             item.setMenuEnabled(False)
@@ -168,14 +176,12 @@ class OmctPanel(QWidget):
             for side in ("left", "bottom"):
                 axis = item.getAxis(side)
                 axis.enableAutoSIPrefix(False)
-                axis.setStyle(maxTextLevel=1, tickFont=TICK_FONT)
-            item.getAxis("left").setWidth(32)
-            # let the grid shrink to the tab's width (the title would hold it wide)
-            item.titleLabel.setMinimumWidth(10)
+                axis.setStyle(tickFont=TICK_FONT)
+            item.getAxis("left").setWidth(AXIS_WIDTH)
             item.setMinimumWidth(40)
         gain.setLogMode(x=True, y=True)
         phase.setLogMode(x=True, y=False)
-        phase.setYRange(-180, 180, padding=0.02)
+        phase.setYRange(-180, 180, padding=0.05)
         phase.getAxis("left").setTicks([[(v, f"{v}") for v in (-180, -90, 0, 90, 180)]])
         if row == 2:
             phase.setLabel("bottom", "ω [rad/s]")
@@ -306,14 +312,19 @@ class OmctPanel(QWidget):
             ok = np.isfinite(gain) & (gain > 0)
             self.gain_curves[i].setData(omega[ok], gain[ok])
             ok_phase = np.isfinite(phase)
-            self.phase_curves[i].setData(omega[ok_phase], phase[ok_phase])
+            # as the core gives it, in (-180, 180], the line broken where it wraps
+            self.phase_curves[i].setData(omega[ok_phase], phase[ok_phase],
+                                         connect=unwrapped_steps(phase[ok_phase]))
             bad = limited[i] & ok
             # scatter items are not log-transformed by the plot: give them log10 coordinates
             self.gain_marks[i].setData(np.log10(omega[bad]), np.log10(gain[bad]))
             bad_phase = limited[i] & ok_phase
             self.phase_marks[i].setData(np.log10(omega[bad_phase]), phase[bad_phase])
-            self.gain_plots[i].enableAutoRange(axis="y")
-        self.gain_plots[0].setXRange(np.log10(omega[0]), np.log10(omega[-1]), padding=0.05)
+            # every point inside, with a margin (as in the report's figure)
+            low, high = gain_limits(gain[ok])
+            self.gain_plots[i].setYRange(np.log10(low), np.log10(high), padding=0)
+        self.gain_plots[0].setXRange(np.log10(omega[0]) - X_MARGIN_DECADES,
+                                     np.log10(omega[-1]) + X_MARGIN_DECADES, padding=0)
         self._show_regions(omega)
 
     def _show_key(self) -> None:
@@ -321,7 +332,8 @@ class OmctPanel(QWidget):
         where = ((f"fidelity region ({regions.source})" if regions.source else
                   "fidelity region") if regions.defined() else
                  "no fidelity regions given (the shipped file has none)")
-        self.key.setText("  <span style='color:#1f77b4'>&#9473;&#9473; gain, phase</span> "
+        self.key.setText("  <span style='color:#1f77b4'>&#9473;&#9473; gain, "
+                         f"{PHASE_CONVENTION}</span> "
                          "&nbsp; <span style='color:#c81e1e'>&#10005; limited (safety layer "
                          "or tilt limits acted)</span> &nbsp; "
                          f"<span style='color:#28963c'>&#9632; {where}</span>")

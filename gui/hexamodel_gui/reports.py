@@ -43,8 +43,9 @@ def _verdict(result: SimulationResult, first_time: float | None = None) -> str:
             f"first at {first_time:.2f} s.")
 
 
-SUMMARY_HEADERS = ["leg", "peak F\n[kN]", "at\n[s]", "F\nmargin\n[kN]", "shortest\n[m]",
-                   "longest\n[m]", "stroke\nmargin\n[mm]", "peak |v|\n[m/s]", "at\n[s]",
+#: Short enough that the ten columns fit the summary's width in the default window.
+SUMMARY_HEADERS = ["leg", "peak\nF\n[kN]", "at\n[s]", "F\nmargin\n[kN]", "length\nmin\n[m]",
+                   "length\nmax\n[m]", "stroke\nmargin\n[mm]", "peak\n|v|\n[m/s]", "at\n[s]",
                    "v\nmargin\n[m/s]"]
 
 

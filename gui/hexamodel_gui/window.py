@@ -28,7 +28,7 @@ from PySide6.QtWidgets import (
 from . import reports, sources
 from .analysis import TablePanel, WorkspacePanel
 from .cue_plots import CuePanel
-from .design_view import DesignDialog, read_design_folder
+from .design_view import DesignPanel, read_design_folder
 from .flights import FlightDialog, FlightRunner, ah1s_flights, jsbsim_missing
 from .mpc_runner import mpc_missing
 from .omct_panel import OmctPanel
@@ -48,7 +48,6 @@ class MainWindow(QMainWindow):
         self.session = Session() if session is None else session
         self.playback = Playback(self.session, self)
         self.last_error = ""
-        self.design_dialog: DesignDialog | None = None
         self._kept_tab: str | None = None
         self._usage = np.zeros((1, 6))
         self.setWindowTitle("hexamodel: Stewart-Gough motion platform")
@@ -62,6 +61,8 @@ class MainWindow(QMainWindow):
         self.right.addTab(self.cues, "Motion cues")
         self.omct = OmctPanel()
         self.right.addTab(self.omct, "OMCT")
+        self.design = DesignPanel()
+        self.right.addTab(self.design, "Design")
         self.flight = FlightRunner()
         self.transport = TransportBar(self.session, self.playback)
         self.summary = TablePanel()
@@ -92,6 +93,8 @@ class MainWindow(QMainWindow):
         self.transport.builtinRequested.connect(self.load_builtin)
         self.transport.csvRequested.connect(self._ask_csv)
         self.transport.aircraft.setMenu(self.aircraft_menu)
+        self.design.designChosen.connect(self._design_chosen)
+        self.design.openRequested.connect(self._ask_design_result)
         self.flight.flown.connect(self._flown)
         self.flight.failed.connect(lambda message: self.show_error("Cannot fly JSBSim",
                                                                    message))
@@ -360,30 +363,22 @@ class MainWindow(QMainWindow):
         self.parameters.show_group("washout")
 
     def open_design_result(self, folder: str | Path) -> bool:
-        """Show the Pareto front of a ``hexamodel design --out`` folder; clicking a design
-        opens its TOML as :meth:`open_config` does."""
+        """Show the Pareto front of a ``hexamodel design --out`` folder in the *Design* tab
+        (brought to the front); clicking a design opens its TOML as :meth:`open_config`
+        does."""
         try:
             design = read_design_folder(folder)
         except (ValueError, OSError) as error:
             self.show_error("Cannot open the design result", str(error))
             return False
-        self._close_design_dialog()
-        dialog = DesignDialog(design, self)
-        dialog.designChosen.connect(self._design_chosen)
-        self.design_dialog = dialog
-        dialog.show()
+        self.design.show_design(design)
+        self.right.setCurrentWidget(self.design)
         self.last_error = ""
         self.status.setText(f"design result: {folder} ({len(design.files)} Pareto designs)")
         return True
 
     def _design_chosen(self, path) -> None:
         self.open_config(path)
-
-    def _close_design_dialog(self) -> None:
-        dialog, self.design_dialog = self.design_dialog, None
-        if dialog is not None:
-            dialog.close()
-            dialog.deleteLater()
 
     def export_results(self, path: str | Path) -> bool:
         return self._try("Cannot export the results",
@@ -462,7 +457,6 @@ class MainWindow(QMainWindow):
         self.omct.stop()
         self.cues.mpc.stop()
         self.flight.stop()
-        self._close_design_dialog()
         for box in self.findChildren(QMessageBox):
             box.close()
         super().closeEvent(event)

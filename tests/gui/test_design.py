@@ -1,5 +1,5 @@
-"""Design → Open design result…: the Pareto front of a ``hexamodel design --out`` folder, and
-a clicked design loaded into the editor."""
+"""The Design tab: the Pareto front of a ``hexamodel design --out`` folder (from the menu, the
+tab's *Open…* or ``--design DIR``), and a clicked design loaded into the editor."""
 
 import json
 
@@ -35,9 +35,10 @@ def design_folder(tmp_path):
 
 
 def test_the_front_is_drawn_and_a_clicked_design_is_loaded(window, design_folder):
+    dialog = window.design
+    assert "No design result open" in dialog.info.text()
     assert window.open_design_result(design_folder)
-    dialog = window.design_dialog
-    assert dialog.isVisible()
+    assert window.right.currentWidget() is dialog and dialog.isVisible()
     x, y = dialog.front.getData()
     np.testing.assert_array_equal(x, [7100.0, 7300.0])
     np.testing.assert_array_equal(y, [0.30, 0.60])
@@ -60,4 +61,22 @@ def test_the_front_is_drawn_and_a_clicked_design_is_loaded(window, design_folder
 def test_a_folder_that_is_not_a_design_result_is_refused(window, tmp_path):
     assert not window.open_design_result(tmp_path)
     assert "no pareto.csv" in window.last_error
-    assert window.design_dialog is None
+    assert window.design.design is None
+
+
+def test_the_command_line_opens_a_design_result_in_the_design_tab(qtbot, design_folder,
+                                                                   tmp_path):
+    # what --screenshot --design DIR (and --tab design) reach: the tab, by its name
+    from hexamodel_gui.app import build_window
+
+    window = build_window(design=design_folder)
+    qtbot.addWidget(window)
+    assert window.right.currentWidget() is window.design
+    assert window.design.design.folder == design_folder
+    window.show_tab("omct")
+    window.show_tab("design")
+    assert window.right.currentWidget() is window.design
+    assert "Design" in window.tab_names()
+    window.close()
+    with pytest.raises(ValueError, match="--design: .*no pareto.csv"):
+        build_window(design=tmp_path)

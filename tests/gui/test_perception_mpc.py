@@ -52,12 +52,19 @@ def test_the_perceived_signals_and_the_score_are_the_cores(window, flight):
     score = cues.score["classical"]
     assert score.total == pytest.approx(expected.total, rel=1e-9)
     table = cues.scores
-    assert table.table.rowCount() == 7  # six axes and the total
-    assert table.cell(0, 0) == "f_x [m/s²]"
-    assert table.cell(0, 1) == f"{expected.axes['f_x'].rms:.3f}"
-    assert table.cell(5, 1) == f"{np.degrees(expected.axes['r'].rms):.3f}"
-    assert table.cell(5, 2) == f"{expected.axes['r'].correlation:+.2f}"
-    assert table.cell(6, 1) == f"{expected.total:.3f}"
+    # one row per measure of the algorithm, one column per axis, the total beside the RMS
+    assert table.table.rowCount() == 4
+    headers = [table.table.horizontalHeaderItem(c).text() for c in range(9)]
+    assert headers[2] == "f_x\n[m/s²]" and headers[7] == "r\n[deg/s]"
+    assert [table.cell(r, 1) for r in range(4)] == ["RMS error", "correlation", "delay [s]",
+                                                    "false cue [s]"]
+    assert table.cell(0, 0) == "classical" and table.cell(1, 0) == ""
+    assert table.cell(0, 2) == f"{expected.axes['f_x'].rms:.3f}"
+    assert table.cell(0, 7) == f"{np.degrees(expected.axes['r'].rms):.3f}"
+    assert table.cell(1, 7) == f"{expected.axes['r'].correlation:+.2f}"
+    assert table.cell(2, 7) == f"{expected.axes['r'].delay_s:+.2f}"
+    assert table.cell(3, 7) == f"{expected.axes['r'].false_cue_s:.1f}"
+    assert table.cell(0, 8) == f"{expected.total:.3f}"
     # a washout edit scores the new cues
     window.parameters.leaf("washout.gain_yaw").setValue(0.2)
     assert cues.score["classical"].total != pytest.approx(expected.total)
@@ -84,8 +91,11 @@ def test_mpc_runs_in_the_background_is_played_and_scored_beside_the_classical(wi
     np.testing.assert_allclose(session.trajectory.relative_pose, expected.pose, atol=1e-9)
     assert session.classical_cueing is classical
     assert set(cues.score) == {"classical", "MPC"}
+    # a second algorithm adds rows, not columns
     assert cues.scores.table.columnCount() == 9
-    assert cues.scores.table.horizontalHeaderItem(5).text().startswith("MPC")
+    assert cues.scores.table.rowCount() == 8
+    assert cues.scores.cell(4, 0) == "MPC"
+    assert cues.scores.cell(4, 8) == f"{cues.score['MPC'].total:.3f}"
     assert "Playing the MPC's command" in cues.info.text()
     np.testing.assert_allclose(cues.cue_curves["f_x"].yData, expected.cue_specific_force[:, 0],
                                atol=1e-9)

@@ -40,8 +40,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--tab", metavar="NAME",
-        help="bring this tab to the front (e.g. 'Motion cues', OMCT, 'Workspace slice'; a "
-        "unique start of its title is enough); with --screenshot, the picture shows it",
+        help="bring this tab to the front (e.g. 'Motion cues', OMCT, Design, 'Workspace "
+        "slice'; a unique start of its title is enough); with --screenshot, the picture "
+        "shows it",
+    )
+    parser.add_argument(
+        "--design", type=Path, metavar="DIR",
+        help="show the Pareto front of a 'hexamodel design --out' folder in the Design tab "
+        "(brought to the front unless --tab says otherwise)",
     )
     parser.set_defaults(run=run)
 
@@ -62,5 +68,7 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"the GUI cannot start: missing {missing}; {INSTALL_HINT}") from None
     if args.screenshot is not None and args.screenshot.suffix.lower() != ".png":
         raise ValueError(f"--screenshot: expected a .png file, got {args.screenshot}")
+    if args.design is not None and not args.design.is_dir():
+        raise ValueError(f"--design: no such directory: {args.design}")
     return run_gui(platform, args.trajectory, args.screenshot, args.aircraft, washout,
-                   args.duration, args.tab)
+                   args.duration, args.tab, args.design)

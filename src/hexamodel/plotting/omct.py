@@ -43,15 +43,20 @@ def wrapped_phase_line(phase_deg: np.ndarray) -> np.ndarray:
     """``phase_deg`` (in (−180, 180]) with a NaN put between two neighbours more than 180°
     apart, where the phase wrapped: a line through it breaks there instead of crossing the
     plot. Shape (n,) to (n + wraps,)."""
-    phase = np.asarray(phase_deg, dtype=float)
-    wraps = np.flatnonzero(np.abs(np.diff(phase)) > 180.0) + 1
-    return np.insert(phase, wraps, np.nan)
+    return _insert_breaks(phase_deg, phase_deg)
 
 
 def _insert_breaks(values: np.ndarray, phase_deg: np.ndarray) -> np.ndarray:
     """``values`` with NaN at the places :func:`wrapped_phase_line` breaks ``phase_deg``."""
-    wraps = np.flatnonzero(np.abs(np.diff(phase_deg)) > 180.0) + 1
+    wraps = np.flatnonzero(~unwrapped_steps(phase_deg)[:-1]) + 1
     return np.insert(np.asarray(values, dtype=float), wraps, np.nan)
+
+
+def unwrapped_steps(phase_deg: np.ndarray) -> np.ndarray:
+    """Per point of ``phase_deg``, whether the line goes on to the next one: False where the
+    phase wraps (neighbours more than 180° apart) and at the last point. Shape (n,)."""
+    phase = np.asarray(phase_deg, dtype=float)
+    return np.append(np.abs(np.diff(phase)) <= 180.0, False)
 
 
 def gain_limits(values: np.ndarray) -> tuple[float, float]:
