@@ -21,7 +21,7 @@ from PySide6.QtWidgets import (
 from hexamodel import Platform
 
 from . import reports
-from .jobs import Worker
+from .jobs import JobSlot
 
 #: Grid sizes of the workspace slice: computed on every platform change, and on request.
 COARSE_POINTS, FINE_POINTS = 61, 401
@@ -131,7 +131,7 @@ class WorkspacePanel(QWidget):
         layout.addLayout(controls)
         layout.addWidget(self.plot)
         self._platform: Platform | None = None
-        self.worker: Worker | None = None
+        self.jobs = JobSlot(self)
         self.slice: reports.WorkspaceSlice | None = None
         self._settle = QTimer(self)
         self._settle.setSingleShot(True)
@@ -139,69 +139,61 @@ class WorkspacePanel(QWidget):
         self._settle.timeout.connect(lambda: self.compute(COARSE_POINTS))
         self.fine.clicked.connect(lambda: self.compute(FINE_POINTS))
         self.cancel.clicked.connect(self.stop)
+        self.jobs.progress.connect(self._progressed)
+        self.jobs.done.connect(self._show)
+        self.jobs.failed.connect(self._failed)
+        self.jobs.ended.connect(self._ended)
 
     def set_platform(self, platform: Platform) -> None:
         """A new platform: recompute the coarse slice once the edits pause (so the worker
-        does not compete with the plots' update for the interpreter)."""
-        self.stop()
+        does not compete with the plots' update for the interpreter); the slice being
+        computed is dropped, not waited for."""
+        self._settle.stop()
+        self.jobs.retire()
+        self.cancel.setEnabled(False)
         self._platform = platform
         self._settle.start()
 
     def compute(self, points: int) -> None:
-        """Start computing the slice on a ``points`` x ``points`` grid (stopping any other)."""
-        self.stop()
+        """Start computing the slice on a ``points`` x ``points`` grid (the one running is
+        dropped)."""
+        self._settle.stop()
         platform = self._platform
         if platform is None:
             return
-        worker = Worker(lambda progress: reports.workspace_slice(platform, points, progress),
-                        self)
-        # bound methods of this widget: the signals cross from the worker's thread queued
-        worker.progress.connect(self._progressed)
-        worker.done.connect(self._show)
-        worker.failed.connect(self._failed)
-        worker.finished.connect(self._finished)
-        self.worker = worker
         self.progress.setValue(0)
         self.cancel.setEnabled(True)
         self.info.setText(f"computing {points}×{points}…")
-        worker.start()
+        self.jobs.start(lambda progress: reports.workspace_slice(platform, points, progress))
 
     @property
     def pending(self) -> bool:
         """True while a recomputation is scheduled or running."""
-        return self._settle.isActive() or self.worker is not None
+        return self._settle.isActive() or self.jobs.running
+
+    @property
+    def worker(self):
+        """The running computation's worker, or None."""
+        return self.jobs.worker
 
     def stop(self) -> None:
-        """Cancel the running computation, if any, and wait for its thread."""
+        """Cancel the running computation, if any, and wait for the threads."""
         self._settle.stop()
-        worker = self.worker
-        if worker is not None and worker.isRunning():
-            worker.cancel(wait=True)
+        if self.jobs.running:
             self.info.setText("cancelled")
-        self.worker = None
+        self.jobs.stop()
         self.cancel.setEnabled(False)
 
-    def _current(self) -> bool:
-        return self.sender() is self.worker
-
     def _progressed(self, fraction: float) -> None:
-        if self._current():
-            self.progress.setValue(int(1000 * fraction))
+        self.progress.setValue(int(1000 * fraction))
 
     def _failed(self, message: str) -> None:
-        if self._current():
-            self.info.setText(f"failed: {message}")
+        self.info.setText(f"failed: {message}")
 
-    def _finished(self) -> None:
-        worker = self.sender()
-        if worker is self.worker:
-            self.worker = None
-            self.cancel.setEnabled(False)
-        worker.deleteLater()
+    def _ended(self) -> None:
+        self.cancel.setEnabled(False)
 
     def _show(self, result: reports.WorkspaceSlice) -> None:
-        if not self._current():
-            return
         self.slice = result
         condition = np.where(result.reachable, result.condition, np.nan)
         finite = condition[np.isfinite(condition)]

@@ -126,13 +126,15 @@ class DesignPanel(QWidget):
             self.plot.addItem(item)
         self.front.sigClicked.connect(self._clicked)
         self.open_button.clicked.connect(self.openRequested)
+        for box in (self.x_axis, self.y_axis):
+            box.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToContents)
         axes = QHBoxLayout()
         axes.addWidget(self.open_button)
-        axes.addWidget(self.folder, stretch=2)
         axes.addWidget(QLabel("x:"))
-        axes.addWidget(self.x_axis, stretch=1)
+        axes.addWidget(self.x_axis)
         axes.addWidget(QLabel("y:"))
-        axes.addWidget(self.y_axis, stretch=1)
+        axes.addWidget(self.y_axis)
+        axes.addWidget(self.folder, stretch=1)
         key = QLabel("<span style='color:#dc7800'>&#9733; starting design</span> &nbsp; "
                      "<span style='color:#28963c'>&#9679; dominates the start</span> &nbsp; "
                      "<span style='color:#1f77b4'>&#9679; other Pareto designs</span> &nbsp; "

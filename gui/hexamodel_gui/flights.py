@@ -26,7 +26,7 @@ from PySide6.QtWidgets import (
 )
 
 from . import sources
-from .jobs import Worker
+from .jobs import JobSlot
 
 #: Default JSBSim flight time [s] (the AH-1S test lifts off at 15-25 s and hovers by 60 s).
 DEFAULT_DURATION = 60.0
@@ -70,58 +70,34 @@ class FlightRunner(QWidget):
         layout.setContentsMargins(0, 0, 0, 0)
         for widget in (self.label, self.progress, self.cancel):
             layout.addWidget(widget)
-        self.worker: Worker | None = None
+        self.jobs = JobSlot(self)
+        self.jobs.progress.connect(self._progressed)
+        self.jobs.done.connect(self.flown)
+        self.jobs.failed.connect(self.failed)
+        self.jobs.ended.connect(self.hide)
         self.hide()
 
     @property
     def pending(self) -> bool:
         """True while a flight runs."""
-        return self.worker is not None
+        return self.jobs.running
 
     def fly(self, script: str, variant: int | None, duration: float) -> None:
         """Start flying ``script`` (stopping any other flight)."""
         self.stop()
-        worker = Worker(lambda progress: sources.jsbsim_flight(script, variant, duration,
-                                                               progress), self)
-        worker.progress.connect(self._progressed)
-        worker.done.connect(self._done)
-        worker.failed.connect(self._failed)
-        worker.finished.connect(self._finished)
-        self.worker = worker
         self.label.setText(f"flying {sources.jsbsim_label(script, variant)} ({duration:g} s)…")
         self.progress.setValue(0)
         self.show()
-        worker.start()
+        self.jobs.start(lambda progress: sources.jsbsim_flight(script, variant, duration,
+                                                               progress))
 
     def stop(self) -> None:
         """Cancel the running flight, if any, and wait for its thread."""
-        worker = self.worker
-        if worker is not None and worker.isRunning():
-            worker.cancel(wait=True)
-        self.worker = None
+        self.jobs.stop()
         self.hide()
 
-    def _current(self) -> bool:
-        return self.sender() is self.worker
-
     def _progressed(self, fraction: float) -> None:
-        if self._current():
-            self.progress.setValue(int(1000 * fraction))
-
-    def _done(self, source) -> None:
-        if self._current():
-            self.flown.emit(source)
-
-    def _failed(self, message: str) -> None:
-        if self._current():
-            self.failed.emit(message)
-
-    def _finished(self) -> None:
-        worker = self.sender()
-        if worker is self.worker:
-            self.worker = None
-            self.hide()
-        worker.deleteLater()
+        self.progress.setValue(int(1000 * fraction))
 
 
 class FlightDialog(QDialog):

@@ -26,7 +26,7 @@ from hexamodel import Platform, WashoutParameters
 from hexamodel.cueing.aircraft import AircraftMotion
 from hexamodel.cueing.washout import WashoutOutput
 
-from .jobs import Worker
+from .jobs import JobSlot
 
 #: Samples solved between two progress reports (and chances to cancel).
 CHUNK = 50
@@ -101,8 +101,11 @@ class MpcRunner(QWidget):
         layout.addWidget(self.progress)
         layout.addWidget(self.cancel)
         self.cancel.clicked.connect(self._cancel_clicked)
-        self.worker: Worker | None = None
-        self._retiring: list[Worker] = []
+        self.jobs = JobSlot(self)
+        self.jobs.progress.connect(self._progressed)
+        self.jobs.done.connect(self._finished_ok)
+        self.jobs.failed.connect(self._failed)
+        self.jobs.ended.connect(self._ended)
         self._wanted: tuple | None = None      # (motion, platform, washout) asked for
         self._running: tuple | None = None     # what the worker computes
         self._done: tuple | None = None        # (key, result) of the last run
@@ -132,28 +135,25 @@ class MpcRunner(QWidget):
         self._show_busy("MPC: waiting for the edits to pause…")
 
     def _start(self) -> None:
-        worker = Worker(self._job, self)
-        worker.progress.connect(self._progressed)
-        worker.done.connect(self._finished_ok)
-        worker.failed.connect(self._failed)
-        worker.finished.connect(self._finished)
-        self.worker, self._running = worker, self._wanted
+        self.jobs.start(self._job)
+        self._running = self._wanted
         self.progress.setValue(0)
         self._show_busy("MPC: solving…")
-        worker.start()
 
     @property
     def pending(self) -> bool:
         """True while a run is scheduled or running."""
-        return self._settle.isActive() or self.worker is not None
+        return self._settle.isActive() or self.jobs.running
+
+    @property
+    def worker(self):
+        """The running MPC's worker, or None."""
+        return self.jobs.worker
 
     def _retire(self) -> None:
         self._settle.stop()
-        worker = self.worker
-        if worker is not None:
-            worker.cancel(wait=False)
-            self._retiring.append(worker)
-        self.worker, self._running = None, None
+        self.jobs.retire()
+        self._running = None
 
     def _cancel_clicked(self) -> None:
         self._retire()
@@ -163,8 +163,7 @@ class MpcRunner(QWidget):
         """Cancel every run and wait for the threads (closing the window, or back to the
         classical washout)."""
         self._retire()
-        for worker in list(self._retiring):
-            worker.wait()
+        self.jobs.stop()
         self._show_idle("")
 
     def _show_busy(self, text: str) -> None:
@@ -177,32 +176,20 @@ class MpcRunner(QWidget):
         self.progress.hide()
         self.cancel.hide()
 
-    def _current(self) -> bool:
-        return self.sender() is self.worker
-
     def _progressed(self, fraction: float) -> None:
-        if self._current():
-            self.progress.setValue(int(1000 * fraction))
+        self.progress.setValue(int(1000 * fraction))
 
     def _finished_ok(self, result) -> None:
-        if not self._current():
-            return
         self._done = (self._running, result)
         share = 100.0 * float(np.mean(result.fallback))
         self._show_idle(f"MPC: {share:.1f} % of the samples fell back")
         self.computed.emit(result)
 
     def _failed(self, message: str) -> None:
-        if self._current():
-            self._show_idle("MPC failed")
-            self.failed.emit(message)
+        self._show_idle("MPC failed")
+        self.failed.emit(message)
 
-    def _finished(self) -> None:
-        worker = self.sender()
-        if worker is self.worker:
-            self.worker, self._running = None, None
-            if self.progress.isVisible():
-                self._show_idle(self.label.text())
-        if worker in self._retiring:
-            self._retiring.remove(worker)
-        worker.deleteLater()
+    def _ended(self) -> None:
+        self._running = None
+        if self.progress.isVisible():
+            self._show_idle(self.label.text())

@@ -1,6 +1,6 @@
 """The Objective Motion Cueing Test of the current platform and washout, as Bode plots.
 
-:func:`hexamodel.cueing.omct.run_omct` runs on a :class:`~hexamodel_gui.jobs.Worker` (progress
+:func:`hexamodel.cueing.omct.run_omct` runs on a :class:`~hexamodel_gui.jobs.JobSlot` (progress
 bar, *Cancel*), again once the edits of the platform or the washout pause, and only while the
 tab is shown (a change made while it is hidden is measured when it is shown again). The ten
 tests are drawn as gain (log-log) and phase against frequency, limited points as red crosses,
@@ -51,7 +51,7 @@ from hexamodel.plotting.omct import (
 )
 
 from .axes import LogAxis, fitting_title
-from .jobs import Worker
+from .jobs import JobSlot
 
 #: Quiet time after a change before the OMCT is run again [ms].
 SETTLE_MS = 600
@@ -96,8 +96,7 @@ class OmctPanel(QWidget):
         self.frequencies: tuple[int, ...] | None = None
         self.regions: OmctRegions = read_regions()
         self.result: OmctResult | None = None
-        self.worker: Worker | None = None
-        self._retiring: list[Worker] = []
+        self.jobs = JobSlot(self)
         self._platform: Platform | None = None
         self._washout: WashoutParameters | None = None
         self._stale = False
@@ -145,6 +144,10 @@ class OmctPanel(QWidget):
         self._settle.setSingleShot(True)
         self._settle.setInterval(SETTLE_MS)
         self._settle.timeout.connect(self.compute)
+        self.jobs.progress.connect(self._progressed)
+        self.jobs.done.connect(self._show)
+        self.jobs.failed.connect(self._failed)
+        self.jobs.ended.connect(self._ended)
         self.run_button.clicked.connect(self.compute)
         self.cancel.clicked.connect(self._cancel_clicked)
         self.chain.currentTextChanged.connect(self._chain_changed)
@@ -211,7 +214,7 @@ class OmctPanel(QWidget):
     def showEvent(self, event) -> None:  # noqa: N802 - Qt's name
         self._ensure_plots()
         super().showEvent(event)
-        if self._stale and self.worker is None and not self._settle.isActive():
+        if self._stale and not self.jobs.running and not self._settle.isActive():
             self._settle.start()
 
     def _chain_changed(self, _chain: str) -> None:
@@ -221,7 +224,12 @@ class OmctPanel(QWidget):
     @property
     def pending(self) -> bool:
         """True while a run is scheduled or running."""
-        return self._settle.isActive() or self.worker is not None
+        return self._settle.isActive() or self.jobs.running
+
+    @property
+    def worker(self):
+        """The running measurement's worker, or None."""
+        return self.jobs.worker
 
     def compute(self) -> None:
         """Run the OMCT now on a worker (dropping any other run)."""
@@ -230,29 +238,18 @@ class OmctPanel(QWidget):
         if platform is None:
             return
         chain = self.chain.currentText()
-        worker = Worker(omct_job(platform, washout, chain, self.frequencies), self)
-        # bound methods of this widget: the signals cross from the worker's thread queued
-        worker.progress.connect(self._progressed)
-        worker.done.connect(self._show)
-        worker.failed.connect(self._failed)
-        worker.finished.connect(self._finished)
-        self.worker = worker
         self._stale = False
         self._started = time.perf_counter()
         self.progress.setValue(0)
         self.cancel.setEnabled(True)
         self.info.setText(f"  running the OMCT ({chain} chain)…")
-        worker.start()
+        self.jobs.start(omct_job(platform, washout, chain, self.frequencies))
 
     def _retire(self) -> None:
         """Stop the scheduled run and ask the running one to stop, without waiting for it
         (its result is dropped)."""
         self._settle.stop()
-        worker = self.worker
-        if worker is not None:
-            worker.cancel(wait=False)
-            self._retiring.append(worker)
-        self.worker = None
+        self.jobs.retire()
         self.cancel.setEnabled(False)
 
     def _cancel_clicked(self) -> None:
@@ -261,35 +258,22 @@ class OmctPanel(QWidget):
 
     def stop(self) -> None:
         """Cancel every run and wait for their threads (closing the window)."""
-        self._retire()
-        for worker in self._retiring:
-            worker.wait()
+        self._settle.stop()
+        self.jobs.stop()
+        self.cancel.setEnabled(False)
 
     # -- results -----------------------------------------------------------------------------
 
-    def _current(self) -> bool:
-        return self.sender() is self.worker
-
     def _progressed(self, fraction: float) -> None:
-        if self._current():
-            self.progress.setValue(int(1000 * fraction))
+        self.progress.setValue(int(1000 * fraction))
 
     def _failed(self, message: str) -> None:
-        if self._current():
-            self.info.setText(f"  failed: {message}")
+        self.info.setText(f"  failed: {message}")
 
-    def _finished(self) -> None:
-        worker = self.sender()
-        if worker is self.worker:
-            self.worker = None
-            self.cancel.setEnabled(False)
-        if worker in self._retiring:
-            self._retiring.remove(worker)
-        worker.deleteLater()
+    def _ended(self) -> None:
+        self.cancel.setEnabled(False)
 
     def _show(self, result: OmctResult) -> None:
-        if not self._current():
-            return
         self.show_result(result)
         seconds = time.perf_counter() - self._started
         measured = np.isfinite(result.gain)
