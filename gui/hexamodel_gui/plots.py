@@ -20,6 +20,7 @@ from PySide6.QtWidgets import QVBoxLayout, QWidget
 from hexamodel import Platform, SimulationResult
 from hexamodel.kinematics.conditioning import SINGULARITY_THRESHOLD
 
+from .axes import fitting_title
 from .display import LEG_COLOURS, crossings
 
 POSE_COLOURS = LEG_COLOURS
@@ -55,7 +56,7 @@ class PlotPanel(QWidget):
         ("speeds", "Leg speeds", "m/s", [f"leg {i}" for i in range(1, 7)], 2),
         ("rotation", "Pose: rotation", "deg", ["roll", "pitch", "yaw"], 0),
         ("forces", "Leg forces", "kN", [f"leg {i}" for i in range(1, 7)], 2),
-        ("condition", f"Jacobian condition number (singular above {SINGULARITY_THRESHOLD:g})",
+        ("condition", f"Condition number (singular above {SINGULARITY_THRESHOLD:g})",
          "", ["condition"], 1),
     )
 
@@ -97,7 +98,7 @@ class PlotPanel(QWidget):
 
     def _make_plot(self, row, column, title, unit, names, limits) -> _Plot:
         item = self.canvas.addPlot(row=row, col=column)
-        item.setTitle(f"{title}" + (f" [{unit}]" if unit else ""), size="9pt")
+        fitting_title(item, f"{title}" + (f" [{unit}]" if unit else ""), size="9pt")
         item.showGrid(x=True, y=True, alpha=0.25)
         item.setDownsampling(auto=True, mode="peak")
         item.setClipToView(True)

@@ -171,8 +171,13 @@ def assert_cells_fit(table) -> None:
     assert total <= table.viewport().width()
 
 
-def test_the_trajectory_summary_shows_every_margin_whole(window):
+def test_the_legs_tab_and_the_trajectory_summary_show_everything_whole(window):
     assert window.size() == QSize(1600, 1000)
+    plots = window.plots
+    assert_inside_the_window(window, plots)
+    assert_grid_is_legible(plots.canvas, [plot.item for plot in plots.plots.values()])
+    for plot in plots.plots.values():
+        assert plot.item.titleLabel.item.scale() >= 0.9
     table = window.summary.table
     assert_inside_the_window(window, window.summary)
     assert_cells_fit(table)
