@@ -58,11 +58,6 @@ class FittingTitle(pg.LabelItem):
         self.item.setScale(min(1.0, width / natural) if natural > 0 and width > 0 else 1.0)
         super().resizeEvent(event)
 
-    @property
-    def text_width(self) -> float:
-        """The width the title's text is drawn at [px]."""
-        return self.item.boundingRect().width() * self.item.scale()
-
 
 def fitting_title(plot: pg.PlotItem, text: str, size: str = "8pt") -> FittingTitle:
     """Give ``plot`` a :class:`FittingTitle` showing ``text`` (rich text; ``<br>`` for a second
