@@ -8,7 +8,6 @@ from PySide6.QtCore import Qt, QTimer, Signal
 from PySide6.QtWidgets import (
     QAbstractItemView,
     QHBoxLayout,
-    QHeaderView,
     QLabel,
     QProgressBar,
     QPushButton,
@@ -22,7 +21,7 @@ from PySide6.QtWidgets import (
 from hexamodel import Platform
 
 from . import reports
-from .jobs import Worker
+from .jobs import JobSlot
 
 #: Grid sizes of the workspace slice: computed on every platform change, and on request.
 COARSE_POINTS, FINE_POINTS = 61, 401
@@ -31,19 +30,19 @@ SETTLE_MS = 300
 
 
 class TablePanel(QWidget):
-    """A read-only table with a verdict line above it; columns share the width, or with
-    ``fit_contents`` fit their text (scrolling sideways when needed)."""
+    """A read-only table with a verdict line above it. Every column is at least as wide as
+    its widest text (none is cut short, scrolling sideways when the table needs more room
+    than it has); the room left over is shared among the columns, or with ``fit_contents``
+    left free."""
 
     def __init__(self, fit_contents: bool = False, parent=None) -> None:
         super().__init__(parent)
+        self.fit_contents = fit_contents
         self.verdict = QLabel("")
         self.verdict.setWordWrap(True)
         self.table = QTableWidget()
         self.table.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
         self.table.verticalHeader().setVisible(False)
-        header = self.table.horizontalHeader()
-        header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents if fit_contents
-                                    else QHeaderView.ResizeMode.Stretch)
         self.table.horizontalHeader().setMinimumSectionSize(30)
         self.table.setStyleSheet("QTableWidget { font-size: 8pt; } "
                                  "QHeaderView::section { font-size: 8pt; padding: 1px; }")
@@ -68,6 +67,27 @@ class TablePanel(QWidget):
                 item.setToolTip(text)
                 self.table.setItem(r, c, item)
         self.table.resizeRowsToContents()
+        self._fit_columns()
+
+    def resizeEvent(self, event) -> None:  # noqa: N802 - Qt's name
+        super().resizeEvent(event)
+        self._fit_columns()
+
+    def _fit_columns(self) -> None:
+        """Each column as wide as its text, and the spare width shared among them."""
+        table = self.table
+        columns = table.columnCount()
+        if not columns:
+            return
+        table.resizeColumnsToContents()
+        if self.fit_contents:
+            return
+        widths = [table.columnWidth(c) for c in range(columns)]
+        spare = table.viewport().width() - sum(widths)
+        if spare > 0:
+            for c, width in enumerate(widths):
+                table.setColumnWidth(c, width + spare // columns
+                                     + (1 if c < spare % columns else 0))
 
     def cell(self, row: int, column: int) -> str:
         return self.table.item(row, column).text()
@@ -111,7 +131,7 @@ class WorkspacePanel(QWidget):
         layout.addLayout(controls)
         layout.addWidget(self.plot)
         self._platform: Platform | None = None
-        self.worker: Worker | None = None
+        self.jobs = JobSlot(self)
         self.slice: reports.WorkspaceSlice | None = None
         self._settle = QTimer(self)
         self._settle.setSingleShot(True)
@@ -119,69 +139,61 @@ class WorkspacePanel(QWidget):
         self._settle.timeout.connect(lambda: self.compute(COARSE_POINTS))
         self.fine.clicked.connect(lambda: self.compute(FINE_POINTS))
         self.cancel.clicked.connect(self.stop)
+        self.jobs.progress.connect(self._progressed)
+        self.jobs.done.connect(self._show)
+        self.jobs.failed.connect(self._failed)
+        self.jobs.ended.connect(self._ended)
 
     def set_platform(self, platform: Platform) -> None:
         """A new platform: recompute the coarse slice once the edits pause (so the worker
-        does not compete with the plots' update for the interpreter)."""
-        self.stop()
+        does not compete with the plots' update for the interpreter); the slice being
+        computed is dropped, not waited for."""
+        self._settle.stop()
+        self.jobs.retire()
+        self.cancel.setEnabled(False)
         self._platform = platform
         self._settle.start()
 
     def compute(self, points: int) -> None:
-        """Start computing the slice on a ``points`` x ``points`` grid (stopping any other)."""
-        self.stop()
+        """Start computing the slice on a ``points`` x ``points`` grid (the one running is
+        dropped)."""
+        self._settle.stop()
         platform = self._platform
         if platform is None:
             return
-        worker = Worker(lambda progress: reports.workspace_slice(platform, points, progress),
-                        self)
-        # bound methods of this widget: the signals cross from the worker's thread queued
-        worker.progress.connect(self._progressed)
-        worker.done.connect(self._show)
-        worker.failed.connect(self._failed)
-        worker.finished.connect(self._finished)
-        self.worker = worker
         self.progress.setValue(0)
         self.cancel.setEnabled(True)
         self.info.setText(f"computing {points}×{points}…")
-        worker.start()
+        self.jobs.start(lambda progress: reports.workspace_slice(platform, points, progress))
 
     @property
     def pending(self) -> bool:
         """True while a recomputation is scheduled or running."""
-        return self._settle.isActive() or self.worker is not None
+        return self._settle.isActive() or self.jobs.running
+
+    @property
+    def worker(self):
+        """The running computation's worker, or None."""
+        return self.jobs.worker
 
     def stop(self) -> None:
-        """Cancel the running computation, if any, and wait for its thread."""
+        """Cancel the running computation, if any, and wait for the threads."""
         self._settle.stop()
-        worker = self.worker
-        if worker is not None and worker.isRunning():
-            worker.cancel(wait=True)
+        if self.jobs.running:
             self.info.setText("cancelled")
-        self.worker = None
+        self.jobs.stop()
         self.cancel.setEnabled(False)
 
-    def _current(self) -> bool:
-        return self.sender() is self.worker
-
     def _progressed(self, fraction: float) -> None:
-        if self._current():
-            self.progress.setValue(int(1000 * fraction))
+        self.progress.setValue(int(1000 * fraction))
 
     def _failed(self, message: str) -> None:
-        if self._current():
-            self.info.setText(f"failed: {message}")
+        self.info.setText(f"failed: {message}")
 
-    def _finished(self) -> None:
-        worker = self.sender()
-        if worker is self.worker:
-            self.worker = None
-            self.cancel.setEnabled(False)
-        worker.deleteLater()
+    def _ended(self) -> None:
+        self.cancel.setEnabled(False)
 
     def _show(self, result: reports.WorkspaceSlice) -> None:
-        if not self._current():
-            return
         self.slice = result
         condition = np.where(result.reachable, result.condition, np.nan)
         finite = condition[np.isfinite(condition)]
