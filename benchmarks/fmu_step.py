@@ -8,7 +8,7 @@ in interleaved rounds (the best round of each is kept):
 
 - the empty pythonfmu FMU (``benchmarks/EmptyPlatform.py``): HexaPlatform's interface shape,
   ``doStep`` returns at once: pythonfmu's and FMPy's own per-call cost;
-- a do-nothing C FMU: the standalone FMU's FMI layer and variables (``hexamodel/fmi/csrc``)
+- a do-nothing C FMU: the standalone FMU's FMI layer and variables (``fmu_src/``)
   over a step that does nothing: FMPy's own per-call cost with a C FMU;
 - ``HexaPlatformC.fmu``, the standalone C FMU (FMI 2.0, :mod:`hexamodel.fmi.standalone`);
 - ``HexaPlatform.fmu`` (pythonfmu) as built here (with the compiled step library when a C

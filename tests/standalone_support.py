@@ -123,7 +123,7 @@ class CFmu:
 
 
 class Reference:
-    """The pythonfmu slave itself (hexamodel/fmi/slave/HexaPlatform.py) in this process, no FMU
+    """The pythonfmu slave itself (fmu_src/HexaPlatform.py) in this process, no FMU
     around it (so no bundled library: the Python core's answers with the slave's semantics)."""
 
     def __init__(self):

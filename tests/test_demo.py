@@ -87,8 +87,10 @@ def test_demo_with_a_missing_or_broken_fmu_is_a_one_line_error(tmp_path, content
 
 def test_fmu_is_stale_when_older_than_any_source(built_fmu, tmp_path):
     from hexamodel.fmi.build import PACKAGE, SLAVE, is_stale, sources
+    from hexamodel.fmi.sources import FMU_SOURCE_DIR
 
-    assert SLAVE in sources() and all(PACKAGE in path.parents for path in sources())
+    assert SLAVE in sources() and FMU_SOURCE_DIR / "hexa_fmu.c" in sources()
+    assert all({PACKAGE, FMU_SOURCE_DIR} & set(path.parents) for path in sources())
     assert not is_stale(built_fmu)
     built_fmu = shutil.copy2(built_fmu, tmp_path / "copy.fmu")
     oldest = min(path.stat().st_mtime for path in sources())

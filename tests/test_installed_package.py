@@ -51,7 +51,7 @@ def test_build_fmu_from_the_installed_package(installed, tmp_path):
     names = zipfile.ZipFile(fmu).namelist()
     assert "resources/HexaPlatform.py" in names
     assert "resources/hexamodel/step/contract.py" in names
-    assert not any("/fmi/slave/" in name for name in names)  # the slave once, at the top
+    assert not any("/fmu_src/" in name for name in names)  # the slave once, at the top
     for name in ("HexaPlatformC.fmu", "HexaPlatformC3.fmu"):  # the standalone C FMUs too
         sources = [n for n in zipfile.ZipFile(tmp_path / "fmus" / name).namelist()
                    if n.startswith("sources/")]

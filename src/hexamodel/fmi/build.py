@@ -1,9 +1,9 @@
 """Build ``HexaPlatform.fmu`` from the installed package (``hexamodel build-fmu``, ``build_fmu.py``
 and ``hexamodel demo``).
 
-The slave (``hexamodel/fmi/slave/HexaPlatform.py``) ships as package data, so an FMU builds
-from any install, editable or not: the FMU bundles a copy of the installed ``hexamodel``
-package and a ``requirements.txt`` in its resources.
+The slave (``fmu_src/HexaPlatform.py``, :mod:`hexamodel.fmi.sources`) ships in the wheel
+inside the package, so an FMU builds from any install, editable or not: the FMU bundles a copy
+of the installed ``hexamodel`` package and a ``requirements.txt`` in its resources.
 
 The build also compiles the C step library (``hexamodel/step/csrc``, :mod:`hexamodel.step.native`)
 into the FMU's copy of the package when the machine has a C compiler; the FMU then runs its
@@ -22,21 +22,21 @@ import tempfile
 import zipfile
 from pathlib import Path
 
+from hexamodel.fmi.sources import FMU_SOURCE_DIR, PACKAGE, SLAVE
+
 #: What the FMU needs from the host's Python, written to ``resources/requirements.txt`` for
 #: ``pythonfmu deploy``.
 REQUIREMENTS = "numpy>=1.24\n"
 FMU_NAME = "HexaPlatform.fmu"
-#: The installed package that the FMU bundles, and the slave inside it.
-PACKAGE = Path(__file__).resolve().parents[1]
-SLAVE = PACKAGE / "fmi" / "slave" / "HexaPlatform.py"
 #: Where ``hexamodel build-fmu`` writes without ``--out`` (relative to the working directory).
 DEFAULT_DIR = Path("dist")
 
 
 def sources() -> list[Path]:
     """Every file whose change makes a built FMU stale: the package's sources (Python and C)
-    and the slave."""
-    return sorted([*PACKAGE.rglob("*.py"), *PACKAGE.rglob("*.c"), *PACKAGE.rglob("*.h")])
+    and the FMUs' own (:data:`~hexamodel.fmi.sources.FMU_SOURCE_DIR`, the slave among them)."""
+    return sorted({path for folder in (PACKAGE, FMU_SOURCE_DIR) if folder.is_dir()
+                   for pattern in ("*.py", "*.c", "*.h") for path in folder.rglob(pattern)})
 
 
 def default_fmu_path() -> Path:
@@ -88,7 +88,7 @@ def build_fmu(dest: Path | None = None, native: bool | None = None) -> Path:
             # loader (native_step.default_kernel_path) without touching the checkout.
             package = Path(temp) / "hexamodel"
             shutil.copytree(PACKAGE, package, ignore=shutil.ignore_patterns(
-                "__pycache__", "*.pyc", "_hexastep-*", "slave"))
+                "__pycache__", "*.pyc", "_hexastep-*", "fmu_src"))
             if native or (native is None and find_compiler() is not None):
                 try:
                     compile_kernel(package)

@@ -4,11 +4,12 @@ From the one variable table (:data:`hexamodel.fmi.variables.VARIABLES`) this mod
 FMI 2.0 and FMI 3.0 model descriptions, FMI 3.0's ``buildDescription.xml`` and the C header
 ``hexa_variables.h`` (value reference -> name, type, group, slot, start; generated at build
 time, never stored), so that the C side holds no hand-written copy of the table;
-:func:`build_fmus` compiles the FMI entry points (``fmi/csrc``: ``fmi2.c``/``fmi3.c`` over
-``hexa_fmu.c``) with the C step library (``step/csrc``, ``hexa_model.h``) for linux64 and, where
-``x86_64-w64-mingw32-gcc`` is found, win64, and zips ``HexaPlatformC.fmu`` (FMI 2.0) and
-``HexaPlatformC3.fmu`` (FMI 3.0), sources included, so that an importer can also rebuild the
-binary for its own platform (FMPy's ``build_platform_binary``, for one).
+:func:`build_fmus` compiles the FMI entry points (``fmu_src/``: ``fmi2.c``/``fmi3.c`` over
+``hexa_fmu.c``, :mod:`hexamodel.fmi.sources`) with the C step library (``step/csrc``,
+``hexa_model.h``) for linux64 and, where ``x86_64-w64-mingw32-gcc`` is found, win64, and
+zips ``HexaPlatformC.fmu`` (FMI 2.0) and ``HexaPlatformC3.fmu`` (FMI 3.0), sources included,
+so that an importer can also rebuild the binary for its own platform (FMPy's
+``build_platform_binary``, for one).
 
 Value references follow the table order (those of the pythonfmu ``HexaPlatform.fmu``); FMI
 3.0's independent variable ``time`` comes after the table. The FMI headers are FMPy's
@@ -35,13 +36,14 @@ from pathlib import Path
 from xml.etree.ElementTree import Element, SubElement, indent, tostring
 
 from hexamodel.fmi import variables as TABLE
+from hexamodel.fmi.sources import FMU_SOURCE_DIR
 from hexamodel.model.parameter_table import PARAMETERS
 from hexamodel.model.washout_parameters import WASHOUT_PARAMETERS
 from hexamodel.step import contract
 from hexamodel.step.native import SOURCE_DIR as STEP_SOURCE_DIR
 
-#: The FMI layer's C sources (package data).
-FMI_SOURCE_DIR = Path(__file__).resolve().parent / "csrc"
+#: The FMI layer's C sources (``fmu_src/``; in a wheel, inside the package).
+FMI_SOURCE_DIR = FMU_SOURCE_DIR
 FMI2_IDENTIFIER = "HexaPlatformC"
 FMI3_IDENTIFIER = "HexaPlatformC3"
 MODEL_NAME = "HexaPlatform"
@@ -369,6 +371,11 @@ def build_fmus(dist: str | os.PathLike, platforms: list[str] | None = None,
     step_files = step_sources()
     if not (STEP_SOURCE_DIR / "hexa_model.h").is_file():
         raise OSError(f"{STEP_SOURCE_DIR}: no step library (hexa_model.h and its C files)")
+    missing = [name for name in (*ENTRY_POINTS.values(), *COMMON_SOURCES)
+               if not (FMI_SOURCE_DIR / name).is_file()]
+    if missing:
+        raise OSError(f"{FMI_SOURCE_DIR}: the FMI layer's sources are missing "
+                      f"({', '.join(missing)})")
     platforms = available_platforms() if platforms is None else list(platforms)
     if not platforms:
         raise OSError("no C compiler for any platform (gcc for linux64, "
