@@ -15,9 +15,11 @@ Timing: ``doStep(t, h)`` evaluates the platform for the inputs set before the ca
 time ``t``; the outputs read after it belong to those inputs (a host that labels them
 ``t + h``, as FMPy does, shows them one step late). After initialisation the outputs are those
 of the initial inputs. In ``input_mode`` 1 the communication points are the washout's
-samples (the first one follows the rest state by one step): after initialisation the platform
-is at neutral with the cues of an aircraft at rest, and ``doStep(t, h)`` feeds the washout the
-``aircraft.*`` inputs at ``t``.
+samples (the first one follows the rest state by one step, each is ``h`` after the one
+before): after initialisation the platform is at neutral with the cues of an aircraft at rest,
+and ``doStep(t, h)`` feeds the washout the ``aircraft.*`` inputs at ``t``. FMI's calling rules
+hold as in the standalone FMUs (``hexamodel.step.contract.communication_problem``): ``h > 0``
+and finite, ``t`` the previous step's end (the start time at the first step).
 
 Errors never leave the slave as exceptions (pythonfmu turns an escaping exception into
 fmi2Fatal and then releases the Python object twice). Every entry point catches, logs with
@@ -26,9 +28,12 @@ pythonfmu lets a slave do so: ``doStep`` returns false (fmi2Discard). So:
 
 - a NaN or infinite input (of the active mode): that ``doStep`` fails, naming the input and
   the time;
-- parameters describing an impossible platform, an ``input_mode`` other than 0 or 1, or a
-  bad washout parameter: ``exitInitializationMode`` logs the parameter and why, and every
-  ``doStep`` fails;
+- a communication point that breaks FMI's rules (``h <= 0``, a jump of ``t``): that
+  ``doStep`` fails, naming the times;
+- parameters describing an impossible platform, an ``input_mode`` other than 0 or 1, a bad
+  washout parameter (in either mode), or a non-finite input of the mode at initialisation:
+  ``exitInitializationMode`` logs the parameter or input and why, and every ``doStep``
+  fails;
 - setting a parameter after initialisation: the value is kept, the refusal is logged and the
   next ``doStep`` fails.
 """
@@ -53,9 +58,10 @@ from pythonfmu.enums import Fmi2Status
 
 from hexamodel import PARAMETERS, MotionCueing, Platform, WashoutParameters
 from hexamodel.cueing.pipeline import compiled_agrees
-from hexamodel.fmi.variables import VARIABLES, add_units_and_initial_unknowns
+from hexamodel.fmi.variables import VARIABLES, complete_description
 from hexamodel.model.washout_parameters import WASHOUT_PARAMETERS
 from hexamodel.step.compiled import CompiledCueing, CompiledModel
+from hexamodel.step.contract import communication_problem
 from hexamodel.step.estimation import PoseDerivativeEstimator
 from hexamodel.step.native import NativeStepModel, kernel_filename, load_kernel
 from hexamodel.step.reference import CoreStepFallbackWarning, CoreStepModel, step_model
@@ -63,6 +69,8 @@ from hexamodel.step.reference import CoreStepFallbackWarning, CoreStepModel, ste
 _TYPES = {"Real": Real, "Integer": Integer, "Boolean": Boolean}
 _INPUT_NAMES = tuple(v.name for v in VARIABLES if v.group == "input")
 _AIRCRAFT_NAMES = tuple(v.name for v in VARIABLES if v.group == "aircraft")
+#: The largest value of an FMI Integer: limits.violations shows its count saturated there.
+_INTEGER_MAX = 2**31 - 1
 
 
 class HexaPlatform(Fmi2Slave):
@@ -85,7 +93,8 @@ class HexaPlatform(Fmi2Slave):
         self._cueing = [0.0] * 12       # command.*, cue.*
         self._cueing_status = [False]   # cueing.limited
         self._motion_cueing = None
-        self._last_time = None
+        self._time = 0.0          # where the next step starts (the start time, then t + h)
+        self._violations = 0      # steps with the limits broken (limits.violations saturates)
         self._initialised = False
         self._failure = ""        # why the instance cannot step (set at initialisation)
         self._pending = ""        # an error to report at the next doStep
@@ -173,9 +182,12 @@ class HexaPlatform(Fmi2Slave):
 
     def to_xml(self, model_options=None):
         root = super().to_xml(model_options or {})
-        return add_units_and_initial_unknowns(root)
+        return complete_description(root)
 
     # -- FMI life cycle ---------------------------------------------------------------------
+
+    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        self._time = float(start_time)
 
     def exit_initialization_mode(self):
         try:
@@ -197,7 +209,7 @@ class HexaPlatform(Fmi2Slave):
                          "with the batched core (correct, about 50 times slower)",
                          Fmi2Status.warning)
             self._estimator = PoseDerivativeEstimator()
-            if not self._start_cueing(platform):
+            if not self._start_cueing(platform) or not self._inputs_finite():
                 return
             if isinstance(self._model, NativeStepModel):
                 if self._start_compiled(platform, kernel):
@@ -214,6 +226,18 @@ class HexaPlatform(Fmi2Slave):
         except Exception:  # noqa: BLE001
             self._failure = "initialisation failed: internal error"
             self._log_exception("exitInitializationMode")
+
+    def _inputs_finite(self) -> bool:
+        """The inputs this mode uses are finite (as a step checks them); else the failure."""
+        if self._mode[0] == 1:
+            names, used = _AIRCRAFT_NAMES, self._aircraft
+        else:
+            names, used = _INPUT_NAMES, self._inputs if self._flags[0] else self._inputs[:6]
+        bad = _not_finite(names, used)
+        if bad:
+            self._failure = f"initialisation failed: input not finite: {bad}"
+            self.log(self._failure, Fmi2Status.error)
+        return not bad
 
     def _start_compiled(self, platform, kernel) -> bool:
         """Set up the whole step in C (CompiledModel) if the kernel has it and its motion
@@ -281,33 +305,48 @@ class HexaPlatform(Fmi2Slave):
 
     def do_step(self, current_time, step_size):
         try:
+            problem = communication_problem(self._time, current_time, step_size)
+            if problem:
+                self.log(f"doStep at t = {current_time} s refused: {problem}", Fmi2Status.error)
+                return False
             if self._failure or self._pending:
                 return self._refuse_step(current_time)
             if self._compiled is not None:
-                return self._step_compiled(current_time, step_size)
-            if self._mode[0] == 1:
-                return self._step_cueing(current_time, step_size)
-            inputs = self._inputs
-            exact = self._flags[0]
-            pose = inputs[:6]
-            used = inputs if exact else pose
-            total = sum(used)
-            if total - total != 0.0 and not all(map(math.isfinite, used)):
-                return self._refuse_inputs(current_time, used)
-            if exact:
-                ok = self._model.evaluate_relative_into(self._outputs, pose, inputs[6:12],
-                                                        inputs[12:18])
+                done = self._step_compiled(current_time, step_size)
+            elif self._mode[0] == 1:
+                done = self._step_cueing(current_time, step_size)
             else:
-                ok = self._model.evaluate_relative_into(
-                    self._outputs, pose, *self._estimator.update(current_time, pose))
-            status = self._status
-            status[0] = ok
-            if not ok:
-                status[1] += 1
-            return True
+                done = self._step_pose(current_time)
+            if done:
+                self._time = current_time + step_size
+            return done
         except Exception:  # noqa: BLE001
             self._log_exception(f"doStep at t = {current_time} s")
             return False
+
+    def _step_pose(self, current_time) -> bool:
+        inputs = self._inputs
+        exact = self._flags[0]
+        pose = inputs[:6]
+        used = inputs if exact else pose
+        total = sum(used)
+        if total - total != 0.0 and not all(map(math.isfinite, used)):
+            return self._refuse_inputs(current_time, used)
+        if exact:
+            ok = self._model.evaluate_relative_into(self._outputs, pose, inputs[6:12],
+                                                    inputs[12:18])
+        else:
+            ok = self._model.evaluate_relative_into(
+                self._outputs, pose, *self._estimator.update(current_time, pose))
+        self._status[0] = ok
+        self._count(ok)
+        return True
+
+    def _count(self, ok) -> None:
+        """Count a step with the limits broken; the FMI Integer shows the count saturated."""
+        if not ok:
+            self._violations += 1
+            self._status[1] = min(self._violations, _INTEGER_MAX)
 
     def _refuse_step(self, current_time) -> bool:
         if self._failure:
@@ -327,41 +366,35 @@ class HexaPlatform(Fmi2Slave):
                              f"1 = aircraft motion)")
             self.log(self._failure, Fmi2Status.error)
             return False
-        if mode == 1:
-            values = {info.name: value for info, value in zip(WASHOUT_PARAMETERS,
-                                                              self._washout, strict=True)}
-            try:
-                # numpy here: the compiled cueing is the bundled library's (_start_compiled),
-                # never one built into the user's cache from inside an FMU.
-                self._motion_cueing = MotionCueing(
-                    platform, WashoutParameters.from_parameters(values), compiled=False)
-            except ValueError as error:
-                self._failure = f"initialisation failed: bad washout parameter: {error}"
-                self.log(self._failure, Fmi2Status.error)
-                return False
+        values = {info.name: value for info, value in zip(WASHOUT_PARAMETERS, self._washout,
+                                                          strict=True)}
+        try:  # every parameter is checked, in pose mode too
+            # numpy here: the compiled cueing is the bundled library's (_start_compiled),
+            # never one built into the user's cache from inside an FMU.
+            cueing = MotionCueing(platform, WashoutParameters.from_parameters(values),
+                                  compiled=False)
+        except ValueError as error:
+            self._failure = f"initialisation failed: bad washout parameter: {error}"
+            self.log(self._failure, Fmi2Status.error)
+            return False
+        self._motion_cueing = cueing if mode == 1 else None
         return True
 
     def _step_cueing(self, current_time, step_size) -> bool:
         aircraft = self._aircraft
         total = sum(aircraft)
         if total - total != 0.0 and not all(map(math.isfinite, aircraft)):
-            bad = [f"{name} = {value}" for name, value in zip(_AIRCRAFT_NAMES, aircraft,
-                                                              strict=True)
-                   if not math.isfinite(value)]
             self.log(f"doStep at t = {current_time} s failed: input not finite: "
-                     f"{', '.join(bad)}", Fmi2Status.error)
+                     f"{_not_finite(_AIRCRAFT_NAMES, aircraft)}", Fmi2Status.error)
             return False
-        # The washout's sample spacing: time since the previous communication point.
-        last, self._last_time = self._last_time, current_time
-        dt = step_size if last is None or not current_time > last else current_time - last
-        result = self._motion_cueing.step(aircraft[:3], aircraft[3:], dt)
+        # The washout's sample spacing: the communication step the host passes.
+        result = self._motion_cueing.step(aircraft[:3], aircraft[3:], step_size)
         pose = result.pose.tolist()
         ok = self._evaluate(pose, result.velocity.tolist(), result.acceleration.tolist())
         self._cueing[:] = (*pose, *result.cue_specific_force.tolist(),
                            *result.cue_angular_rate.tolist())
         self._cueing_status[0] = bool(result.limited)
-        if not ok:
-            self._status[1] += 1
+        self._count(ok)
         return True
 
     def _evaluate(self, relative_pose, rate, acceleration) -> bool:
@@ -370,10 +403,8 @@ class HexaPlatform(Fmi2Slave):
         return ok
 
     def _refuse_inputs(self, current_time, used) -> bool:
-        bad = [f"{name} = {value}" for name, value in zip(_INPUT_NAMES, used, strict=False)
-               if not math.isfinite(value)]
-        self.log(f"doStep at t = {current_time} s failed: input not finite: {', '.join(bad)}",
-                 Fmi2Status.error)
+        self.log(f"doStep at t = {current_time} s failed: input not finite: "
+                 f"{_not_finite(_INPUT_NAMES, used)}", Fmi2Status.error)
         return False
 
     def _log_exception(self, where) -> None:
@@ -382,3 +413,9 @@ class HexaPlatform(Fmi2Slave):
                      Fmi2Status.error)
         except Exception:  # noqa: BLE001, S110 - logging itself failed; nothing else to do
             pass
+
+
+def _not_finite(names, values) -> str:
+    """``"name = value, ..."`` of the values that are not finite (the C step's wording)."""
+    return ", ".join(f"{name} = {value!r}" for name, value in zip(names, values, strict=False)
+                     if not math.isfinite(value))

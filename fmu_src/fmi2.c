@@ -85,7 +85,8 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         return NULL;
     self->functions = *functions;
     self->fmu = hexa_fmu_new(name, HEXA_FMI2_GUID, allocate, release,
-                             functions->logger ? log_message : NULL, self, loggingOn);
+                             functions->logger ? log_message : NULL, self, loggingOn,
+                             HEXA_NO_TIME);
     if (!self->fmu) {
         functions->freeMemory(self);
         return NULL;
@@ -159,119 +160,47 @@ fmi2Status fmi2CancelStep(fmi2Component c)
     return fmi2Error;
 }
 
-/* -- variables -------------------------------------------------------------------------- */
+/* -- variables: hexa_fmu.c's table-driven get and set ---------------------------------- */
 
-/* The checks of every get/set call: instance, phase, arrays. */
-static hexa_fmu *checked(fmi2Component c, const char *function, int set, size_t nvr,
-                        const void *vr, const void *value)
-{
-    if (!c)
-        return NULL;
-    hexa_fmu *fmu = FMU(c);
-    if ((set ? hexa_fmu_check_set(fmu, function) : hexa_fmu_check_get(fmu, function))
-        != HEXA_OK)
-        return NULL;
-    if (nvr > 0 && (!vr || !value)) {
-        hexa_fmu_log(fmu, HEXA_ERROR, function, "NULL value reference or value array");
-        return NULL;
+#define GET(type, kind)                                                                     \
+    fmi2Status fmi2Get##type(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,   \
+                             fmi2##type value[])                                            \
+    {                                                                                       \
+        return c ? STATUS(hexa_fmu_get(FMU(c), __func__, kind, vr, nvr, value, nvr))        \
+                 : fmi2Error;                                                               \
     }
-    return fmu;
-}
+#define SET(type, kind)                                                                     \
+    fmi2Status fmi2Set##type(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,   \
+                             const fmi2##type value[])                                      \
+    {                                                                                       \
+        return c ? STATUS(hexa_fmu_set(FMU(c), __func__, kind, vr, nvr, value, nvr))        \
+                 : fmi2Error;                                                               \
+    }
 
-fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                       fmi2Real value[])
-{
-    hexa_fmu *fmu = checked(c, __func__, 0, nvr, vr, value);
-    if (!fmu)
-        return fmi2Error;
-    for (size_t i = 0; i < nvr; ++i)
-        if (hexa_fmu_get_real(fmu, __func__, vr[i], &value[i]) != HEXA_OK)
-            return fmi2Error;
-    return fmi2OK;
-}
+/* fmi2Integer is the table's int32_t, fmi2Boolean an int. */
+typedef char fmi2_integer_is_int32[sizeof(fmi2Integer) == 4 ? 1 : -1];
+typedef char fmi2_value_reference_is_unsigned[sizeof(fmi2ValueReference) == sizeof(unsigned)
+                                              ? 1 : -1];
 
-fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          fmi2Integer value[])
-{
-    hexa_fmu *fmu = checked(c, __func__, 0, nvr, vr, value);
-    if (!fmu)
-        return fmi2Error;
-    for (size_t i = 0; i < nvr; ++i)
-        if (hexa_fmu_get_integer(fmu, __func__, vr[i], &value[i]) != HEXA_OK)
-            return fmi2Error;
-    return fmi2OK;
-}
-
-fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          fmi2Boolean value[])
-{
-    hexa_fmu *fmu = checked(c, __func__, 0, nvr, vr, value);
-    if (!fmu)
-        return fmi2Error;
-    for (size_t i = 0; i < nvr; ++i)
-        if (hexa_fmu_get_boolean(fmu, __func__, vr[i], &value[i]) != HEXA_OK)
-            return fmi2Error;
-    return fmi2OK;
-}
+GET(Real, HEXA_VALUES_FLOAT64)
+GET(Integer, HEXA_VALUES_INT32)
+GET(Boolean, HEXA_VALUES_INT_BOOLEAN)
+SET(Real, HEXA_VALUES_FLOAT64)
+SET(Integer, HEXA_VALUES_INT32)
+SET(Boolean, HEXA_VALUES_INT_BOOLEAN)
 
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                          fmi2String value[])
 {
-    hexa_fmu *fmu = checked(c, __func__, 0, nvr, vr, value);
-    if (!fmu)
-        return fmi2Error;
-    if (nvr == 0)
-        return fmi2OK;
-    hexa_fmu_log(fmu, HEXA_ERROR, __func__, "this FMU has no string variables");
-    return fmi2Error;
-}
-
-fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                       const fmi2Real value[])
-{
-    hexa_fmu *fmu = checked(c, __func__, 1, nvr, vr, value);
-    if (!fmu)
-        return fmi2Error;
-    for (size_t i = 0; i < nvr; ++i)
-        if (hexa_fmu_set_real(fmu, __func__, vr[i], value[i]) != HEXA_OK)
-            return fmi2Error;
-    return fmi2OK;
-}
-
-fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          const fmi2Integer value[])
-{
-    hexa_fmu *fmu = checked(c, __func__, 1, nvr, vr, value);
-    if (!fmu)
-        return fmi2Error;
-    for (size_t i = 0; i < nvr; ++i)
-        if (hexa_fmu_set_integer(fmu, __func__, vr[i], value[i]) != HEXA_OK)
-            return fmi2Error;
-    return fmi2OK;
-}
-
-fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          const fmi2Boolean value[])
-{
-    hexa_fmu *fmu = checked(c, __func__, 1, nvr, vr, value);
-    if (!fmu)
-        return fmi2Error;
-    for (size_t i = 0; i < nvr; ++i)
-        if (hexa_fmu_set_boolean(fmu, __func__, vr[i], value[i]) != HEXA_OK)
-            return fmi2Error;
-    return fmi2OK;
+    (void)vr, (void)value;
+    return c ? STATUS(hexa_fmu_no_variables(FMU(c), __func__, 0, nvr, "string")) : fmi2Error;
 }
 
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                          const fmi2String value[])
 {
-    hexa_fmu *fmu = checked(c, __func__, 1, nvr, vr, value);
-    if (!fmu)
-        return fmi2Error;
-    if (nvr == 0)
-        return fmi2OK;
-    hexa_fmu_log(fmu, HEXA_ERROR, __func__, "this FMU has no string variables");
-    return fmi2Error;
+    (void)vr, (void)value;
+    return c ? STATUS(hexa_fmu_no_variables(FMU(c), __func__, 1, nvr, "string")) : fmi2Error;
 }
 
 /* -- FMU states ------------------------------------------------------------------------- */

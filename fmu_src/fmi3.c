@@ -92,7 +92,7 @@ fmi3Instance fmi3InstantiateCoSimulation(
     self->environment = instanceEnvironment;
     self->log = logMessage;
     self->fmu = hexa_fmu_new(instanceName, HEXA_FMI3_TOKEN, allocate, release,
-                             logMessage ? log_message : NULL, self, loggingOn);
+                             logMessage ? log_message : NULL, self, loggingOn, HEXA_TIME_VR);
     if (!self->fmu) {
         free(self);
         return NULL;
@@ -183,145 +183,53 @@ fmi3Status fmi3DoStep(fmi3Instance c, fmi3Float64 currentCommunicationPoint,
     return STATUS(status);
 }
 
-/* -- variables -------------------------------------------------------------------------- */
+/* -- variables: hexa_fmu.c's table-driven get and set ---------------------------------- */
 
-/* The checks of every get/set call: instance, phase, arrays, one value per reference. */
-static hexa_fmu *checked(fmi3Instance c, const char *function, int set, size_t nvr,
-                         const void *vr, const void *values, size_t nValues)
-{
-    if (!c)
-        return NULL;
-    hexa_fmu *fmu = FMU(c);
-    if ((set ? hexa_fmu_check_set(fmu, function) : hexa_fmu_check_get(fmu, function))
-        != HEXA_OK)
-        return NULL;
-    if (nvr > 0 && (!vr || !values)) {
-        hexa_fmu_log(fmu, HEXA_ERROR, function, "NULL value reference or value array");
-        return NULL;
+/* The table's value arrays are FMI 3.0's: Float64 double, Int32 int32_t, Boolean bool. */
+typedef char fmi3_value_reference_is_unsigned[sizeof(fmi3ValueReference) == sizeof(unsigned)
+                                              ? 1 : -1];
+typedef char fmi3_boolean_is_bool[sizeof(fmi3Boolean) == sizeof(_Bool) ? 1 : -1];
+
+#define REFERENCES(vr) ((const unsigned *)(vr))
+#define GET(type, kind)                                                                   \
+    fmi3Status fmi3Get##type(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,  \
+                             fmi3##type values[], size_t nValues)                         \
+    {                                                                                     \
+        return c ? STATUS(hexa_fmu_get(FMU(c), __func__, kind, REFERENCES(vr), nvr,       \
+                                       values, nValues))                                  \
+                 : fmi3Error;                                                             \
     }
-    if (nValues != nvr) {
-        hexa_fmu_log(fmu, HEXA_ERROR, function, "%lu values for %lu value references (every "
-                     "variable is a scalar)", (unsigned long)nValues, (unsigned long)nvr);
-        return NULL;
+#define SET(type, kind)                                                                   \
+    fmi3Status fmi3Set##type(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,  \
+                             const fmi3##type values[], size_t nValues)                   \
+    {                                                                                     \
+        return c ? STATUS(hexa_fmu_set(FMU(c), __func__, kind, REFERENCES(vr), nvr,       \
+                                       values, nValues))                                  \
+                 : fmi3Error;                                                             \
     }
-    return fmu;
-}
 
-fmi3Status fmi3GetFloat64(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
-                          fmi3Float64 values[], size_t nValues)
-{
-    hexa_fmu *fmu = checked(c, __func__, 0, nvr, vr, values, nValues);
-    if (!fmu)
-        return fmi3Error;
-    for (size_t i = 0; i < nvr; ++i) {
-        if (vr[i] == HEXA_TIME_VR)
-            values[i] = fmu->data.time;
-        else if (hexa_fmu_get_real(fmu, __func__, vr[i], &values[i]) != HEXA_OK)
-            return fmi3Error;
-    }
-    return fmi3OK;
-}
-
-fmi3Status fmi3GetInt32(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
-                        fmi3Int32 values[], size_t nValues)
-{
-    hexa_fmu *fmu = checked(c, __func__, 0, nvr, vr, values, nValues);
-    if (!fmu)
-        return fmi3Error;
-    for (size_t i = 0; i < nvr; ++i) {
-        int value;
-        if (hexa_fmu_get_integer(fmu, __func__, vr[i], &value) != HEXA_OK)
-            return fmi3Error;
-        values[i] = value;
-    }
-    return fmi3OK;
-}
-
-fmi3Status fmi3GetBoolean(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
-                          fmi3Boolean values[], size_t nValues)
-{
-    hexa_fmu *fmu = checked(c, __func__, 0, nvr, vr, values, nValues);
-    if (!fmu)
-        return fmi3Error;
-    for (size_t i = 0; i < nvr; ++i) {
-        int value;
-        if (hexa_fmu_get_boolean(fmu, __func__, vr[i], &value) != HEXA_OK)
-            return fmi3Error;
-        values[i] = value != 0;
-    }
-    return fmi3OK;
-}
-
-fmi3Status fmi3SetFloat64(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
-                          const fmi3Float64 values[], size_t nValues)
-{
-    hexa_fmu *fmu = checked(c, __func__, 1, nvr, vr, values, nValues);
-    if (!fmu)
-        return fmi3Error;
-    for (size_t i = 0; i < nvr; ++i) {
-        if (vr[i] == HEXA_TIME_VR) {
-            hexa_fmu_log(fmu, HEXA_ERROR, __func__, "time is the independent variable: it "
-                         "cannot be set");
-            return fmi3Error;
-        }
-        if (hexa_fmu_set_real(fmu, __func__, vr[i], values[i]) != HEXA_OK)
-            return fmi3Error;
-    }
-    return fmi3OK;
-}
-
-fmi3Status fmi3SetInt32(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
-                        const fmi3Int32 values[], size_t nValues)
-{
-    hexa_fmu *fmu = checked(c, __func__, 1, nvr, vr, values, nValues);
-    if (!fmu)
-        return fmi3Error;
-    for (size_t i = 0; i < nvr; ++i)
-        if (hexa_fmu_set_integer(fmu, __func__, vr[i], values[i]) != HEXA_OK)
-            return fmi3Error;
-    return fmi3OK;
-}
-
-fmi3Status fmi3SetBoolean(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
-                          const fmi3Boolean values[], size_t nValues)
-{
-    hexa_fmu *fmu = checked(c, __func__, 1, nvr, vr, values, nValues);
-    if (!fmu)
-        return fmi3Error;
-    for (size_t i = 0; i < nvr; ++i)
-        if (hexa_fmu_set_boolean(fmu, __func__, vr[i], values[i]) != HEXA_OK)
-            return fmi3Error;
-    return fmi3OK;
-}
+GET(Float64, HEXA_VALUES_FLOAT64)
+GET(Int32, HEXA_VALUES_INT32)
+GET(Boolean, HEXA_VALUES_BOOL)
+SET(Float64, HEXA_VALUES_FLOAT64)
+SET(Int32, HEXA_VALUES_INT32)
+SET(Boolean, HEXA_VALUES_BOOL)
 
 /* The types this FMU has no variable of: an empty call succeeds, any other is an error. */
-static fmi3Status no_variables(fmi3Instance c, const char *function, int set, size_t nvr,
-                               const char *type)
-{
-    if (!c)
-        return fmi3Error;
-    hexa_fmu *fmu = FMU(c);
-    if ((set ? hexa_fmu_check_set(fmu, function) : hexa_fmu_check_get(fmu, function))
-        != HEXA_OK)
-        return fmi3Error;
-    if (nvr == 0)
-        return fmi3OK;
-    hexa_fmu_log(fmu, HEXA_ERROR, function, "this FMU has no %s variables", type);
-    return fmi3Error;
-}
-
 #define NO_VARIABLES(type)                                                                  \
     fmi3Status fmi3Get##type(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,   \
                              fmi3##type values[], size_t nValues)                         \
     {                                                                                     \
         (void)vr, (void)values, (void)nValues;                                            \
-        return no_variables(c, __func__, 0, nvr, #type);                                  \
+        return c ? STATUS(hexa_fmu_no_variables(FMU(c), __func__, 0, nvr, #type))         \
+                 : fmi3Error;                                                             \
     }                                                                                     \
     fmi3Status fmi3Set##type(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,   \
                              const fmi3##type values[], size_t nValues)                   \
     {                                                                                     \
         (void)vr, (void)values, (void)nValues;                                            \
-        return no_variables(c, __func__, 1, nvr, #type);                                  \
+        return c ? STATUS(hexa_fmu_no_variables(FMU(c), __func__, 1, nvr, #type))         \
+                 : fmi3Error;                                                             \
     }
 
 NO_VARIABLES(Float32)
@@ -338,28 +246,28 @@ fmi3Status fmi3GetBinary(fmi3Instance c, const fmi3ValueReference vr[], size_t n
                          size_t valueSizes[], fmi3Binary values[], size_t nValues)
 {
     (void)vr, (void)valueSizes, (void)values, (void)nValues;
-    return no_variables(c, __func__, 0, nvr, "Binary");
+    return c ? STATUS(hexa_fmu_no_variables(FMU(c), __func__, 0, nvr, "Binary")) : fmi3Error;
 }
 
 fmi3Status fmi3SetBinary(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
                          const size_t valueSizes[], const fmi3Binary values[], size_t nValues)
 {
     (void)vr, (void)valueSizes, (void)values, (void)nValues;
-    return no_variables(c, __func__, 1, nvr, "Binary");
+    return c ? STATUS(hexa_fmu_no_variables(FMU(c), __func__, 1, nvr, "Binary")) : fmi3Error;
 }
 
 fmi3Status fmi3GetClock(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
                         fmi3Clock values[])
 {
     (void)vr, (void)values;
-    return no_variables(c, __func__, 0, nvr, "Clock");
+    return c ? STATUS(hexa_fmu_no_variables(FMU(c), __func__, 0, nvr, "Clock")) : fmi3Error;
 }
 
 fmi3Status fmi3SetClock(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
                         const fmi3Clock values[])
 {
     (void)vr, (void)values;
-    return no_variables(c, __func__, 1, nvr, "Clock");
+    return c ? STATUS(hexa_fmu_no_variables(FMU(c), __func__, 1, nvr, "Clock")) : fmi3Error;
 }
 
 /* -- FMU states ------------------------------------------------------------------------- */

@@ -1,12 +1,14 @@
 /* hexa_fmu.c: one HexaPlatform FMU instance over the step library (see hexa_fmu.h). */
 #include "hexa_fmu.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "hexa_format.h"
 #include "hexa_variables.h"
 
 /* The generated table and the step library must agree on every group's size. */
@@ -21,6 +23,8 @@ HEXA_SAME(FLAG, 1);
 HEXA_SAME(MODE, 1);
 HEXA_SAME(STATUS, 2);
 HEXA_SAME(CUEING_STATUS, 1);
+/* An FMI Integer is a 32-bit int (fmi2Integer, fmi3Int32): values are read and written so. */
+typedef char hexa_int_is_32_bits[sizeof(int) == 4 && INT_MAX == 2147483647 ? 1 : -1];
 
 #define ALL_CATEGORIES ((1u << HEXA_LOG_CATEGORIES) - 1u)
 
@@ -76,8 +80,9 @@ hexa_status hexa_fmu_set_debug_logging(hexa_fmu *fmu, const char *function, int 
 
 /* -- life cycle ------------------------------------------------------------------------- */
 
-static const char *const PHASE_NAMES[] = {"instantiated", "initialisation mode", "step mode",
-                                          "terminated"};
+/* The phases as "the instance is ...", "state restored (...)" say them. */
+static const char *const PHASE_NAMES[] = {"instantiated", "in initialisation mode",
+                                          "in step mode", "terminated"};
 
 hexa_status hexa_fmu_check_phase(hexa_fmu *fmu, const char *function, unsigned allowed)
 {
@@ -141,7 +146,7 @@ static void set_start_values(hexa_fmu *fmu, double start_time)
 
 hexa_fmu *hexa_fmu_new(const char *name, const char *token, hexa_allocate_function *allocate,
                        hexa_release_function *release, hexa_log_function *log, void *host,
-                       int logging_on)
+                       int logging_on, unsigned time_reference)
 {
     hexa_fmu *fmu = allocate(host, 1, sizeof *fmu);
     if (!fmu)
@@ -152,6 +157,7 @@ hexa_fmu *hexa_fmu_new(const char *name, const char *token, hexa_allocate_functi
     fmu->log = log;
     fmu->host = host;
     fmu->categories = logging_on ? ALL_CATEGORIES : 0u;
+    fmu->time_reference = time_reference;
     fmu->model = allocate(host, 1, hexa_model_size());
     fmu->name = allocate(host, strlen(name) + 1, 1);
     if (!fmu->model || !fmu->name) {
@@ -179,6 +185,7 @@ static hexa_status initialise(hexa_fmu *fmu, const char *function, const char *c
 {
     hexa_data *data = &fmu->data;
     hexa_outputs outputs;
+    memset(&outputs, 0, sizeof outputs); /* its padding too: a state's checksum covers it */
     fmu->message[0] = '\0';
     if (hexa_model_init(fmu->model, &data->config, &data->inputs, &outputs, fmu->message,
                         sizeof fmu->message)
@@ -219,16 +226,47 @@ hexa_status hexa_fmu_exit_initialization(hexa_fmu *fmu, const char *function)
     return HEXA_OK;
 }
 
+/* Why doStep(t, h) breaks FMI's calling rules here (the text after "refused: "), or NULL:
+   h must be positive and finite, t the previous step's end (data.time, the start time at
+   the first step) to HEXA_TIME_TOLERANCE relative. hexamodel.step.contract's
+   communication_problem says the same. */
+static const char *communication_problem(hexa_fmu *fmu, double t, double h, char *reason,
+                                         size_t size)
+{
+    char a[32], b[32], tolerance[32];
+    reason[0] = '\0';
+    if (!(isfinite(h) && h > 0.0)) {
+        hexa_format_real(a, h);
+        hexa_append(reason, size, "the communication step size h = %s s is not positive and "
+                    "finite", a);
+        return reason;
+    }
+    const double expected = fmu->data.time;
+    const double scale = fabs(expected) > h ? fabs(expected) : h;
+    if (!(fabs(t - expected) <= HEXA_TIME_TOLERANCE * scale)) {
+        hexa_format_real(a, t);
+        hexa_format_real(b, expected);
+        hexa_format_real(tolerance, HEXA_TIME_TOLERANCE);
+        hexa_append(reason, size, "t = %s s does not continue from the previous step's end "
+                    "%s s (t must be the previous t + h, to %s relative)", a, b, tolerance);
+        return reason;
+    }
+    return NULL;
+}
+
 hexa_status hexa_fmu_do_step(hexa_fmu *fmu, const char *function, double time, double step)
 {
     if (fmu->data.phase != HEXA_PHASE_STEP)
         return hexa_fmu_check_phase(fmu, function, HEXA_IN(HEXA_PHASE_STEP));
-    if (!isfinite(time) || !isfinite(step) || step < 0.0) {
-        hexa_fmu_log(fmu, HEXA_ERROR, function, "bad communication point t = %g s, h = %g s",
-                     time, step);
+    char reason[HEXA_MESSAGE_SIZE];
+    if (communication_problem(fmu, time, step, reason, sizeof reason)) {
+        char t[32];
+        hexa_format_real(t, time);
+        hexa_fmu_log(fmu, HEXA_ERROR, function, "doStep at t = %s s refused: %s", t, reason);
         return HEXA_ERROR;
     }
     hexa_outputs outputs; /* the instance's are left as they were if the step fails */
+    memset(&outputs, 0, sizeof outputs);
     if (hexa_model_step(fmu->model, time, step, &fmu->data.inputs, &outputs, fmu->message,
                         sizeof fmu->message)
         != 0) {
@@ -255,23 +293,40 @@ hexa_status hexa_fmu_reset(hexa_fmu *fmu, const char *function)
     return HEXA_OK;
 }
 
-/* -- variables -------------------------------------------------------------------------- */
+/* -- variables: one table-driven get and set for every FMI type ------------------------ */
 
 static const char *const TYPE_NAMES[] = {"real", "integer", "Boolean"};
 
-hexa_status hexa_fmu_check_get(hexa_fmu *fmu, const char *function)
-{
-    return hexa_fmu_check_phase(fmu, function,
-                                HEXA_IN(HEXA_PHASE_INITIALIZATION) | HEXA_IN(HEXA_PHASE_STEP)
-                                    | HEXA_IN(HEXA_PHASE_TERMINATED));
-}
+/* The variables each kind of value array reaches (load and store convert the elements). */
+static const unsigned char VALUE_TYPES[HEXA_VALUE_KINDS] = {
+    [HEXA_VALUES_FLOAT64] = HEXA_REAL,
+    [HEXA_VALUES_INT32] = HEXA_INTEGER,
+    [HEXA_VALUES_INT_BOOLEAN] = HEXA_BOOLEAN,
+    [HEXA_VALUES_BOOL] = HEXA_BOOLEAN,
+};
 
-hexa_status hexa_fmu_check_set(hexa_fmu *fmu, const char *function)
+/* The phases each direction is allowed in. */
+#define GET_PHASES (HEXA_IN(HEXA_PHASE_INITIALIZATION) | HEXA_IN(HEXA_PHASE_STEP) \
+                    | HEXA_IN(HEXA_PHASE_TERMINATED))
+#define SET_PHASES (HEXA_IN(HEXA_PHASE_INSTANTIATED) | HEXA_IN(HEXA_PHASE_INITIALIZATION) \
+                    | HEXA_IN(HEXA_PHASE_STEP))
+
+/* The checks of every get/set call: phase, arrays, one value per reference. */
+static hexa_status check_call(hexa_fmu *fmu, const char *function, int set, size_t count,
+                              const void *vr, const void *values, size_t values_count)
 {
-    return hexa_fmu_check_phase(fmu, function,
-                                HEXA_IN(HEXA_PHASE_INSTANTIATED)
-                                    | HEXA_IN(HEXA_PHASE_INITIALIZATION)
-                                    | HEXA_IN(HEXA_PHASE_STEP));
+    if (hexa_fmu_check_phase(fmu, function, set ? SET_PHASES : GET_PHASES) != HEXA_OK)
+        return HEXA_ERROR;
+    if (count > 0 && (!vr || !values)) {
+        hexa_fmu_log(fmu, HEXA_ERROR, function, "NULL value reference or value array");
+        return HEXA_ERROR;
+    }
+    if (values_count != count) {
+        hexa_fmu_log(fmu, HEXA_ERROR, function, "%lu values for %lu value references (every "
+                     "variable is a scalar)", (unsigned long)values_count, (unsigned long)count);
+        return HEXA_ERROR;
+    }
+    return HEXA_OK;
 }
 
 static const hexa_variable *lookup(hexa_fmu *fmu, const char *function, unsigned vr, int type)
@@ -324,77 +379,123 @@ static const hexa_variable *writable(hexa_fmu *fmu, const char *function, unsign
     return v;
 }
 
-hexa_status hexa_fmu_get_real(hexa_fmu *fmu, const char *function, unsigned vr, double *value)
+/* Element i of a value array of `kind`, as a double (every value of this FMU fits one). */
+static double load(const void *values, hexa_value_kind kind, size_t i)
 {
-    const hexa_variable *v = readable(fmu, function, vr, HEXA_REAL);
-    if (!v)
+    switch (kind) {
+    case HEXA_VALUES_FLOAT64: return ((const double *)values)[i];
+    case HEXA_VALUES_INT32: return ((const int32_t *)values)[i];
+    case HEXA_VALUES_INT_BOOLEAN: return ((const int *)values)[i] != 0;
+    default: return ((const _Bool *)values)[i];
+    }
+}
+
+static void store(void *values, hexa_value_kind kind, size_t i, double value)
+{
+    switch (kind) {
+    case HEXA_VALUES_FLOAT64: ((double *)values)[i] = value; break;
+    case HEXA_VALUES_INT32: ((int32_t *)values)[i] = (int32_t)value; break;
+    case HEXA_VALUES_INT_BOOLEAN: ((int *)values)[i] = value != 0.0; break;
+    default: ((_Bool *)values)[i] = value != 0.0; break;
+    }
+}
+
+hexa_status hexa_fmu_get(hexa_fmu *fmu, const char *function, hexa_value_kind kind,
+                         const unsigned vr[], size_t count, void *values, size_t values_count)
+{
+    if (check_call(fmu, function, 0, count, vr, values, values_count) != HEXA_OK)
         return HEXA_ERROR;
-    *value = *real_cell(&fmu->data, v);
+    const int type = VALUE_TYPES[kind];
+    for (size_t i = 0; i < count; ++i) {
+        if (type == HEXA_REAL && vr[i] == fmu->time_reference) {
+            store(values, kind, i, fmu->data.time);
+            continue;
+        }
+        const hexa_variable *v = readable(fmu, function, vr[i], type);
+        if (!v)
+            return HEXA_ERROR;
+        store(values, kind, i, type == HEXA_REAL ? *real_cell(&fmu->data, v)
+                                                 : (double)*int_cell(&fmu->data, v));
+    }
     return HEXA_OK;
 }
 
-hexa_status hexa_fmu_get_integer(hexa_fmu *fmu, const char *function, unsigned vr, int *value)
+hexa_status hexa_fmu_set(hexa_fmu *fmu, const char *function, hexa_value_kind kind,
+                         const unsigned vr[], size_t count, const void *values,
+                         size_t values_count)
 {
-    const hexa_variable *v = readable(fmu, function, vr, HEXA_INTEGER);
-    if (!v)
+    if (check_call(fmu, function, 1, count, vr, values, values_count) != HEXA_OK)
         return HEXA_ERROR;
-    *value = *int_cell(&fmu->data, v);
+    const int type = VALUE_TYPES[kind];
+    for (size_t i = 0; i < count; ++i) {
+        if (type == HEXA_REAL && vr[i] == fmu->time_reference) {
+            hexa_fmu_log(fmu, HEXA_ERROR, function, "time is the independent variable: it "
+                         "cannot be set");
+            return HEXA_ERROR;
+        }
+        const hexa_variable *v = writable(fmu, function, vr[i], type);
+        if (!v)
+            return HEXA_ERROR;
+        const double value = load(values, kind, i);
+        if (type == HEXA_REAL)
+            *real_cell(&fmu->data, v) = value;
+        else
+            *int_cell(&fmu->data, v) = (int)value;
+    }
     return HEXA_OK;
 }
 
-hexa_status hexa_fmu_get_boolean(hexa_fmu *fmu, const char *function, unsigned vr, int *value)
+hexa_status hexa_fmu_no_variables(hexa_fmu *fmu, const char *function, int set, size_t count,
+                                  const char *type)
 {
-    const hexa_variable *v = readable(fmu, function, vr, HEXA_BOOLEAN);
-    if (!v)
+    if (hexa_fmu_check_phase(fmu, function, set ? SET_PHASES : GET_PHASES) != HEXA_OK)
         return HEXA_ERROR;
-    *value = *int_cell(&fmu->data, v) != 0;
-    return HEXA_OK;
-}
-
-hexa_status hexa_fmu_set_real(hexa_fmu *fmu, const char *function, unsigned vr, double value)
-{
-    const hexa_variable *v = writable(fmu, function, vr, HEXA_REAL);
-    if (!v)
-        return HEXA_ERROR;
-    *real_cell(&fmu->data, v) = value;
-    return HEXA_OK;
-}
-
-hexa_status hexa_fmu_set_integer(hexa_fmu *fmu, const char *function, unsigned vr, int value)
-{
-    const hexa_variable *v = writable(fmu, function, vr, HEXA_INTEGER);
-    if (!v)
-        return HEXA_ERROR;
-    *int_cell(&fmu->data, v) = value;
-    return HEXA_OK;
-}
-
-hexa_status hexa_fmu_set_boolean(hexa_fmu *fmu, const char *function, unsigned vr, int value)
-{
-    const hexa_variable *v = writable(fmu, function, vr, HEXA_BOOLEAN);
-    if (!v)
-        return HEXA_ERROR;
-    *int_cell(&fmu->data, v) = value != 0;
-    return HEXA_OK;
+    if (count == 0)
+        return HEXA_OK;
+    hexa_fmu_log(fmu, HEXA_ERROR, function, "this FMU has no %s variables", type);
+    return HEXA_ERROR;
 }
 
 /* -- FMU states ------------------------------------------------------------------------- */
 
 #define STATE_MAGIC "hexafmu"
-#define STATE_VERSION 1u
+#define STATE_VERSION 2u
+#define TOKEN_SIZE 40
 
-/* The block's first bytes; the data and the model's bytes follow. */
+/* The block's first bytes; the data and the model's bytes (the payload) follow. */
 typedef struct {
     char magic[8];
     uint32_t version;
     uint32_t data_size;
     uint64_t model_size;
-    char token[40];
+    char token[TOKEN_SIZE]; /* the instantiation token, NUL-padded */
+    uint64_t checksum;      /* FNV-1a (64 bits) of the payload */
 } state_header;
+
+/* Every byte of the header is a checked field: no padding to go unnoticed. */
+typedef char state_header_has_no_padding[sizeof(state_header) == 72 ? 1 : -1];
 
 size_t hexa_fmu_state_size(void)
 {
     return sizeof(state_header) + sizeof(hexa_data) + hexa_model_size();
+}
+
+/* FNV-1a, 64 bits: any change of one byte changes the sum (each step is a bijection of the
+   running sum), so a state corrupted in one byte is always refused. */
+static uint64_t checksum(const unsigned char *bytes, size_t size)
+{
+    uint64_t sum = 14695981039346656037u;
+    for (size_t i = 0; i < size; ++i) {
+        sum ^= bytes[i];
+        sum *= 1099511628211u;
+    }
+    return sum;
+}
+
+static void expected_token(const hexa_fmu *fmu, char token[TOKEN_SIZE])
+{
+    memset(token, 0, TOKEN_SIZE);
+    strncpy(token, fmu->token, TOKEN_SIZE - 1);
 }
 
 /* Why `block` of `size` bytes is no state of this instance's FMU, or NULL if it is one. */
@@ -410,11 +511,15 @@ static const char *state_problem(const hexa_fmu *fmu, const unsigned char *block
         return "it has another format version";
     if (header.data_size != sizeof(hexa_data) || header.model_size != hexa_model_size())
         return "its layout is not this build's";
-    if (memchr(header.token, '\0', sizeof header.token) == NULL
-        || strcmp(header.token, fmu->token) != 0)
+    char token[TOKEN_SIZE];
+    expected_token(fmu, token);
+    if (memcmp(header.token, token, TOKEN_SIZE) != 0)
         return "it belongs to another FMU (instantiation token)";
+    const unsigned char *payload = block + sizeof header;
+    if (checksum(payload, size - sizeof header) != header.checksum)
+        return "its checksum does not match its contents (it is corrupted)";
     hexa_data data;
-    memcpy(&data, block + sizeof header, sizeof data);
+    memcpy(&data, payload, sizeof data);
     if (data.phase < HEXA_PHASE_INSTANTIATED || data.phase > HEXA_PHASE_TERMINATED)
         return "its life-cycle phase is invalid";
     return NULL;
@@ -437,10 +542,12 @@ hexa_status hexa_fmu_get_state(hexa_fmu *fmu, const char *function, void **state
     header.version = STATE_VERSION;
     header.data_size = sizeof(hexa_data);
     header.model_size = hexa_model_size();
-    strncpy(header.token, fmu->token, sizeof header.token - 1);
+    expected_token(fmu, header.token);
+    unsigned char *payload = block + sizeof header;
+    memcpy(payload, &fmu->data, sizeof fmu->data);
+    memcpy(payload + sizeof fmu->data, fmu->model, hexa_model_size());
+    header.checksum = checksum(payload, sizeof fmu->data + hexa_model_size());
     memcpy(block, &header, sizeof header);
-    memcpy(block + sizeof header, &fmu->data, sizeof fmu->data);
-    memcpy(block + sizeof header + sizeof fmu->data, fmu->model, hexa_model_size());
     *state = block;
     return HEXA_OK;
 }

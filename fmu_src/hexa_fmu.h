@@ -2,15 +2,21 @@
 
    One instance of the HexaPlatform FMU over the step library (hexa_model.h): its life-cycle
    phase, its variables by value reference (hexa_variables.h, generated from the variable
-   table), initialisation, the step, logging and the FMU state.
+   table) with one table-driven get/set for every FMI type, initialisation, the step and
+   FMI's calling rules, logging and the FMU state.
 
    Errors never change the phase (as the Modelica Reference FMUs): a call in the wrong phase,
    a refused value, a failed initialisation (the instance stays in initialisation mode, its
    parameters still settable) or a failed step (the model keeps its state) returns
    HEXA_ERROR with a logged message, and the instance stays usable.
 
-   The FMU state is a block holding a header (format version, sizes, instantiation token)
-   and the instance's data; its serialised form is the block itself. */
+   The calling rules: doStep(t, h) needs h > 0 and finite and t equal to the previous step's
+   end t_prev + h_prev (the start time at the first step) within HEXA_TIME_TOLERANCE times
+   max(|t_prev + h_prev|, h); exitInitializationMode refuses a non-finite input of the mode.
+
+   The FMU state is a block holding a header (format version, sizes, instantiation token, a
+   checksum of the rest) and the instance's data; its serialised form is the block itself. A
+   block whose header or checksum does not match is refused. */
 #ifndef HEXA_FMU_H
 #define HEXA_FMU_H
 
@@ -42,7 +48,7 @@ typedef void hexa_log_function(const hexa_fmu *fmu, hexa_status status, const ch
 typedef struct {
     int phase;
     int outputs_current;  /* initialisation mode: the outputs belong to the current values */
-    double time;          /* the current communication point */
+    double time;          /* the current communication point: where the next step starts */
     hexa_config config;
     hexa_inputs inputs;
     hexa_outputs outputs;
@@ -58,14 +64,17 @@ struct hexa_fmu {
     hexa_log_function *log;
     void *host;           /* the FMI layer's per-instance data (its callbacks) */
     unsigned categories;  /* bit k: hexa_log_categories[k] enabled */
+    unsigned time_reference; /* FMI 3.0's independent variable; HEXA_NO_TIME in FMI 2.0 */
     char message[HEXA_MESSAGE_SIZE];
 };
 
 /* A new instance in the phase instantiated with the start values, or NULL (allocation).
-   `host` is the FMI layer's per-instance data, passed back to the three functions. */
+   `host` is the FMI layer's per-instance data, passed back to the three functions;
+   `time_reference` the value reference that reads the time (HEXA_NO_TIME: none). */
+#define HEXA_NO_TIME 0xFFFFFFFFu
 hexa_fmu *hexa_fmu_new(const char *name, const char *token, hexa_allocate_function *allocate,
                        hexa_release_function *release, hexa_log_function *log, void *host,
-                       int logging_on);
+                       int logging_on, unsigned time_reference);
 void hexa_fmu_free(hexa_fmu *fmu);
 
 /* Logging: errors reach the logger always, other messages when logging is on and their
@@ -92,19 +101,34 @@ hexa_status hexa_fmu_do_step(hexa_fmu *fmu, const char *function, double time, d
 hexa_status hexa_fmu_terminate(hexa_fmu *fmu, const char *function);
 hexa_status hexa_fmu_reset(hexa_fmu *fmu, const char *function);
 
-/* Variable access, one value reference at a time, after hexa_fmu_check_get/set for the
-   call. A Boolean is 0 or 1. */
-hexa_status hexa_fmu_check_get(hexa_fmu *fmu, const char *function);
-hexa_status hexa_fmu_check_set(hexa_fmu *fmu, const char *function);
-hexa_status hexa_fmu_get_real(hexa_fmu *fmu, const char *function, unsigned vr, double *value);
-hexa_status hexa_fmu_get_integer(hexa_fmu *fmu, const char *function, unsigned vr, int *value);
-hexa_status hexa_fmu_get_boolean(hexa_fmu *fmu, const char *function, unsigned vr, int *value);
-hexa_status hexa_fmu_set_real(hexa_fmu *fmu, const char *function, unsigned vr, double value);
-hexa_status hexa_fmu_set_integer(hexa_fmu *fmu, const char *function, unsigned vr, int value);
-hexa_status hexa_fmu_set_boolean(hexa_fmu *fmu, const char *function, unsigned vr, int value);
+/* How an FMI version's value arrays hold each type (what fmi2Get/SetReal and the others and
+   fmi3Get/SetFloat64 and the others pass): the value's C type, and the variables it reaches. */
+typedef enum {
+    HEXA_VALUES_FLOAT64,     /* double: the Real variables */
+    HEXA_VALUES_INT32,       /* int32_t (fmi2Integer, fmi3Int32): the Integer variables */
+    HEXA_VALUES_INT_BOOLEAN, /* int (fmi2Boolean): the Boolean variables */
+    HEXA_VALUES_BOOL,        /* _Bool (fmi3Boolean): the Boolean variables */
+    HEXA_VALUE_KINDS
+} hexa_value_kind;
+
+/* Get or set `count` values at the value references `vr` (as one FMI call: the phase, the
+   arrays, each reference's type and causality checked; `values_count` values for `count`
+   references, which must be equal: every variable is a scalar). In initialisation mode the
+   outputs are computed for the values set so far; setting a parameter in step mode or an
+   output is refused. The first refused reference ends the call with HEXA_ERROR. */
+hexa_status hexa_fmu_get(hexa_fmu *fmu, const char *function, hexa_value_kind kind,
+                         const unsigned vr[], size_t count, void *values, size_t values_count);
+hexa_status hexa_fmu_set(hexa_fmu *fmu, const char *function, hexa_value_kind kind,
+                         const unsigned vr[], size_t count, const void *values,
+                         size_t values_count);
+/* The same for a type the FMU has no variable of (`type` names it): only an empty call
+   succeeds. */
+hexa_status hexa_fmu_no_variables(hexa_fmu *fmu, const char *function, int set, size_t count,
+                                  const char *type);
 
 /* FMU states: blocks of hexa_fmu_state_size() bytes, which are also their serialised form.
-   get reuses *state when it is not NULL. */
+   get reuses *state when it is not NULL; set and deserialise check the header and the
+   checksum. */
 size_t hexa_fmu_state_size(void);
 hexa_status hexa_fmu_get_state(hexa_fmu *fmu, const char *function, void **state);
 hexa_status hexa_fmu_set_state(hexa_fmu *fmu, const char *function, const void *state);

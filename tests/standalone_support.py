@@ -19,6 +19,27 @@ TYPE = {v.name: v.type for v in VARIABLES}
 OUTPUTS = [v.name for v in VARIABLES if v.causality == "output"]
 STEP = 1e-3
 
+# -- the C host (tests/fmu_scripts/standalone_host.c): its arguments --------------------------
+HOST_GUID = standalone.instantiation_token(TABLE, "2.0")
+HOST_REALS = ",".join(str(VR[n]) for n in OUTPUTS if VARIABLES[VR[n]].type == "Real")
+HOST_INTEGERS = ",".join(str(VR[n]) for n in OUTPUTS if VARIABLES[VR[n]].type == "Integer")
+HOST_BOOLEANS = ",".join(str(VR[n]) for n in OUTPUTS if VARIABLES[VR[n]].type == "Boolean")
+#: Inputs per mode as vr:offset:amplitude, the mode's own first (the host's NaN check uses
+#: the first one).
+HOST_INPUTS = {
+    0: ",".join(f"{VR['pose.' + a]}:0:{0.05 + 0.01 * i}" for i, a in enumerate(TABLE.AXES)),
+    1: ",".join(f"{VR['aircraft.' + n]}:{-9.80665 if n == 'f_z' else 0.0}:{amplitude}"
+                for n, amplitude in (("f_x", 2.0), ("f_y", 0.5), ("f_z", 1.0), ("p", 0.2),
+                                     ("q", 0.1), ("r", 0.05))),
+}
+HOST_STEPS = 10_000
+
+
+def host_args(binary, mode: int, steps: int = HOST_STEPS) -> list[str]:
+    """standalone_host's arguments for the FMI 2.0 ``binary`` in ``input_mode`` ``mode``."""
+    return [str(binary), HOST_GUID, str(steps), str(VR["input_mode"]), str(mode),
+            HOST_INPUTS[mode], HOST_REALS, HOST_INTEGERS, HOST_BOOLEANS]
+
 
 def pose_signal(k: int, exact: bool) -> dict[str, float]:
     """Inputs of pose mode at step k: a smooth manoeuvre in all six axes (and its rates)."""

@@ -11,7 +11,7 @@ import zipfile
 
 import numpy as np
 import pytest
-from fmu_support import ON_CI, ROOT, run_script, skip_or_fail
+from fmu_support import ON_CI, ROOT, run_script
 
 from hexamodel import Platform, simulate
 from hexamodel.constants import AXES
@@ -188,20 +188,13 @@ def test_parameter_set_after_initialisation_is_refused(built_fmu):
     assert any("payload.mass is fixed" in m for m in report["messages"])
 
 
-def test_internal_failure_is_an_error_status_with_traceback(python_step_fmu):
-    report = failure(python_step_fmu, "internal")
+@BOTH_STEPS
+def test_time_going_back_is_refused_naming_the_times(fmu_fixture, request):
+    report = failure(request.getfixturevalue(fmu_fixture), "back_in_time")
     assert report["statuses"] == [0, 0, 2]
-    (message,) = [m for m in report["messages"] if "failed: internal error" in m]
-    assert "Traceback" in message and "before the previous sample" in message
-
-
-def test_time_going_back_is_refused_by_the_compiled_step_saying_why(built_fmu):
-    if bundled_kernel(built_fmu) is None:
-        skip_or_fail("the FMU has no compiled step (no C compiler at its build)")
-    report = failure(built_fmu, "internal")
-    assert report["statuses"] == [0, 0, 2]
-    (message,) = [m for m in report["messages"] if "before the previous sample" in m]
-    assert message.startswith("doStep at t = 0.005 s failed: ")
+    (message,) = [m for m in report["messages"] if "does not continue" in m]
+    assert message.startswith("doStep at t = 0.0005 s refused: t = 0.0005 s does not continue "
+                              "from the previous step's end 0.002 s")
 
 
 @pytest.fixture(scope="session")

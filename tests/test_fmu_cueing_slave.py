@@ -66,8 +66,8 @@ def test_a_nan_aircraft_input_fails_the_step_naming_it(slave_class):
     slave, by_name = make(slave_class, input_mode=1)
     slave.exit_initialization_mode()
     by_name["aircraft.q"].setter(float("nan"))
-    assert slave.do_step(0.5, 0.01) is False
-    assert any("aircraft.q" in m and "0.5" in m for m in errors(slave))
+    assert slave.do_step(0.0, 0.01) is False
+    assert any("aircraft.q = nan" in m and "t = 0.0 s" in m for m in errors(slave))
 
 
 def test_washout_parameters_are_fixed_after_initialisation(slave_class):

@@ -139,7 +139,7 @@ def test_non_finite_input_fails_the_step_naming_input_and_time(slave_class, valu
     (message,) = errors(slave)
     assert "pose.pitch" in message and "t = 0.001 s" in message
     by_name["pose.pitch"].setter(0.0)
-    assert slave.do_step(0.002, 1e-3)  # a good input steps again
+    assert slave.do_step(0.001, 1e-3)  # a good input steps again, from where it stood
 
 
 def test_unused_derivative_inputs_may_be_nan_when_estimating(slave_class):
@@ -167,14 +167,15 @@ def test_parameters_are_refused_after_initialisation(slave_class):
     assert by_name["payload.mass"].getter() == 1600.0
     assert "payload.mass is fixed" in errors(slave)[-1]
     assert slave.do_step(0.0, 1e-3) is False
-    assert slave.do_step(0.001, 1e-3) is True  # reported once
+    assert slave.do_step(0.0, 1e-3) is True  # reported once
 
 
 def test_an_internal_failure_is_logged_with_its_traceback_not_raised(slave_class):
     slave, by_name = make(slave_class)
     slave.exit_initialization_mode()
-    assert slave.do_step(0.002, 1e-3)
-    assert slave.do_step(0.001, 1e-3) is False  # the host went back in time
+    assert slave.do_step(0.0, 1e-3)
+    by_name["pose.x"].setter(None)  # no number: nothing of the step's arithmetic expects it
+    assert slave.do_step(0.001, 1e-3) is False
     message = errors(slave)[-1]
     assert "doStep at t = 0.001 s failed" in message and "Traceback" in message
 

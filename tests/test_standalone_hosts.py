@@ -19,33 +19,17 @@ pytest.importorskip("fmpy")
 pytest.importorskip("pythonfmu")
 from fmu_support import ROOT, require_compiler, skip_or_fail  # noqa: E402
 from standalone_support import (  # noqa: E402
-    OUTPUTS,
-    TABLE,
-    VARIABLES,
-    VR,
+    HOST_REALS,
     CFmu,
     Reference,
     assert_close,
+    host_args,
     pose_signal,
     run,
     standalone,
 )
 
 SCRIPTS = ROOT / "tests" / "fmu_scripts"
-
-GUID = standalone.instantiation_token(TABLE, "2.0")
-REALS = ",".join(str(VR[n]) for n in OUTPUTS if VARIABLES[VR[n]].type == "Real")
-INTEGERS = ",".join(str(VR[n]) for n in OUTPUTS if VARIABLES[VR[n]].type == "Integer")
-BOOLEANS = ",".join(str(VR[n]) for n in OUTPUTS if VARIABLES[VR[n]].type == "Boolean")
-#: Inputs per mode as vr:offset:amplitude, the mode's own first (the host's NaN check uses
-#: the first one).
-INPUTS = {
-    0: ",".join(f"{VR['pose.' + a]}:0:{0.05 + 0.01 * i}" for i, a in enumerate(TABLE.AXES)),
-    1: ",".join(f"{VR['aircraft.' + n]}:{-9.80665 if n == 'f_z' else 0.0}:{amplitude}"
-                for n, amplitude in (("f_x", 2.0), ("f_y", 0.5), ("f_z", 1.0), ("p", 0.2),
-                                     ("q", 0.1), ("r", 0.05))),
-}
-STEPS = 10_000
 
 
 def _binary(fmu: Path, member: str, dest: Path) -> Path:
@@ -75,8 +59,7 @@ def linux_binary(fmu2, tmp_path_factory):
 
 
 def _host_args(binary, mode):
-    return [str(binary), GUID, str(STEPS), str(VR["input_mode"]), str(mode), INPUTS[mode],
-            REALS, INTEGERS, BOOLEANS]
+    return host_args(binary, mode)
 
 
 def _clean_env():
@@ -87,7 +70,7 @@ def _clean_env():
 def _result(stdout: str) -> tuple[str, np.ndarray]:
     lines = dict(line.split(" ", 1) for line in stdout.splitlines() if " " in line)
     words = lines["outputs"].split()
-    n_reals = REALS.count(",") + 1
+    n_reals = HOST_REALS.count(",") + 1
     reals = np.frombuffer(bytes.fromhex("".join(w[i:i + 2] for w in words[:n_reals]
                                                 for i in range(14, -2, -2))), dtype="<f8")
     return lines["checksum"], np.concatenate([reals, [float(w) for w in words[n_reals:]]])

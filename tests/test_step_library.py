@@ -545,12 +545,17 @@ def test_every_validation_rule(library, slave_class, rule):
     assert status == -1 and message in refusal
 
 
-def test_washout_parameters_are_not_checked_in_pose_mode(library, slave_class):
-    washout = {"washout.tilt_damping": 0.5}
-    assert _slave_failure(slave_class, {}, washout, 0) == ""
+@pytest.mark.parametrize("name", WASHOUT_NAMES)
+def test_washout_parameters_are_checked_in_pose_mode_too(library, slave_class, name):
+    """Every parameter is validated whatever the input_mode: a NaN washout parameter fails
+    pose mode's initialisation, in C as in the slave, with the same message."""
+    expected = _slave_failure(slave_class, {}, {name: math.nan}, 0)
+    assert expected == f"initialisation failed: bad washout parameter: {name} must be " \
+                       f"finite, got nan"
     values = H.washout_values(WashoutParameters())
-    values[WASHOUT_NAMES.index("washout.tilt_damping")] = 0.5
-    assert library.model().init(H.platform_values(Platform.default()), values, 0)[0] == 0
+    values[WASHOUT_NAMES.index(name)] = math.nan
+    status, message = library.model().init(H.platform_values(Platform.default()), values, 0)
+    assert status == -1 and message == expected
 
 
 # -- the model API against the pythonfmu slave ------------------------------------------------
@@ -616,12 +621,11 @@ def test_pose_mode_is_the_slave_s(library, slave_class, derivatives):
     assert_same_outputs(model.output_vector(), slave.output_vector(), "init")
     clock = 0.0
     for k in range(n):
-        if k % 97 != 5:  # now and then the same communication point again
-            clock += h  # accumulated: the steps jitter by rounding
         ok, log = slave.step(clock, h, pose_inputs=inputs[k])
         status, message = model.step(clock, h, pose_inputs=inputs[k])
         assert ok and status == 0 and message == ""
         assert_same_outputs(model.output_vector(), slave.output_vector(), f"step {k}")
+        clock += h  # accumulated: the sample spacing jitters by rounding
     assert model.outputs.violations > 10
 
 
@@ -647,7 +651,7 @@ def test_cueing_mode_is_the_slave_s_along_the_flight(library, slave_class, fligh
         assert ok and status == 0
         assert_same_outputs(model.output_vector(), slave.output_vector(), f"step {k}")
         limited += model.outputs.limited
-        clock += h if k % 50 else 0.0  # repeated points: the slave falls back to h
+        clock += h
     assert limited > 50
 
 
@@ -674,6 +678,8 @@ def test_non_finite_inputs_are_refused_naming_them(library, slave_class):
         if not ok:
             assert [message] == log
             assert model.snapshot() == state  # a refused step changes nothing
+            assert model.step(0.05, 0.01, **good)[0] == 0  # the same point, good inputs
+            assert slave.step(0.05, 0.01, **good)[0]
         for k in range(6, 10):
             assert model.step(0.01 * k, 0.01, **good)[0] == 0
             assert slave.step(0.01 * k, 0.01, **good)[0]

@@ -3,10 +3,13 @@
 has a ``[drive]`` table) and the washout's of
 :data:`hexamodel.model.washout_parameters.WASHOUT_PARAMETERS` (group ``washout``), editable.
 
-The tree is generated from the core's tables (dotted name, unit, description), so parameters
-the core adds appear by themselves. An edit goes to :meth:`Session.set_parameter` (or
-:meth:`Session.set_washout_parameter`); when the core refuses it, the field goes back to the
-model's value and the core's message is shown beside it.
+The tree is generated from the core's tables (dotted name, unit, description, bounds, display
+unit), so parameters the core adds appear by themselves. Angles and angular rates are shown
+and edited in their display units (degrees, degrees per second: the FMUs' ``displayUnit``),
+while the platform keeps them in SI; each field stops at the bounds its validation enforces.
+An edit goes to :meth:`Session.set_parameter` (or :meth:`Session.set_washout_parameter`) in
+SI; when the core refuses it, the field goes back to the model's value and the core's message
+is shown beside it.
 
 The base and platform groups also show, read-only, where their joints lie on a circle (see
 :data:`DERIVED`): its radius ``hypot(radius, pair_offset)`` and the joint's angle from the
@@ -27,15 +30,15 @@ from PySide6.QtWidgets import QHeaderView, QLabel, QStyle, QVBoxLayout, QWidget
 from hexamodel import PARAMETERS, Drive, Platform, WashoutParameters
 from hexamodel.model.drive import DRIVE_PARAMETERS
 from hexamodel.model.geometry import joint_circle
+from hexamodel.model.parameter_table import DISPLAY_UNITS
 from hexamodel.model.washout_parameters import WASHOUT_PARAMETERS
 
 from .session import Session
 
-#: How units are written in the tree.
+#: How units (and display units) are written in the tree.
 PRETTY_UNITS = {"kg.m2": "kg·m²", "m/s2": "m/s²", "N.s/m": "N·s/m", "N.m": "N·m",
-                "N.m/A": "N·m/A", "ohm": "Ω", "1": ""}
-#: Units of quantities that are never negative: their fields stop at zero.
-NON_NEGATIVE_UNITS = {"kg", "kg.m2", "N", "m/s", "m/s2", "N.s/m"}
+                "N.m/A": "N·m/A", "ohm": "Ω", "1": "", "deg": "°", "deg/s": "°/s",
+                "deg/s2": "°/s²"}
 #: Column of the tree with the value fields and their reset buttons.
 VALUE_COLUMN = 1
 #: Column of the tree where a refusal's message goes.
@@ -44,12 +47,28 @@ _GROUP_TITLES = {"": "general", "washout": "washout (motion cueing)",
                  "drive": "drive (motor and ball screw)"}
 #: Every parameter the tree shows: the platform's, its drive's, then the washout's.
 TABLE = PARAMETERS + DRIVE_PARAMETERS + WASHOUT_PARAMETERS
-#: Washout parameters that may be negative (the pilot's station); the others stop at zero.
-SIGNED_WASHOUT = {"washout.pilot_x", "washout.pilot_y", "washout.pilot_z"}
-#: Platform parameters in a never-negative unit that may be negative: products of inertia.
-SIGNED_PLATFORM = {"payload.Ixy", "payload.Ixz", "payload.Iyz"}
-#: Angle parameters whose fields stop at zero and pi/2 (which is no limit).
-JOINT_ANGLES = {"joint.base_max_angle", "joint.platform_max_angle"}
+_BY_NAME = {info.name: info for info in TABLE}
+
+
+def display_factor(name: str) -> float:
+    """Shown value per SI value of the parameter ``name`` (180/pi for an angle shown in
+    degrees, 1 for the others)."""
+    unit = _BY_NAME[name].display_unit
+    return DISPLAY_UNITS[unit][1] if unit else 1.0
+
+
+def _shown_unit(info) -> str:
+    return info.display_unit or info.unit
+
+
+def _limits(info) -> tuple[float | None, float | None] | None:
+    """The field's ends: the table's bounds (an open one too: the core refuses it with its
+    message), in the shown unit."""
+    if info.minimum is None and info.maximum is None:
+        return None
+    factor = display_factor(info.name)
+    return tuple(None if bound is None else bound * factor
+                 for bound in (info.minimum, info.maximum))
 
 
 @dataclass(frozen=True)
@@ -96,18 +115,10 @@ def _is_drive(name: str) -> bool:
     return name.startswith("drive.")
 
 
-def _non_negative(name: str, unit: str) -> bool:
-    if _is_drive(name):
-        return True
-    if _is_washout(name):
-        return name not in SIGNED_WASHOUT
-    return unit in NON_NEGATIVE_UNITS and name not in SIGNED_PLATFORM
-
-
 def _tip(info) -> str:
     tip = f"{info.name} [{info.unit}]: {info.description}"
-    if info.unit in ("rad", "rad/s") and ("tilt" in info.name or info.name in JOINT_ANGLES):
-        tip += " (1° = 0.017453 rad)"
+    if info.display_unit:
+        tip += f" (shown in {info.display_unit}, kept in {info.unit})"
     return tip
 
 
@@ -120,13 +131,14 @@ def tree_structure(values: dict, defaults: dict) -> list[dict]:
     (the field's reset button goes back to ``defaults``)."""
     groups: dict[str, list[dict]] = {}
     for info in TABLE:
+        factor = display_factor(info.name)
         child = {
             "name": info.name,
             "title": info.name.split(".", 1)[-1],
             "type": "float",
-            "value": float(values.get(info.name, 0.0)),
-            "default": float(defaults.get(info.name, 0.0)),
-            "suffix": PRETTY_UNITS.get(info.unit, info.unit),
+            "value": float(values.get(info.name, 0.0)) * factor,
+            "default": float(defaults.get(info.name, 0.0)) * factor,
+            "suffix": PRETTY_UNITS.get(_shown_unit(info), _shown_unit(info)),
             "siPrefix": False,
             "decimals": 6,
             "dec": True,
@@ -134,10 +146,9 @@ def tree_structure(values: dict, defaults: dict) -> list[dict]:
             "minStep": 1e-3,
             "tip": _tip(info),
         }
-        if _non_negative(info.name, info.unit):
-            child["limits"] = (0.0, None)
-        if info.name in JOINT_ANGLES:
-            child["limits"] = (0.0, math.pi / 2)
+        limits = _limits(info)
+        if limits is not None:
+            child["limits"] = limits
         groups.setdefault(_group_of(info.name), []).append(child)
     for derived in DERIVED:
         value = _derived_value(derived, values)
@@ -264,7 +275,7 @@ class ParameterPanel(QWidget):
             apply = (self._session.set_washout_parameter if _is_washout(name)
                      else self._session.set_parameter)
             try:
-                apply(name, float(value))
+                apply(name, float(value) / display_factor(name))  # the core's SI
             except ValueError as error:
                 # revert once pyqtgraph has finished with this change, then say why
                 QTimer.singleShot(0, lambda n=name, e=str(error): self._refused(n, e))
@@ -302,15 +313,16 @@ class ParameterPanel(QWidget):
             for info in TABLE:
                 param = self.leaf(info.name)
                 used = info.name in values
+                shown = float(values[info.name]) * display_factor(info.name) if used else 0.0
                 if _is_drive(info.name):  # no [drive] table: the group is hidden
                     param.setOpts(enabled=used)
                     if used:
-                        param.setValue(float(values[info.name]))
+                        param.setValue(shown)
                     self._set_message(info.name, "")
                     continue
                 param.setOpts(enabled=used)
                 if used:
-                    param.setValue(float(values[info.name]))
+                    param.setValue(shown)
                     self._set_message(info.name, "")
                 else:
                     self._set_message(info.name, "not used: the joints are given explicitly")

@@ -1,7 +1,7 @@
 """Provoke one failure of HexaPlatform.fmu through FMPy and report what the host saw as JSON.
 
 Usage: python failures.py FMU CASE, with CASE one of nan, bad_parameter, refused_parameter,
-internal. Exits 0 if the host process survived (a crash would give a signal exit code).
+back_in_time. Exits 0 if the host process survived (a crash would give a signal exit code).
 """
 
 import json
@@ -32,14 +32,14 @@ def main(fmu, case):
         session.fmu.setReal([pose[4]], [math.nan])
         step(session, 0.001, statuses)
         session.fmu.setReal([pose[4]], [0.0])
-        step(session, 0.002, statuses)
+        step(session, 0.001, statuses)  # the refused step again, with a good input
     elif case == "refused_parameter":
         session.fmu.setReal(session.refs(["payload.mass"]), [900.0])
         step(session, 0.001, statuses)
         statuses.append(session.fmu.getReal(session.refs(["payload.mass"]))[0])
-    elif case == "internal":
-        step(session, 0.01, statuses)
-        step(session, 0.005, statuses)  # back in time: the estimator refuses
+    elif case == "back_in_time":
+        step(session, 0.001, statuses)
+        step(session, 0.0005, statuses)  # not where the last step ended: refused
     forces = session.fmu.getReal(session.refs([f"leg.force[{i}]" for i in range(1, 7)]))
     session.close()
     print(json.dumps({"statuses": statuses, "messages": [m[2] for m in session.messages],

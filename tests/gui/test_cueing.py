@@ -1,6 +1,7 @@
 """Aircraft motion in the GUI: the session cues it through the core, the washout is tuned in
 the tree, and the cue plots show the core's flight model and cues."""
 
+import math
 import subprocess
 import sys
 
@@ -11,6 +12,7 @@ from hexamodel import Platform, WashoutParameters, simulate
 from hexamodel.cueing.aircraft import AircraftMotion
 from hexamodel.cueing.pipeline import MotionCueing
 from hexamodel.io.aircraft_files import write_aircraft_motion
+from hexamodel_gui.parameter_panel import display_factor
 
 G = 9.80665
 STEP = 0.01
@@ -97,10 +99,10 @@ def test_editing_a_washout_gain_changes_the_command_as_the_core_predicts(window,
 
 
 @pytest.mark.parametrize(("name", "value"), [
-    ("washout.tilt_damping", 0.5),   # overshoots: the tilt would outrun its rate limit
+    ("washout.return_x", 0.0),       # no return to neutral (the field stops at the bound)
     ("washout.break_x", 0.0),        # no high-pass
     ("washout.damping_roll", 0.0),   # an undamped high-pass
-    ("washout.tilt_limit", 2.0),     # beyond pi/2
+    ("washout.tilt_limit", math.pi / 2),  # the field's end, 90 deg: the bound is open
 ])
 def test_an_invalid_washout_value_is_refused_with_the_cores_message(window, qtbot, flight_csv,
                                                                     name, value):
@@ -109,13 +111,14 @@ def test_an_invalid_washout_value_is_refused_with_the_cores_message(window, qtbo
     washout, trajectory, result = session.washout, session.trajectory, session.result
     with pytest.raises(ValueError) as refusal:
         WashoutParameters.from_parameters({name: value})
-    window.parameters.leaf(name).setValue(value)
+    shown = display_factor(name)  # the tree shows angles in degrees
+    window.parameters.leaf(name).setValue(value * shown)
     qtbot.waitUntil(lambda: not window.parameters.busy)
     assert session.washout is washout
     assert session.trajectory is trajectory and session.result is result
     assert window.parameters.message(name) == str(refusal.value)
     assert str(refusal.value) in window.parameters.refusal.text()
-    assert window.parameters.leaf(name).value() == washout.parameters()[name]
+    assert window.parameters.leaf(name).value() == washout.parameters()[name] * shown
 
 
 @pytest.mark.parametrize(("content", "named"), [

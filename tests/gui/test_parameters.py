@@ -1,9 +1,11 @@
 """The parameter tree edits the platform through the core, and refuses what the core refuses."""
 
+import math
+
 import numpy as np
 import pytest
 
-from hexamodel import PARAMETERS, Platform, simulate
+from hexamodel import PARAMETERS, Platform, WashoutParameters, simulate
 from hexamodel.model.washout_parameters import WASHOUT_PARAMETERS
 
 
@@ -12,8 +14,60 @@ def test_the_tree_has_every_parameter_of_the_core_with_its_unit(window):
     values = Platform.default().parameters()
     for info in PARAMETERS:
         leaf = panel.leaf(info.name)
-        assert leaf.value() == pytest.approx(values[info.name])
-        assert info.unit.split(".")[0][:1] in leaf.opts["suffix"] or info.unit == "1"
+        if info.unit == "rad":
+            assert leaf.value() == pytest.approx(math.degrees(values[info.name]))
+            assert leaf.opts["suffix"] == "°"
+        else:
+            assert leaf.value() == pytest.approx(values[info.name])
+            assert info.unit.split(".")[0][:1] in leaf.opts["suffix"] or info.unit == "1"
+
+
+def test_angles_and_angular_rates_are_shown_and_edited_in_degrees(window, qtbot):
+    """The tree shows what the FMUs' display units show (the table's): degrees and degrees per
+    second; the platform and the washout keep radians."""
+    panel, session = window.parameters, window.session
+    shown = {"joint.base_max_angle": (90.0, "°"), "joint.platform_max_angle": (90.0, "°"),
+             "washout.tilt_limit": (10.0, "°"), "washout.tilt_rate_limit": (3.0, "°/s")}
+    for name, (value, suffix) in shown.items():
+        assert panel.leaf(name).value() == pytest.approx(value, rel=1e-15), name
+        assert panel.leaf(name).opts["suffix"] == suffix
+        assert "shown in deg" in panel.leaf(name).opts["tip"]
+    # break frequencies in rad/s are no angular rates: they stay in rad/s
+    assert panel.leaf("washout.break_x").opts["suffix"] == "rad/s"
+    assert panel.leaf("washout.break_x").value() == WashoutParameters().break_x
+    panel.leaf("washout.tilt_limit").setValue(8.0)
+    assert session.washout.tilt_limit == pytest.approx(math.radians(8.0), rel=1e-15)
+    panel.leaf("washout.tilt_rate_limit").setValue(2.5)
+    assert session.washout.tilt_rate_limit == pytest.approx(math.radians(2.5), rel=1e-15)
+    panel.leaf("joint.base_max_angle").setValue(12.0)
+    assert session.platform.joint_limits.base_max_angle == pytest.approx(math.radians(12.0),
+                                                                         rel=1e-15)
+    assert panel.message("joint.base_max_angle") == ""
+    # the field stops at the validation's bound, 90 degrees, which is pi/2 exactly: no limit
+    panel.leaf("joint.base_max_angle").setValue(120.0)
+    assert panel.leaf("joint.base_max_angle").value() == 90.0
+    assert session.platform.joint_limits.base_max_angle == math.pi / 2
+    assert panel.message("joint.base_max_angle") == ""
+    # a refusal puts the field back in degrees
+    panel.leaf("washout.tilt_rate_limit").setValue(0.0)
+    qtbot.waitUntil(lambda: not panel.busy)
+    assert "washout.tilt_rate_limit must be positive" in panel.message("washout.tilt_rate_limit")
+    assert panel.leaf("washout.tilt_rate_limit").value() == pytest.approx(2.5, rel=1e-15)
+
+
+def test_the_fields_stop_at_the_tables_bounds(window):
+    panel = window.parameters
+    for info in PARAMETERS + WASHOUT_PARAMETERS:
+        limits = panel.leaf(info.name).opts.get("limits")
+        factor = math.degrees(1.0) if info.display_unit else 1.0
+        expected = (None if info.minimum is None else info.minimum * factor,
+                    None if info.maximum is None else info.maximum * factor)
+        if expected == (None, None):
+            assert limits is None or tuple(limits) in ((None, None),), info.name
+        else:
+            assert tuple(limits) == expected, info.name
+    assert tuple(panel.leaf("washout.tilt_damping").opts["limits"]) == (1.0, None)
+    assert tuple(panel.leaf("payload.Ixy").opts.get("limits") or (None, None)) == (None, None)
 
 
 def test_editing_a_parameter_changes_the_forces_as_the_core_predicts(window, qtbot):

@@ -42,6 +42,11 @@ from hexamodel.model.washout_parameters import WashoutParameters
 
 _TRANS, _ROT, _TILT = 0, 9, 15  # first state of each group
 _STATES, _INPUTS = 19, 8
+#: Sample steps within this relative difference share one discretisation (exact first-order
+#: hold): a host whose step drifts in its last bits does not recompute the matrix exponentials
+#: every sample; the matrices then differ by about ``|A| dt`` times this (below 1e-11
+#: relative). The C cueing (``hexa_cueing.c``, ``HEXA_FOH_TOLERANCE``) uses the same.
+DISCRETISATION_TOLERANCE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -146,10 +151,12 @@ class WashoutFilter:
         self._tilt = np.zeros(2)
 
     def _matrices(self, dt: float) -> tuple[np.ndarray, ...]:
-        if dt not in self._discrete:
-            if len(self._discrete) > 16:
-                self._discrete.clear()
-            self._discrete[dt] = first_order_hold(self._A, self._B, dt)
+        for step, matrices in self._discrete.items():  # a step drifting in its last bits
+            if abs(step - dt) <= DISCRETISATION_TOLERANCE * dt:
+                return matrices
+        if len(self._discrete) > 16:
+            self._discrete.clear()
+        self._discrete[dt] = first_order_hold(self._A, self._B, dt)
         return self._discrete[dt]
 
     def _tilt_target(self, force: np.ndarray) -> np.ndarray:

@@ -16,24 +16,32 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 from hexamodel import _validate
-from hexamodel.model.parameter_table import ParameterInfo
+from hexamodel.model.parameter_table import NON_NEGATIVE, POSITIVE, ParameterInfo
 
 #: The drive's parameters as the ``[drive]`` table of a platform file names them, in file order.
 DRIVE_PARAMETERS: tuple[ParameterInfo, ...] = (
-    ParameterInfo("drive.lead", "m", "ball-screw lead: leg travel per screw revolution"),
-    ParameterInfo("drive.screw_efficiency", "1", "ball-screw efficiency, 0 < eta <= 1"),
+    ParameterInfo("drive.lead", "m", "ball-screw lead: leg travel per screw revolution",
+                  **POSITIVE),
+    ParameterInfo("drive.screw_efficiency", "1", "ball-screw efficiency, 0 < eta <= 1",
+                  **POSITIVE, maximum=1.0),
     ParameterInfo("drive.motor_efficiency", "1",
-                  "motor and gearing efficiency without the copper loss, 0 < eta <= 1"),
-    ParameterInfo("drive.gear_ratio", "1", "motor revolutions per screw revolution"),
-    ParameterInfo("drive.motor_inertia", "kg.m2", "motor rotor (and gear) inertia, motor shaft"),
-    ParameterInfo("drive.screw_inertia", "kg.m2", "screw (and pulley) inertia, screw shaft"),
-    ParameterInfo("drive.torque_constant", "N.m/A", "motor torque per ampere"),
+                  "motor and gearing efficiency without the copper loss, 0 < eta <= 1",
+                  **POSITIVE, maximum=1.0),
+    ParameterInfo("drive.gear_ratio", "1", "motor revolutions per screw revolution", **POSITIVE),
+    ParameterInfo("drive.motor_inertia", "kg.m2", "motor rotor (and gear) inertia, motor shaft",
+                  **NON_NEGATIVE),
+    ParameterInfo("drive.screw_inertia", "kg.m2", "screw (and pulley) inertia, screw shaft",
+                  **NON_NEGATIVE),
+    ParameterInfo("drive.torque_constant", "N.m/A", "motor torque per ampere", **POSITIVE),
     ParameterInfo("drive.winding_resistance", "ohm",
-                  "R with copper loss R i^2 at the current i the torque constant refers to"),
-    ParameterInfo("drive.continuous_torque", "N.m", "motor's continuous (RMS) torque rating"),
-    ParameterInfo("drive.peak_torque", "N.m", "motor's peak torque rating"),
-    ParameterInfo("drive.max_speed", "rad/s", "motor's maximum speed"),
-    ParameterInfo("drive.max_current", "A", "servo amplifier's (and motor's) peak current"),
+                  "R with copper loss R i^2 at the current i the torque constant refers to",
+                  **NON_NEGATIVE),
+    ParameterInfo("drive.continuous_torque", "N.m", "motor's continuous (RMS) torque rating",
+                  **POSITIVE),
+    ParameterInfo("drive.peak_torque", "N.m", "motor's peak torque rating", **POSITIVE),
+    ParameterInfo("drive.max_speed", "rad/s", "motor's maximum speed", **POSITIVE),
+    ParameterInfo("drive.max_current", "A", "servo amplifier's (and motor's) peak current",
+                  **POSITIVE),
 )
 
 #: The fields a ``[drive]`` table must give (the others default to an ideal drive).

@@ -25,7 +25,7 @@ from typing import Any
 
 from hexamodel import _validate
 from hexamodel.model import files
-from hexamodel.model.parameter_table import ParameterInfo
+from hexamodel.model.parameter_table import NON_NEGATIVE, POSITIVE, ParameterInfo
 
 _AXES = ("x", "y", "z")
 _ROTATIONS = ("roll", "pitch", "yaw")
@@ -36,33 +36,38 @@ def _info() -> tuple[ParameterInfo, ...]:
     for axis in _AXES:
         rows += [
             ParameterInfo(f"washout.gain_{axis}", "1", f"scale of the specific force {axis} "
-                          f"(beyond gravity) reproduced"),
+                          f"(beyond gravity) reproduced", **NON_NEGATIVE),
             ParameterInfo(f"washout.break_{axis}", "rad/s", f"{axis}: natural frequency of "
-                          f"the 2nd-order high-pass"),
+                          f"the 2nd-order high-pass", **POSITIVE),
             ParameterInfo(f"washout.damping_{axis}", "1", f"{axis}: damping ratio of the "
-                          f"2nd-order high-pass"),
+                          f"2nd-order high-pass", **POSITIVE),
             ParameterInfo(f"washout.return_{axis}", "rad/s", f"{axis}: break of the 1st-order "
-                          f"high-pass returning the position to neutral"),
+                          f"high-pass returning the position to neutral", **POSITIVE),
         ]
     for axis in _ROTATIONS:
         rows += [
-            ParameterInfo(f"washout.gain_{axis}", "1", f"scale of the {axis} rate reproduced"),
+            ParameterInfo(f"washout.gain_{axis}", "1", f"scale of the {axis} rate reproduced",
+                          **NON_NEGATIVE),
             ParameterInfo(f"washout.break_{axis}", "rad/s", f"{axis}: natural frequency of "
-                          f"the 2nd-order high-pass on the rate"),
+                          f"the 2nd-order high-pass on the rate", **POSITIVE),
             ParameterInfo(f"washout.damping_{axis}", "1", f"{axis}: damping ratio of that "
-                          f"high-pass"),
+                          f"high-pass", **POSITIVE),
         ]
     rows += [
-        ParameterInfo("washout.tilt_break", "rad/s", "natural frequency of the tilt low-pass"),
-        ParameterInfo("washout.tilt_damping", "1", "damping ratio of the tilt low-pass, >= 1"),
-        ParameterInfo("washout.tilt_rate_limit", "rad/s", "largest tilt-coordination rate"),
+        ParameterInfo("washout.tilt_break", "rad/s", "natural frequency of the tilt low-pass",
+                      **POSITIVE),
+        ParameterInfo("washout.tilt_damping", "1", "damping ratio of the tilt low-pass, >= 1",
+                      minimum=1.0),
+        ParameterInfo("washout.tilt_rate_limit", "rad/s", "largest tilt-coordination rate",
+                      **POSITIVE, display_unit="deg/s"),
         ParameterInfo("washout.tilt_limit", "rad", "largest combined tilt-coordination angle "
-                      "(cab z axis from vertical; the direction is kept)"),
+                      "(cab z axis from vertical; the direction is kept)", **POSITIVE,
+                      maximum=math.pi / 2, open_maximum=True, display_unit="deg"),
         ParameterInfo("washout.pilot_x", "m", "pilot's head, x in the platform frame"),
         ParameterInfo("washout.pilot_y", "m", "pilot's head, y in the platform frame"),
         ParameterInfo("washout.pilot_z", "m", "pilot's head, z in the platform frame"),
         ParameterInfo("washout.stroke_margin", "m", "distance the safety layer keeps from "
-                      "the stroke ends"),
+                      "the stroke ends", **NON_NEGATIVE),
     ]
     return tuple(rows)
 

@@ -19,6 +19,8 @@ the simulation's limit flags (:class:`hexamodel.analysis.simulation.SimulationRe
   them), and the condition number at most the singularity threshold.
 - **Packed constants** (:data:`CONSTANTS`, :func:`pack_constants`): the platform's numbers in
   the order the compiled step reads them; :data:`LAYOUT` is the version both sides check.
+- **Communication points** (:func:`communication_problem`, :data:`COMMUNICATION_TOLERANCE`):
+  FMI's rule for ``doStep(t, h)``, which every FMU enforces with the same message.
 """
 
 from __future__ import annotations
@@ -286,3 +288,26 @@ def finite(values) -> bool:
     """True when every value of a sequence of floats is finite (cheap for the hot path)."""
     total = sum(values)
     return total - total == 0.0 or all(map(math.isfinite, values))
+
+
+#: Relative rounding a communication point may carry: ``doStep(t, h)`` must start where the
+#: previous step ended, ``t = t_prev + h_prev`` (the start time at the first step), to within
+#: this times ``max(|t_prev + h_prev|, h)``. Hosts that add their steps up, or multiply them
+#: out (``t = k h``), differ from the FMU's sum by a few units in the last place (1e-16
+#: relative); a jump of the host's clock is far beyond it. The standalone FMUs read it from
+#: their generated header (``HEXA_TIME_TOLERANCE``).
+COMMUNICATION_TOLERANCE = 1e-9
+
+
+def communication_problem(expected: float, t: float, h: float) -> str:
+    """Why ``doStep(t, h)`` breaks FMI's calling rules after a step that ended at ``expected``
+    (the start time before the first step), or ``""``: ``h`` must be positive and finite and
+    ``t`` must be ``expected`` (:data:`COMMUNICATION_TOLERANCE`). The standalone FMUs
+    (``fmu_src/hexa_fmu.c``) say the same, word for word."""
+    if not (math.isfinite(h) and h > 0.0):
+        return f"the communication step size h = {h!r} s is not positive and finite"
+    scale = max(abs(expected), h)
+    if not abs(t - expected) <= COMMUNICATION_TOLERANCE * scale:
+        return (f"t = {t!r} s does not continue from the previous step's end {expected!r} s "
+                f"(t must be the previous t + h, to {COMMUNICATION_TOLERANCE!r} relative)")
+    return ""

@@ -90,11 +90,19 @@ static void discretise(const hexa_cueing *c, double dt, hexa_foh *foh)
     }
 }
 
+/* Steps within this relative difference share a discretisation: a host whose step drifts in
+   its last bits (a difference of accumulated times) does not pay for the matrix exponentials
+   every step; the matrices change by about |A| dt times as much (below 1e-11 relative).
+   hexamodel.cueing.washout.DISCRETISATION_TOLERANCE is the same; 0 keys on the exact step. */
+#ifndef HEXA_FOH_TOLERANCE
+#define HEXA_FOH_TOLERANCE 1e-9
+#endif
+
 /* The discretisation at dt: from the cache, else computed into the oldest slot. */
 static const hexa_foh *matrices(hexa_cueing *c, double dt)
 {
     for (int k = 0; k < HEXA_FOH_CACHE; ++k)
-        if (c->foh[k].dt == dt)
+        if (fabs(c->foh[k].dt - dt) <= HEXA_FOH_TOLERANCE * dt)
             return &c->foh[k];
     hexa_foh *slot = &c->foh[c->foh_next];
     c->foh_next = (c->foh_next + 1) % HEXA_FOH_CACHE;

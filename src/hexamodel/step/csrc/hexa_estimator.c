@@ -8,9 +8,12 @@
    such as t0 + k h (estimation._ROUNDING). */
 #define ROUNDING (8 * 2.220446049250313e-16)
 
-static int ring(int index)
+/* The ring index `steps` after `index`, computed wide: no overflow even for the indices of
+   a state restored from outside. */
+static int ring(int index, long long steps)
 {
-    return ((index % HEXA_WINDOW) + HEXA_WINDOW) % HEXA_WINDOW;
+    const long long at = ((long long)index + steps) % HEXA_WINDOW;
+    return (int)(at < 0 ? at + HEXA_WINDOW : at);
 }
 
 size_t hexa_estimator_size(void)
@@ -100,7 +103,7 @@ static void prepare_uniform(hexa_estimator *e, double step)
     hexa_derivative_weights(HEXA_WINDOW, offsets, HEXA_DEGREE, ordered);
     for (int newest = 0; newest < HEXA_WINDOW; ++newest)
         for (int k = 0; k < HEXA_WINDOW; ++k) {
-            const int row = ring(newest - HEXA_WINDOW + 1 + k);
+            const int row = ring(newest, 1 + k - HEXA_WINDOW);
             e->uniform_weights[newest][0][row] = ordered[0][k];
             e->uniform_weights[newest][1][row] = ordered[1][k];
         }
@@ -143,11 +146,11 @@ static int update_general(hexa_estimator *e, double time, const double pose[6], 
             return -1;
         }
         e->count -= 1; /* the repeated time replaces the newest sample */
-        e->newest = ring(e->newest - 1);
+        e->newest = ring(e->newest, -1);
         e->step = NAN;
         e->equal_steps = 0;
     }
-    e->newest = ring(e->newest + 1);
+    e->newest = ring(e->newest, 1);
     store(e, time, pose);
     if (e->count == HEXA_WINDOW) {
         for (int k = 1; k < HEXA_WINDOW; ++k)
@@ -186,7 +189,7 @@ static int update_general(hexa_estimator *e, double time, const double pose[6], 
     for (int axis = 0; axis < 6; ++axis) {
         double r = 0.0, a = 0.0;
         for (int k = 0; k < count; ++k) {
-            const double value = e->poses[ring(e->newest - count + 1 + k)][axis];
+            const double value = e->poses[ring(e->newest, 1 + k - (long long)count)][axis];
             r += weights[0][k] * value;
             a += weights[1][k] * value;
         }
@@ -203,14 +206,14 @@ int hexa_estimator_update(hexa_estimator *e, double time, const double pose[6], 
         const double offset = time - e->last - e->step;
         if (fabs(offset) <= e->tolerance || fabs(offset) <= ROUNDING * fabs(time)) {
             /* A full window of equal steps continues: precomputed weights, ring only. */
-            e->newest = ring(e->newest + 1);
+            e->newest = ring(e->newest, 1);
             store(e, time, pose);
             weighted(e, rate, acceleration);
             return 0;
         }
         /* Leave the steady state: the time-ordered times again, from the ring. */
         for (int k = 0; k < HEXA_WINDOW; ++k)
-            e->times[k] = e->ring_times[ring(e->newest - HEXA_WINDOW + 1 + k)];
+            e->times[k] = e->ring_times[ring(e->newest, 1 + k - HEXA_WINDOW)];
         e->count = HEXA_WINDOW;
         e->steady = 0;
     }

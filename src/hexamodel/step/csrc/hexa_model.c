@@ -1,7 +1,9 @@
 /* The FMU's step (hexamodel/fmi/slave/HexaPlatform.py's exit_initialization_mode and do_step) in C. */
 #include "hexa_model.h"
 
+#include <limits.h>
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "hexa_config.h"
@@ -47,6 +49,9 @@ static int evaluate(const hexa_model *model, const double pose[6], const double 
     return ok;
 }
 
+static int list_not_finite(const double *values, const char *const *names, int count,
+                           char *text, size_t size);
+
 static int fail_init(hexa_model *model, hexa_outputs *outputs, char *message, size_t size)
 {
     set_message(message, size, model->failure);
@@ -71,14 +76,25 @@ int hexa_model_init(hexa_model *model, const hexa_config *config, const hexa_inp
                     config->input_mode);
         return fail_init(model, outputs, message, size);
     }
-    if (config->input_mode == 1) {
-        if (hexa_washout_check(config->washout, &platform, reason, sizeof reason) != 0) {
-            hexa_append(model->failure, sizeof model->failure,
-                        "initialisation failed: bad washout parameter: %s", reason);
-            return fail_init(model, outputs, message, size);
-        }
-        hexa_cueing_init(&model->cueing, &platform, config->washout);
+    /* Every parameter is checked whatever the mode (the washout's too in pose mode). */
+    if (hexa_washout_check(config->washout, &platform, reason, sizeof reason) != 0) {
+        hexa_append(model->failure, sizeof model->failure,
+                    "initialisation failed: bad washout parameter: %s", reason);
+        return fail_init(model, outputs, message, size);
     }
+    /* The inputs this mode uses, as a step checks them. */
+    const int cueing = config->input_mode == 1;
+    const int used = cueing ? HEXA_AIRCRAFT_INPUTS
+                            : config->derivatives_from_inputs ? HEXA_POSE_INPUTS : 6;
+    if (list_not_finite(cueing ? inputs->aircraft : inputs->pose_inputs,
+                        cueing ? aircraft_names : input_names, used, reason, sizeof reason)
+        > 0) {
+        hexa_append(model->failure, sizeof model->failure,
+                    "initialisation failed: input not finite: %s", reason);
+        return fail_init(model, outputs, message, size);
+    }
+    if (cueing)
+        hexa_cueing_init(&model->cueing, &platform, config->washout);
     model->ready = 1;
     model->input_mode = config->input_mode;
     model->derivatives_from_inputs = config->derivatives_from_inputs != 0;
@@ -128,11 +144,14 @@ static int step_failed(char *message, size_t size, double t, const char *reason)
     return -1;
 }
 
+/* The count is unsigned 64-bit (no overflow in any run); the FMI Integer shows it saturated
+   at INT_MAX (2^31 - 1 steps: 25 days at 1 kHz). */
 static void count_violation(hexa_model *model, hexa_outputs *outputs, int ok)
 {
-    if (!ok)
+    if (!ok && model->violations < UINT64_MAX)
         model->violations += 1;
-    outputs->violations = model->violations;
+    outputs->violations = model->violations > (uint64_t)INT_MAX ? INT_MAX
+                                                                : (int)model->violations;
 }
 
 static int step_pose(hexa_model *model, double t, const hexa_inputs *inputs,
@@ -171,11 +190,9 @@ static int step_cueing(hexa_model *model, double t, double h, const hexa_inputs 
         hexa_append(reason, sizeof reason, "%s", text);
         return step_failed(message, size, t, reason);
     }
-    /* The washout's sample spacing: time since the previous communication point. */
-    const int first = !model->has_last_time;
-    const double dt = first || !(t > model->last_time) ? h : t - model->last_time;
-    model->has_last_time = 1;
-    model->last_time = t;
+    /* The washout's sample spacing is the communication step the host passes (not a
+       difference of times, which depends on how the host accumulates them). */
+    const double dt = h;
     hexa_cueing_result result;
     if (hexa_cueing_step(&model->cueing, inputs->aircraft, dt, &result) != 0) {
         char value[32];

@@ -49,20 +49,23 @@ typedef struct {
 typedef struct hexa_model hexa_model;
 size_t hexa_model_size(void);
 
-/* Validate `config` (every check the Python core makes, the message naming the parameter and
-   why, e.g. "actuator.max_length = 1.5 m is below actuator.min_length = 1.606 m"), set the
-   model up and compute the outputs after initialisation exactly as the pythonfmu slave does
-   after exitInitializationMode: pose mode: the legs at the initial inputs (rates zero unless
-   derivatives_from_inputs); input_mode 1: the platform at rest at neutral, cues of an aircraft
-   at rest. Returns 0, or -1 with `message` (NUL-terminated, at most `size` bytes) set. */
+/* Validate `config` (every check the Python core makes, the washout's in both modes, the
+   message naming the parameter and why, e.g. "actuator.max_length = 1.5 m is below
+   actuator.min_length = 1.606 m") and the inputs this mode uses (finite, as a step checks
+   them), set the model up and compute the outputs after initialisation exactly as the
+   pythonfmu slave does after exitInitializationMode: pose mode: the legs at the initial
+   inputs (rates zero unless derivatives_from_inputs); input_mode 1: the platform at rest at
+   neutral, cues of an aircraft at rest. Returns 0, or -1 with `message` (NUL-terminated, at
+   most `size` bytes) set. */
 int hexa_model_init(hexa_model *model, const hexa_config *config, const hexa_inputs *inputs,
                     hexa_outputs *outputs, char *message, size_t size);
 
 /* One communication step doStep(t, h), the pythonfmu slave's semantics: pose mode evaluates
    the legs at the inputs of time t (derivatives from the inputs or from the causal estimator);
-   input_mode 1 feeds the washout the aircraft inputs at t, with the sample spacing t - t_prev
-   (h at the first step or when t does not advance), then the safety layer, the cues and the
-   legs along the command. A NaN or infinite value in an input that this mode uses fails the
+   input_mode 1 feeds the washout the aircraft inputs at t with the sample spacing h, then the
+   safety layer, the cues and the legs along the command. (FMI's rules on t and h are the FMI
+   layer's to check.) limits.violations counts in 64 bits and is reported saturated at
+   INT_MAX. A NaN or infinite value in an input that this mode uses fails the
    step (returns -1, message naming the input(s), their values and t; the state is unchanged).
    Returns 0 on success. */
 int hexa_model_step(hexa_model *model, double t, double h, const hexa_inputs *inputs,

@@ -2,6 +2,8 @@
 #ifndef HEXA_MODEL_STATE_H
 #define HEXA_MODEL_STATE_H
 
+#include <stdint.h>
+
 #include "hexa_cueing.h"
 #include "hexa_estimator.h"
 #include "hexa_model.h"
@@ -13,9 +15,7 @@ struct hexa_model {
     int input_mode, derivatives_from_inputs;
     double constants[HEXASTEP_CONSTANTS];
     double neutral_height, gravity;
-    int violations;                    /* steps so far with the limits broken */
-    int has_last_time;                 /* input_mode 1: a previous communication point */
-    double last_time;
+    uint64_t violations;               /* steps so far with the limits broken */
     hexa_estimator estimator;          /* pose mode without derivative inputs */
     hexa_cueing cueing;                /* input_mode 1 */
 };
