@@ -12,6 +12,7 @@ pytest.importorskip("fmpy")
 pytest.importorskip("pythonfmu")
 from fmpy.fmi1 import FMICallException  # noqa: E402
 from fmpy.validation import validate_fmu  # noqa: E402
+from fmu_support import ON_CI  # noqa: E402
 from standalone_support import (  # noqa: E402
     OUTPUTS,
     STEP,
@@ -350,6 +351,18 @@ def test_build_is_warning_free(tmp_path):
                                env=checkout_env())
     assert completed.returncode == 0, completed.stderr
     assert completed.stderr == ""
+
+
+def test_two_builds_are_byte_identical(standalone_fmus, tmp_path):
+    """Archives and binaries alike (fixed dates, sorted names; mingw writes no link time and
+    takes the default image base, not one hashed from the temporary output path), whatever
+    the folder they are built in."""
+    platforms = standalone.platforms_of(standalone_fmus["2.0"])
+    again = standalone.build_fmus(tmp_path / "again", platforms)  # FMI 2.0's folder names
+    for version, fmu in standalone_fmus.items():
+        assert again[version].read_bytes() == fmu.read_bytes(), version
+    if ON_CI:
+        assert platforms == ["linux64", "win64"]
 
 
 def test_the_header_is_generated_not_stored():

@@ -76,8 +76,11 @@ _FMI3_TYPES = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean"}
 PLATFORMS = {
     "linux64": ("linux64", "x86_64-linux", ".so", "gcc",
                 ["-fPIC", "-Wl,--no-undefined"], ["-lm"]),
+    # The same DLL from every build: no link time in the PE header, and the default image
+    # base rather than one hashed from the output's (temporary) path.
     "win64": ("win64", "x86_64-windows", ".dll", "x86_64-w64-mingw32-gcc",
-              ["-static-libgcc", "-Wl,--no-undefined"], []),
+              ["-static-libgcc", "-Wl,--no-undefined", "-Wl,--no-insert-timestamp",
+               "-Wl,--disable-auto-image-base"], []),
 }
 #: Bit-reproducible floating point: no fast-math, no fused multiply-adds (as the core's numpy).
 CFLAGS = ["-std=c99", "-O2", "-shared", "-fvisibility=hidden", "-fno-fast-math",
