@@ -73,8 +73,9 @@ def null_c_fmu(dest: Path) -> Path:
     model = dest / "null_model.c"
     model.write_text(NULL_MODEL)
     fmi = standalone.FMI_SOURCE_DIR
+    step = standalone.STEP_SOURCE_DIR
     sources = [fmi / "fmi2.c", fmi / "hexa_fmu.c", fmi / "hexa_fmu.h", header, model,
-               standalone.STEP_SOURCE_DIR / "hexa_model.h"]
+               step / "hexa_model.h", step / "hexa_format.c", step / "hexa_format.h"]
     binary = dest / f"{standalone.FMI2_IDENTIFIER}.so"
     standalone.compile_binary(sources, binary, "linux64")
     fmu = dest / "NullC.fmu"
