@@ -1,8 +1,9 @@
-/* limits.violations near its ends: the step library counts in 64 bits and reports the FMI
-   Integer saturated at INT_MAX (2^31 - 1 steps is 25 days at 1 kHz, too long to run), without
-   any overflow (run under UBSan). Built with the step library's sources; it sets the count
-   through the model's internal state (hexa_model_state.h), as a restored FMU state would.
-   Prints one line per step and exits 0 when every count is as expected. */
+/* The step library on the extremes a restored state can hold (run under UBSan and valgrind):
+   limits.violations near its ends, counted in 64 bits and reported as the FMI Integer
+   saturated at INT_MAX (2^31 - 1 steps is 25 days at 1 kHz, too long to run), and the causal
+   estimator's ring index at INT_MAX, all without an overflow. Built with the step library's
+   sources; it sets them through the model's internal state (hexa_model_state.h), as a
+   restored FMU state would. Prints one line per check and exits 0 when all hold. */
 #include <limits.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -55,5 +56,20 @@ int main(void)
     model.violations = UINT64_MAX - 1;
     violating_step(&model, 3, UINT64_MAX, INT_MAX);
     violating_step(&model, 4, UINT64_MAX, INT_MAX);  /* the count itself stops too */
+
+    /* The estimator (estimated rates) in its steady state, its ring index at INT_MAX: the
+       next sample's index wraps into the ring without overflowing. */
+    config.derivatives_from_inputs = 0;
+    if (hexa_model_init(&model, &config, &inputs, &outputs, message, sizeof message) != 0)
+        return 1;
+    for (int k = 0; k < 10; ++k)
+        hexa_model_step(&model, 1e-3 * k, 1e-3, &inputs, &outputs, message, sizeof message);
+    model.estimator.newest = INT_MAX;
+    const int status = hexa_model_step(&model, 1e-2, 1e-3, &inputs, &outputs, message,
+                                       sizeof message);
+    const int good = status == 0 && model.estimator.steady && model.estimator.newest >= 0
+                     && model.estimator.newest < HEXA_WINDOW;
+    printf("%s ring index after INT_MAX: %d\n", good ? "ok" : "FAIL", model.estimator.newest);
+    failures += !good;
     return failures == 0 ? 0 : 1;
 }
