@@ -81,6 +81,9 @@ class FmuSession:
     start_values : dict, optional
         Parameter name -> value, set before initialisation.
     instance_name : str
+    start_time : float
+        [s]: the first ``doStep`` must start here (FMI's calling rules; the FMUs refuse
+        another).
 
     Notes
     -----
@@ -90,7 +93,7 @@ class FmuSession:
     """
 
     def __init__(self, fmu: str | Path, start_values: dict | None = None,
-                 instance_name: str = "platform") -> None:
+                 instance_name: str = "platform", start_time: float = 0.0) -> None:
         from fmpy import extract, read_model_description
         from fmpy.fmi2 import (
             FMU2Slave,
@@ -124,7 +127,7 @@ class FmuSession:
         self.fmu.instantiate(callbacks=self._callbacks, loggingOn=True)
         try:
             self.fmu.setDebugLogging(True, [])  # no categories named: all of them
-            self.fmu.setupExperiment(startTime=0.0)
+            self.fmu.setupExperiment(startTime=float(start_time))
             self.fmu.enterInitializationMode()
             for name, value in (start_values or {}).items():
                 if types[name] == "Boolean":
@@ -189,7 +192,7 @@ def co_simulate(fmu: str | Path, trajectory: Trajectory, start_values: dict | No
     """
     values = dict(start_values or {})
     values["derivatives_from_inputs"] = bool(exact_derivatives)
-    session = FmuSession(fmu, values)
+    session = FmuSession(fmu, values, start_time=float(trajectory.time[0]))
     try:
         names = list(INPUTS[:6])
         signals = [trajectory.relative_pose]
