@@ -32,10 +32,14 @@ def test_the_drive_group_and_sizing_appear_with_a_drive(window, qtbot):
     panel.leaf("drive.continuous_torque").setValue(0.5)
     assert window.session.platform.drive.continuous_torque == 0.5
     assert window.drive.verdict.text().startswith("Drive NOT sized: RMS torque")
-    # the core refuses an efficiency above 1, and the tree says so
-    with pytest.raises(ValueError) as refusal:
-        window.session.platform.replace(**{"drive.screw_efficiency": 1.5})
+    # the field stops at an efficiency of 1 (the table's bound); the core refuses 0, and the
+    # tree says so
     panel.leaf("drive.screw_efficiency").setValue(1.5)
+    assert window.session.platform.drive.screw_efficiency == 1.0
+    panel.leaf("drive.screw_efficiency").setValue(0.9)
+    with pytest.raises(ValueError) as refusal:
+        window.session.platform.replace(**{"drive.screw_efficiency": 0.0})
+    panel.leaf("drive.screw_efficiency").setValue(0.0)
     qtbot.waitUntil(lambda: not panel.busy)
     assert window.session.platform.drive.screw_efficiency == 0.9
     assert panel.message("drive.screw_efficiency") == str(refusal.value)
