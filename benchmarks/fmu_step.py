@@ -8,7 +8,7 @@ in interleaved rounds (the best round of each is kept):
 
 - the empty pythonfmu FMU (``benchmarks/EmptyPlatform.py``): HexaPlatform's interface shape,
   ``doStep`` returns at once: pythonfmu's and FMPy's own per-call cost;
-- a do-nothing C FMU: the standalone FMU's FMI layer and variables (``hexamodel/fmi/csrc``)
+- a do-nothing C FMU: the standalone FMU's FMI layer and variables (``fmu_src/``)
   over a step that does nothing: FMPy's own per-call cost with a C FMU;
 - ``HexaPlatformC.fmu``, the standalone C FMU (FMI 2.0, :mod:`hexamodel.fmi.standalone`);
 - ``HexaPlatform.fmu`` (pythonfmu) as built here (with the compiled step library when a C
@@ -73,8 +73,9 @@ def null_c_fmu(dest: Path) -> Path:
     model = dest / "null_model.c"
     model.write_text(NULL_MODEL)
     fmi = standalone.FMI_SOURCE_DIR
+    step = standalone.STEP_SOURCE_DIR
     sources = [fmi / "fmi2.c", fmi / "hexa_fmu.c", fmi / "hexa_fmu.h", header, model,
-               standalone.STEP_SOURCE_DIR / "hexa_model.h"]
+               step / "hexa_model.h", step / "hexa_format.c", step / "hexa_format.h"]
     binary = dest / f"{standalone.FMI2_IDENTIFIER}.so"
     standalone.compile_binary(sources, binary, "linux64")
     fmu = dest / "NullC.fmu"

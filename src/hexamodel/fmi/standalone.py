@@ -4,11 +4,12 @@ From the one variable table (:data:`hexamodel.fmi.variables.VARIABLES`) this mod
 FMI 2.0 and FMI 3.0 model descriptions, FMI 3.0's ``buildDescription.xml`` and the C header
 ``hexa_variables.h`` (value reference -> name, type, group, slot, start; generated at build
 time, never stored), so that the C side holds no hand-written copy of the table;
-:func:`build_fmus` compiles the FMI entry points (``fmi/csrc``: ``fmi2.c``/``fmi3.c`` over
-``hexa_fmu.c``) with the C step library (``step/csrc``, ``hexa_model.h``) for linux64 and, where
-``x86_64-w64-mingw32-gcc`` is found, win64, and zips ``HexaPlatformC.fmu`` (FMI 2.0) and
-``HexaPlatformC3.fmu`` (FMI 3.0), sources included, so that an importer can also rebuild the
-binary for its own platform (FMPy's ``build_platform_binary``, for one).
+:func:`build_fmus` compiles the FMI entry points (``fmu_src/``: ``fmi2.c``/``fmi3.c`` over
+``hexa_fmu.c``, :mod:`hexamodel.fmi.sources`) with the C step library (``step/csrc``,
+``hexa_model.h``) for linux64 and, where ``x86_64-w64-mingw32-gcc`` is found, win64, and
+zips ``HexaPlatformC.fmu`` (FMI 2.0) and ``HexaPlatformC3.fmu`` (FMI 3.0), sources included,
+so that an importer can also rebuild the binary for its own platform (FMPy's
+``build_platform_binary``, for one).
 
 Value references follow the table order (those of the pythonfmu ``HexaPlatform.fmu``); FMI
 3.0's independent variable ``time`` comes after the table. The FMI headers are FMPy's
@@ -22,7 +23,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import re
 import shutil
@@ -35,13 +35,14 @@ from pathlib import Path
 from xml.etree.ElementTree import Element, SubElement, indent, tostring
 
 from hexamodel.fmi import variables as TABLE
+from hexamodel.fmi.sources import FMU_SOURCE_DIR
 from hexamodel.model.parameter_table import PARAMETERS
 from hexamodel.model.washout_parameters import WASHOUT_PARAMETERS
 from hexamodel.step import contract
 from hexamodel.step.native import SOURCE_DIR as STEP_SOURCE_DIR
 
-#: The FMI layer's C sources (package data).
-FMI_SOURCE_DIR = Path(__file__).resolve().parent / "csrc"
+#: The FMI layer's C sources (``fmu_src/``; in a wheel, inside the package).
+FMI_SOURCE_DIR = FMU_SOURCE_DIR
 FMI2_IDENTIFIER = "HexaPlatformC"
 FMI3_IDENTIFIER = "HexaPlatformC3"
 MODEL_NAME = "HexaPlatform"
@@ -75,8 +76,11 @@ _FMI3_TYPES = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean"}
 PLATFORMS = {
     "linux64": ("linux64", "x86_64-linux", ".so", "gcc",
                 ["-fPIC", "-Wl,--no-undefined"], ["-lm"]),
+    # The same DLL from every build: no link time in the PE header, and the default image
+    # base rather than one hashed from the output's (temporary) path.
     "win64": ("win64", "x86_64-windows", ".dll", "x86_64-w64-mingw32-gcc",
-              ["-static-libgcc", "-Wl,--no-undefined"], []),
+              ["-static-libgcc", "-Wl,--no-undefined", "-Wl,--no-insert-timestamp",
+               "-Wl,--disable-auto-image-base"], []),
 }
 #: Bit-reproducible floating point: no fast-math, no fused multiply-adds (as the core's numpy).
 CFLAGS = ["-std=c99", "-O2", "-shared", "-fvisibility=hidden", "-fno-fast-math",
@@ -96,29 +100,6 @@ def instantiation_token(table, fmi_version: str) -> str:
     """A GUID that changes whenever the variable table or the FMI version does."""
     text = repr((fmi_version, table.VARIABLES))
     return "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, "hexamodel:" + text)) + "}"
-
-
-def _number(value: float) -> str:
-    if not math.isfinite(value):
-        raise ValueError(f"start value {value!r} is not finite")
-    return repr(float(value))
-
-
-def _start(variable) -> str:
-    if variable.type == "Boolean":
-        return "true" if variable.start else "false"
-    if variable.type == "Integer":
-        return str(int(variable.start))
-    return _number(variable.start)
-
-
-def _units(table, extra=()) -> Element:
-    definitions = Element("UnitDefinitions")
-    used = list(dict.fromkeys([v.unit for v in table.VARIABLES if v.unit] + list(extra)))
-    for unit in used:
-        SubElement(SubElement(definitions, "Unit", name=unit), "BaseUnit",
-                   {base: str(power) for base, power in table.base_units(unit).items()})
-    return definitions
 
 
 def _log_categories() -> Element:
@@ -155,22 +136,17 @@ def model_description_2(table, sources: list[str]) -> bytes:
     files = SubElement(cosim, "SourceFiles")
     for name in sources:
         SubElement(files, "File", name=name)
-    root.append(_units(table))
+    root.append(table.unit_definitions())
     root.append(_log_categories())
-    SubElement(root, "DefaultExperiment", startTime="0.0", stopTime=_number(STOP_TIME),
-               stepSize=_number(STEP_SIZE))
+    SubElement(root, "DefaultExperiment", startTime="0.0", stopTime=TABLE.number(STOP_TIME),
+               stepSize=TABLE.number(STEP_SIZE))
     variables = SubElement(root, "ModelVariables")
     outputs = []
     for vr, v in enumerate(table.VARIABLES):
         scalar = SubElement(variables, "ScalarVariable", {
             "name": v.name, "valueReference": str(vr), "description": v.description,
             "causality": v.causality, "variability": v.variability})
-        attributes = {}
-        if v.start is not None:
-            attributes["start"] = _start(v)
-        if v.unit:
-            attributes["unit"] = v.unit
-        SubElement(scalar, v.type, attributes)
+        SubElement(scalar, v.type, table.attributes(v))
         if v.causality == "output":
             outputs.append(vr + 1)  # FMI 2.0 refers to variables by their 1-based index
     structure = SubElement(root, "ModelStructure")
@@ -190,10 +166,10 @@ def model_description_3(table) -> bytes:
         "canSerializeFMUState": "true", "providesDirectionalDerivatives": "false",
         "providesAdjointDerivatives": "false", "canHandleVariableCommunicationStepSize": "true",
         "hasEventMode": "false", "providesIntermediateUpdate": "false"})
-    root.append(_units(table, extra=("s",)))
+    root.append(table.unit_definitions(extra=("s",)))
     root.append(_log_categories())
-    SubElement(root, "DefaultExperiment", startTime="0.0", stopTime=_number(STOP_TIME),
-               stepSize=_number(STEP_SIZE))
+    SubElement(root, "DefaultExperiment", startTime="0.0", stopTime=TABLE.number(STOP_TIME),
+               stepSize=TABLE.number(STEP_SIZE))
     variables = SubElement(root, "ModelVariables")
     SubElement(variables, "Float64", {
         "name": "time", "valueReference": str(len(table.VARIABLES)),
@@ -203,11 +179,7 @@ def model_description_3(table) -> bytes:
     for vr, v in enumerate(table.VARIABLES):
         attributes = {"name": v.name, "valueReference": str(vr), "description": v.description,
                       "causality": v.causality, "variability": v.variability}
-        if v.start is not None:
-            attributes["start"] = _start(v)
-        if v.unit:
-            attributes["unit"] = v.unit
-        SubElement(variables, _FMI3_TYPES[v.type], attributes)
+        SubElement(variables, _FMI3_TYPES[v.type], {**attributes, **table.attributes(v)})
         if v.causality == "output":
             outputs.append(vr)
     structure = SubElement(root, "ModelStructure")
@@ -246,7 +218,7 @@ def variables_header(table) -> str:
     for vr, v in enumerate(table.VARIABLES):
         start = 0.0 if v.start is None else float(v.start)
         rows.append(f"    {{{json.dumps(v.name)}, HEXA_{v.type.upper()}, "
-                    f"HEXA_GROUP_{v.group.upper()}, {v.slot}, {_number(start)}}}, /* {vr} */")
+                    f"HEXA_GROUP_{v.group.upper()}, {v.slot}, {TABLE.number(start)}}}, /* {vr} */")
     lines = [
         "/* Generated by hexamodel.fmi.standalone from hexamodel.fmi.variables.VARIABLES: do not",
         "   edit (written at build time, not stored).",
@@ -260,6 +232,9 @@ def variables_header(table) -> str:
         f"#define HEXA_VARIABLES {len(table.VARIABLES)}",
         "/* FMI 3.0's independent variable, after the table. */",
         f"#define HEXA_TIME_VR {len(table.VARIABLES)}",
+        "/* doStep's rule: t = t_prev + h_prev to this relative rounding",
+        "   (hexamodel.step.contract.COMMUNICATION_TOLERANCE). */",
+        f"#define HEXA_TIME_TOLERANCE {TABLE.number(contract.COMMUNICATION_TOLERANCE)}",
         "",
         "/* Variables per group: checked against hexa_model.h's sizes in hexa_fmu.c. */",
         *(f"#define HEXA_COUNT_{group.upper()} {counts[group]}" for group in GROUPS),
@@ -369,6 +344,11 @@ def build_fmus(dist: str | os.PathLike, platforms: list[str] | None = None,
     step_files = step_sources()
     if not (STEP_SOURCE_DIR / "hexa_model.h").is_file():
         raise OSError(f"{STEP_SOURCE_DIR}: no step library (hexa_model.h and its C files)")
+    missing = [name for name in (*ENTRY_POINTS.values(), *COMMON_SOURCES)
+               if not (FMI_SOURCE_DIR / name).is_file()]
+    if missing:
+        raise OSError(f"{FMI_SOURCE_DIR}: the FMI layer's sources are missing "
+                      f"({', '.join(missing)})")
     platforms = available_platforms() if platforms is None else list(platforms)
     if not platforms:
         raise OSError("no C compiler for any platform (gcc for linux64, "
