@@ -1,10 +1,15 @@
-"""Washout tuning (hexamodel.analysis.tuning, hexamodel tune): a real, short run on a local
+"""Cueing tuning (hexamodel.analysis.tuning, hexamodel tune): a real, short run on a local
 Dask cluster beats the default on its flights within the limits, holds on a flight it did not
-see, and resumes to the run it would have been."""
+see, and resumes to the run it would have been; a window is judged from the flight's state,
+not from rest; the limit-activity constraint is the worst flight's; the MPC is tuned the same
+way (its fallbacks count as limit activity)."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import math
+import sys
 
 import numpy as np
 import pytest
@@ -16,12 +21,15 @@ pytest.importorskip("jsbsim")
 from hexamodel import Platform, WashoutParameters  # noqa: E402
 from hexamodel.analysis import tuning  # noqa: E402
 from hexamodel.analysis.cluster import local_cluster  # noqa: E402
+from hexamodel.analysis.simulation import simulate  # noqa: E402
 from hexamodel.cueing.aircraft import AircraftMotion  # noqa: E402
-from hexamodel.cueing.perception import perceive, score_cues  # noqa: E402
-from hexamodel.cueing.pipeline import cue  # noqa: E402
+from hexamodel.cueing.perception import Perceived, perceive, score_cues  # noqa: E402
+from hexamodel.cueing.pipeline import MotionCueing, cue  # noqa: E402
+from hexamodel.io.aircraft_files import read_aircraft_motion  # noqa: E402
+from hexamodel.trajectories.trajectory import Trajectory  # noqa: E402
 
 #: The AH-1S flight test's variants part at 120 s (fly-off); 110-170 s holds the end of the
-#: hover and the first 50 s of each variant's own flight.
+#: hover and the first 50 s of each variant's own flight (cued from 80 s: the run-in).
 WINDOW = {"start": 110.0, "duration": 60.0, "step": 0.01}
 TRAINING = ("ah1s_flight_test:1", "ah1s_flight_test:2")
 HELD_OUT = ("ah1s_flight_test:3",)
@@ -57,29 +65,40 @@ def problem_for(flights):
                                 flights)
 
 
-def test_objective_is_the_sum_of_the_perception_totals(flights):
-    problem = problem_for(flights)
-    evaluation = problem.evaluate(problem.start_x)
+@pytest.fixture(scope="module")
+def start_evaluation(flights):
+    return problem_for(flights).start_evaluation
+
+
+def test_objective_is_the_sum_of_the_perception_totals(flights, start_evaluation):
+    evaluation = start_evaluation
     platform = Platform.default()
     totals = []
     for flight in flights:
-        m = flight.motion
+        m, k = flight.motion, flight.first        # cued from the run-in, scored from k on
+        assert m.time[0] == pytest.approx(80.0) and m.time[k] == pytest.approx(110.0)
         result = cue(platform, m, WashoutParameters())
-        score = score_cues(perceive(m.specific_force, m.angular_rate, m.step, platform.gravity),
-                           perceive(result.cue_specific_force, result.cue_angular_rate, m.step,
-                                    platform.gravity), m.step)
+        score = score_cues(window(perceive(m.specific_force, m.angular_rate, m.step,
+                                           platform.gravity), k),
+                           window(perceive(result.cue_specific_force, result.cue_angular_rate,
+                                           m.step, platform.gravity), k), m.step)
         totals.append(score.total)
     assert [s.total for s in evaluation.flights] == pytest.approx(totals, rel=1e-12)
     assert evaluation.objective == pytest.approx(sum(totals), rel=1e-12)
     assert evaluation.feasible
 
 
+def window(perceived, k):
+    return Perceived(perceived.specific_force[k:], perceived.angular_rate[k:])
+
+
 def test_cached_flights_are_the_flights(flights, cache):
     again = tuning.load_flights(TRAINING, **WINDOW, cache=cache)   # read back, not flown
     for a, b in zip(flights, again, strict=True):
         np.testing.assert_array_equal(a.motion.specific_force, b.motion.specific_force)
+    # The whole flights are kept, from 0 s, and every window is cut from them.
     assert sorted(p.name for p in cache.iterdir())[:2] == [
-        "ah1s_flight_test-v1-110-170s-0.01.csv", "ah1s_flight_test-v2-110-170s-0.01.csv"]
+        "ah1s_flight_test-v1-0-170s-0.01.csv", "ah1s_flight_test-v2-0-170s-0.01.csv"]
     # The variants really differ in this window (they share their first 120 s).
     assert not np.allclose(flights[0].motion.specific_force, flights[1].motion.specific_force)
 
@@ -90,8 +109,12 @@ def test_a_short_run_beats_the_default_by_20_percent_within_the_limits(flights, 
     calls = []
     result = tuning.optimise(problem, tuning.DaskEvaluator(client, problem),
                              tuning.SearchOptions(trials=40, seed=1), storage=tmp_path,
-                             progress=lambda done, total, best: calls.append((done, total)))
-    assert calls[-1] == (40, 40)
+                             progress=lambda done, total, best: calls.append((done, total,
+                                                                              best)))
+    assert calls[-1][:2] == (40, 40)
+    # The best known is the start's from the first set on (not nan until a batch is told).
+    assert calls[0][2] == result.start.objective
+    assert [c[2] for c in calls] == sorted((c[2] for c in calls), reverse=True)
     assert len(result.history) == 40
     np.testing.assert_array_equal(result.history[0].x, problem.start_x)  # the start first
     # At least 20 % better on the training flights (measured: 21.2 %) ...
@@ -155,10 +178,12 @@ def test_a_resumed_run_ends_where_the_uninterrupted_one_does(flights, client, tm
                         storage=tmp_path / "cut", resume=True)
 
 
-def test_the_command_line(flights, cache, tmp_path, capsys):
+def test_the_command_line(flights, tmp_path, capsys):
     from hexamodel.cli import main
+    from hexamodel.io.aircraft_files import write_aircraft_motion
 
-    csv = sorted(cache.glob("*-v1-*.csv"))[0]
+    csv = tmp_path / "hover.csv"                # 10 s of the first window, scored whole
+    write_aircraft_motion(csv, cut(flights[0].window, 110.0, 120.0))
     out = tmp_path / "run"
     code = main(["tune", "--motion", str(csv), "--trials", "3", "--batch", "3", "--workers",
                  "1", "--seed", "2", "--axis-weight", "r=2", "--out", str(out), "--no-plot"])
@@ -196,3 +221,250 @@ def test_free_parameters_are_validated(tmp_path):
                                                                 np.zeros((3, 3)),
                                                                 np.zeros((3, 3))))],
                              axis_weights={"f_w": 1.0})
+
+
+# -- windows: judged from the flight's state ------------------------------------------------
+
+G = 9.80665
+
+
+def usage_series(platform, motion, parameters=None, begin=-math.inf):
+    """Each leg limit's usage per sample of ``motion`` from ``begin`` on, cued from rest at
+    its first sample, computed here from the cueing and the legs (not by the tuning)."""
+    result = cue(platform, motion, parameters)
+    k = int(np.searchsorted(motion.time, begin - 1e-9))
+    legs = simulate(platform, Trajectory.from_relative(motion.time[k:], result.pose[k:],
+                                                       result.velocity[k:],
+                                                       result.acceleration[k:],
+                                                       platform.neutral_pose, "flight"))
+    a = platform.actuator
+    middle = 0.5 * (a.min_length + a.max_length)
+    return {"stroke": np.max(np.abs(legs.lengths - middle), axis=1) / (0.5 * a.stroke),
+            "speed": np.max(np.abs(legs.velocities), axis=1) / a.max_velocity,
+            "force": np.max(np.abs(legs.forces), axis=1) / a.max_force}
+
+
+def cut(motion, begin, end=math.inf):
+    keep = (motion.time >= begin - 1e-9) & (motion.time <= end + 1e-9)
+    return AircraftMotion(motion.time[keep], motion.specific_force[keep],
+                          motion.angular_rate[keep])
+
+
+def synthetic_flight():
+    """60 s at 100 Hz from rest: a sustained sway force ramped in over 1-3 s (a turn held),
+    and one sharp surge pulse at 50-50.3 s, the flight's peak leg speed."""
+    t = np.arange(6001) * 0.01
+    force = np.zeros((t.size, 3))
+    force[:, 2] = -G
+    force[:, 1] = 1.5 * np.clip((t - 1.0) / 2.0, 0.0, 1.0)
+    force[(t >= 50.0) & (t < 50.3), 0] = 4.0
+    rate = np.zeros((t.size, 3))
+    rate[:, 2] = 0.02 * np.sin(0.5 * t)
+    return AircraftMotion(t, force, rate)
+
+
+def test_a_windows_peak_usage_is_the_flights():
+    platform = Platform.default()
+    flight = synthetic_flight()                 # at rest at 0 s: cued from there, the truth
+    truth = usage_series(platform, flight)
+    peak = int(np.argmax(truth["speed"]))
+    assert 50.0 <= flight.time[peak] <= 50.6    # the pulse is the flight's peak leg speed
+    start_x = problem_for([tuning.Flight("x", flight)]).start_x
+
+    def reported(begin, end, run_in):
+        motion = cut(flight, begin - run_in, end)
+        problem = problem_for([tuning.Flight("w", motion, start=begin if run_in else None)])
+        return problem.evaluate(start_x).flights[0].usage
+
+    for end, holds_peak in ((55.0, True), (48.0, False)):
+        inside = (flight.time >= 40.0 - 1e-9) & (flight.time <= end + 1e-9)
+        got = reported(40.0, end, run_in=tuning.RUN_IN)     # cued from 10 s
+        for name in tuning.LIMITS:           # what the flight does in the window, no more
+            assert got[name] == pytest.approx(float(np.max(truth[name][inside])), rel=1e-4)
+        assert (got["speed"] == pytest.approx(float(truth["speed"][peak]), rel=1e-4)) \
+            is holds_peak
+    # Cued from rest at the window's start instead, the window without the pulse reports
+    # its own start-up transient as if it were the flight's (the bug this run-in removes).
+    quiet = (flight.time >= 40.0 - 1e-9) & (flight.time <= 48.0 + 1e-9)
+    from_rest = reported(40.0, 48.0, run_in=0.0)
+    assert from_rest["speed"] > 3.0 * float(np.max(truth["speed"][quiet]))
+
+
+def test_the_flight_test_windows_are_judged_from_the_flights_state(flights, cache,
+                                                                    start_evaluation):
+    """The issue's case: cut at 110 s and cued from rest, both variants reported the same
+    speed and force usage (their start-up transient at 110.5 s); from the run-in each reports
+    its own flight's, as cued from the ground at 0 s."""
+    platform = Platform.default()
+    scores = start_evaluation.flights
+    for flight, score in zip(flights, scores, strict=True):
+        whole = read_aircraft_motion(sorted(cache.glob(f"*-v{flight.name[-1]}-0-170s-*.csv"))[0])
+        assert whole.time[0] == 0.0
+        truth = usage_series(platform, whole, begin=110.0)
+        for name in tuning.LIMITS:
+            assert score.usage[name] == pytest.approx(float(np.max(truth[name])), rel=1e-5)
+    assert scores[1].usage["speed"] > 3.0 * scores[0].usage["speed"]
+
+
+def test_a_flights_window_is_validated():
+    motion = synthetic_flight()
+    with pytest.raises(ValueError, match="start 60 s leaves fewer than 2 samples"):
+        tuning.Flight("x", motion, start=60.0)
+    with pytest.raises(ValueError, match="start must be a finite time"):
+        tuning.Flight("x", motion, start=math.nan)
+    assert tuning.Flight("x", motion, start=10.0).first == 1000
+    assert tuning.Flight("x", motion).first == 0
+
+
+# -- the limit-activity constraint ----------------------------------------------------------
+
+
+def pulses(amplitude):
+    """10 s at 100 Hz: surge pulses of ``amplitude`` [m/s²] (beyond what the platform can
+    follow when large: the safety layer acts), cued from a 2 s run-in at rest."""
+    t = np.arange(1001) * 0.01
+    force = np.zeros((t.size, 3))
+    force[:, 2] = -G
+    force[:, 0] = amplitude * np.sign(np.sin(2 * np.pi * 0.4 * t)) * (t > 2.0)
+    return AircraftMotion(t, force, np.zeros((t.size, 3)))
+
+
+def limited_fraction(motion, parameters, start=2.0):
+    """Where the safety layer acts in the window, from the cueing itself."""
+    result = MotionCueing(Platform.default(), parameters, dt=motion.step).run(
+        motion.specific_force, motion.angular_rate)
+    return float(np.mean(result.limited[motion.time >= start - 1e-9]))
+
+
+def test_the_limit_activity_constraint_is_the_worst_flights():
+    quiet = tuning.Flight("quiet", pulses(0.5), start=2.0)
+    hard = tuning.Flight("hard", pulses(15.0), start=2.0)
+    start = WashoutParameters()
+    fraction = limited_fraction(hard.motion, start)
+    assert limited_fraction(quiet.motion, start) == 0.0 and 0.05 < fraction < 0.95
+    variables = [tuning.TuningVariable("washout.gain_x", 0.1, 1.0)]
+    for order in ((quiet, hard), (hard, quiet)):
+        # An allowed fraction: the worst flight's excess (not the mean, nor the first's).
+        problem = tuning.TuningProblem(Platform.default(), start, variables, order,
+                                       max_limited=0.01)
+        evaluation = problem.evaluate(problem.start_x)
+        assert evaluation.constraints[0] == pytest.approx(fraction - 0.01, rel=1e-12)
+        assert not evaluation.feasible
+        # By default each flight may have what the start has on it: a set that adds limit
+        # activity on one flight breaks the constraint by that flight's increase.
+        problem = tuning.TuningProblem(Platform.default(), start, variables, order)
+        more = problem.evaluate(np.array([1.0]))
+        increase = limited_fraction(hard.motion, problem.washout(np.array([1.0]))) - fraction
+        assert increase > 0.01
+        assert more.constraints[0] == pytest.approx(increase, rel=1e-12)
+        assert not more.feasible
+        # Less activity on the hard flight: the worst is then the quiet one, at its own 0.
+        less = problem.evaluate(np.array([0.1]))
+        assert limited_fraction(hard.motion, problem.washout(np.array([0.1]))) < fraction
+        assert less.constraints[0] == 0.0 and less.feasible
+
+
+# -- the MPC --------------------------------------------------------------------------------
+
+
+def test_the_mpc_variables_are_named_after_its_parameters(tmp_path):
+    from hexamodel.cueing.mpc import MpcParameters
+
+    tunable = tuning.mpc_tunable()
+    assert set(tuning.MPC_BOUNDS) <= set(tunable) | set(tuning.TUNABLE)
+    variables = tuning.default_variables(algorithm="mpc")
+    assert [v.name for v in variables] == list(tuning.MPC_BOUNDS)
+    start = MpcParameters(budget=None)
+    x = {v.name: v.high for v in variables if v.name.startswith("mpc.")}
+    changed = tuning.mpc_parameters(x, start)
+    values = tuning.mpc_values(changed, list(x))
+    assert values == x
+    assert changed.weight_attitude[:2] == start.weight_attitude[:2]   # one component only
+    path = tmp_path / "bounds.toml"
+    path.write_text('["mpc.weight_rate"]\nmin = 1.0\nmax = 50.0\n\n'
+                    '["mpc.weight_attitude[2]"]\nmin = 0.5\nmax = 5.0\n')
+    read = tuning.read_variables(path)
+    assert [(v.name, v.log, v.algorithm) for v in read] == [
+        ("mpc.weight_rate", True, "mpc"), ("mpc.weight_attitude[2]", True, "mpc")]
+    with pytest.raises(ValueError, match="mpc.solver.*not an MPC parameter that can be tuned"):
+        tuning.TuningVariable("mpc.solver", 0.0, 1.0)
+    with pytest.raises(ValueError, match=r"\['mpc.weight_rate'\] min: "):
+        tuning.TuningVariable("mpc.weight_rate", -1.0, 1.0)
+    motion = tuning.Flight("a", pulses(0.5))
+    with pytest.raises(ValueError, match="MPC parameters, tuned only with algorithm 'mpc'"):
+        tuning.TuningProblem(Platform.default(), WashoutParameters(), read, [motion])
+    # The MPC's file round-trips (its budget None is left out: the default on reading).
+    path = tmp_path / "mpc.toml"
+    path.write_text(tuning.mpc_toml(changed))
+    expected = dataclasses.replace(changed, budget=MpcParameters().budget)
+    assert tuning.read_mpc_parameters(path) == expected
+
+
+def test_an_mpc_that_always_falls_back_is_the_classical_washout_and_limited():
+    pytest.importorskip("casadi")
+    from hexamodel.cueing.mpc import MpcParameters
+
+    flights = [tuning.Flight("quiet", pulses(0.5), start=2.0),
+               tuning.Flight("hard", pulses(15.0), start=2.0)]
+    classical = problem_for(flights)
+    # budget 0: no solve is tried, every sample takes the classical washout's command.
+    mpc = tuning.TuningProblem(Platform.default(), WashoutParameters(),
+                               tuning.default_variables(algorithm="mpc"), flights,
+                               algorithm="mpc", mpc=MpcParameters(budget=0.0),
+                               max_limited=0.25)
+    got, expected = mpc.start_evaluation, classical.start_evaluation
+    assert got.objective == pytest.approx(expected.objective, rel=1e-12)
+    for a, b in zip(got.flights, expected.flights, strict=True):
+        assert a.fallback == 1.0 and b.fallback == 0.0
+        assert a.limited == 1.0                 # a fallback is limit activity
+        assert a.usage == pytest.approx(b.usage, rel=1e-12)
+    assert got.constraints[0] == pytest.approx(0.75)
+    assert not got.feasible
+
+
+def test_the_mpc_is_tuned_on_dask_from_the_command_line(flights, tmp_path, capsys):
+    """A tiny MPC run (2 sets, 1 s of the flight test's hover, one Dask worker): what it
+    writes, not which weights win."""
+    pytest.importorskip("casadi")
+    from hexamodel.cli import main
+    from hexamodel.cueing.mpc import MpcParameters
+    from hexamodel.io.aircraft_files import write_aircraft_motion
+
+    csv = tmp_path / "hover.csv"
+    write_aircraft_motion(csv, cut(flights[0].window, 110.0, 111.0))
+    out = tmp_path / "mpc-run"
+    code = main(["tune", "--algorithm", "mpc", "--motion", str(csv), "--trials", "2",
+                 "--batch", "2", "--workers", "1", "--seed", "3", "--out", str(out),
+                 "--no-plot"])
+    assert code == 0
+    text = capsys.readouterr()
+    assert "none feasible yet" not in text.err and "fallback" in text.out
+    data = json.loads((out / "comparison.json").read_text())
+    assert data["algorithm"] == "mpc" and data["trials"] == 2
+    assert [v["name"] for v in data["variables"]] == list(tuning.MPC_BOUNDS)
+    assert data["tuned"]["total"] <= data["default"]["total"]
+    assert set(data["tuned"]["constraints"]) == set(tuning.CONSTRAINTS)
+    tuned = tuning.read_mpc_parameters(out / "mpc.toml")
+    by_name = {v["name"]: v["tuned"] for v in data["variables"]}
+    assert tuning.mpc_values(tuned, [n for n in by_name if n.startswith("mpc.")]) == {
+        n: v for n, v in by_name.items() if n.startswith("mpc.")}
+    assert tuned.budget == MpcParameters().budget       # a real-time budget for cueing
+    tuned_washout = WashoutParameters.from_file(out / "tuned.toml")
+    assert tuned_washout.gain_x == by_name["washout.gain_x"]
+    assert ",fallback," in (out / "comparison.csv").read_text()
+
+
+def test_a_missing_casadi_is_one_line(tmp_path, capsys, monkeypatch):
+    from hexamodel.cli import main
+
+    monkeypatch.setitem(sys.modules, "casadi", None)       # hidden: import casadi fails
+    out = tmp_path / "run"
+    motion = tmp_path / "flight.csv"
+    motion.write_text("t,f_x,f_y,f_z,p,q,r\n0,0,0,-9.8,0,0,0\n0.01,0,0,-9.8,0,0,0\n")
+    assert main(["tune", "--algorithm", "mpc", "--motion", str(motion), "--out",
+                 str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "pip install 'hexamodel[mpc]'" in err
+    assert not out.exists()
+    assert main(["tune", "--budget", "0.01", "--motion", str(motion), "--out", str(out)]) == 2
+    assert "--budget: only with --algorithm mpc" in capsys.readouterr().err

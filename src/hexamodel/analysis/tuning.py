@@ -1,23 +1,33 @@
-"""Tune the classical washout over a set of flights: better perceived cues within the limits.
+"""Tune a cueing algorithm over a set of flights: better perceived cues within the limits.
 
-A :class:`TuningProblem` names the washout parameters that are free (:class:`TuningVariable`,
-each between bounds; :func:`default_variables` without a file), the flights
-(:class:`Flight`: aircraft motion at the pilot, from JSBSim or a CSV file,
-:func:`load_flights`) and the weights of the score. :meth:`TuningProblem.evaluate` cues every
-flight with one parameter set (:class:`hexamodel.cueing.pipeline.MotionCueing`), scores what
-the pilot would perceive (:func:`hexamodel.cueing.perception.score_cues`) and flies the legs
+Two algorithms can be tuned (:data:`ALGORITHMS`): the classical washout
+(:class:`hexamodel.cueing.pipeline.MotionCueing`, its :class:`WashoutParameters`) and the
+model-predictive cueing (:class:`hexamodel.cueing.mpc.MpcCueing`, its ``MpcParameters``,
+named ``mpc.<field>``, and the washout parameters it reads). A :class:`TuningProblem` names
+the parameters that are free (:class:`TuningVariable`, each between bounds;
+:func:`default_variables` without a file), the flights (:class:`Flight`: aircraft motion at
+the pilot, from JSBSim or a CSV file, :func:`load_flights`) and the weights of the score.
+:meth:`TuningProblem.evaluate` cues every flight with one parameter set, scores what the
+pilot would perceive (:func:`hexamodel.cueing.perception.score_cues`) and flies the legs
 along the command (:func:`hexamodel.analysis.simulation.simulate`).
+
+**Windows.** A flight may begin with a run-in (:attr:`Flight.start`): samples that are cued
+and perceived but neither scored nor counted against the limits, so the scored window starts
+from the state the cueing, the legs and the perception have at that time in the flight, not
+from rest (a window cut from a flight and cued from rest judges its own start-up transient).
+:func:`load_flights` keeps :data:`RUN_IN` seconds before the window of a JSBSim flight.
 
 **Objective** (minimised): ``sum_f w_f * sum_a w_a e_fa / sum_a w_a`` over the flights ``f``
 and the six axes ``a`` (``f_x, f_y, f_z, p, q, r``), where ``e_fa`` is the perception
-score's normalised error of that axis, ``rms(c - a) / max(RMS(a), threshold)``. With unit
-weights it is the sum over the flights of the score's ``total``.
+score's normalised error of that axis over the window, ``rms(c - a) / max(RMS(a),
+threshold)``. With unit weights it is the sum over the flights of the score's ``total``.
 
 **Constraints** (:data:`CONSTRAINTS`, each ``<= 0`` when held):
 
-- ``safety_layer``: the fraction of a flight's samples where the safety layer scaled the
-  command, minus what is allowed (by default the starting parameters' fraction on that
-  flight: no more limit activity than the start), the worst flight;
+- ``limited``: the fraction of a flight's samples with limit activity (the safety layer
+  scaled the command; for the MPC also: the sample fell back to the classical washout),
+  minus what is allowed (by default the starting parameters' fraction on that flight: no more
+  limit activity than the start), the worst flight;
 - ``stroke``, ``speed``, ``force``: the largest usage over every leg, sample and flight
   (``|L - L_mid| / (stroke / 2)``, ``|v| / max_velocity``, ``|F| / max_force``) minus one.
 
@@ -28,16 +38,19 @@ trial is recorded in ``DIR/study.db`` (SQLite) as it is asked and told, so an in
 resumes where it stopped and ends where the uninterrupted one would.
 
 optuna and Dask are imported only inside the functions that use them (``pip install
-'hexamodel[tune]'``); ``import hexamodel`` does not load them.
+'hexamodel[tune]'``), :class:`~hexamodel.cueing.mpc.MpcCueing` (CasADi, ``pip install
+'hexamodel[mpc]'``) only when an MPC set is cued; ``import hexamodel`` loads none of them.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import hashlib
+import importlib.util
 import json
 import math
 import re
+import sys
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -53,19 +66,34 @@ from hexamodel.analysis.cluster import check_order, finite_bound, read_bounds
 from hexamodel.analysis.cluster import evaluate as evaluate_set  # noqa: F401 (as before)
 from hexamodel.analysis.simulation import simulate
 from hexamodel.cueing.aircraft import AircraftMotion
-from hexamodel.cueing.perception import AXES, PerceptionParameters, perceive, score_cues
+from hexamodel.cueing.perception import (
+    AXES,
+    Perceived,
+    PerceptionParameters,
+    perceive,
+    score_cues,
+)
 from hexamodel.cueing.pipeline import MotionCueing
 from hexamodel.model import files
 from hexamodel.model.washout_parameters import WashoutParameters
 from hexamodel.trajectories.trajectory import Trajectory
 
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
 if TYPE_CHECKING:
-    from hexamodel.cueing.perception import Perceived
+    from hexamodel.cueing.mpc import MpcParameters
+    from hexamodel.cueing.pipeline import CueingResult
     from hexamodel.model.platform import Platform
 
 #: ``progress(done, total, best)``: evaluations done and to do in this call, and the best
-#: feasible objective so far (``nan`` before the first).
+#: feasible objective known (the start's from the beginning; ``nan`` while none is).
 Progress = Callable[[int, int, float], None]
+
+#: The cueing algorithms that can be tuned.
+ALGORITHMS = ("classical", "mpc")
 
 #: Washout parameters that may be tuned (the pilot's station and the safety layer's stroke
 #: margin are properties of the simulator, not of the cueing, and stay the start's).
@@ -73,10 +101,17 @@ TUNABLE = tuple(name for name in WashoutParameters.names()
                 if not name.startswith("washout.pilot_") and name != "washout.stroke_margin")
 
 #: Constraints, in the order reported; each <= 0 when held.
-CONSTRAINTS = ("safety_layer", "stroke", "speed", "force")
+CONSTRAINTS = ("limited", "stroke", "speed", "force")
 
 #: The leg limits whose usage is reported (1 = at the limit).
 LIMITS = ("stroke", "speed", "force")
+
+#: Seconds of a JSBSim flight cued before its window by default (:func:`load_flights`).
+#: Measured on the AH-1S flight test (window 110-170 s, against a run-in from 0 s, where the
+#: aircraft stands on the ground at rest): with 30 s every leg usage and the perception total
+#: agree to 2e-4 (relative) even for the slowest filters of the default bounds, and to 3e-5
+#: with the default washout; a window cued from rest overstated the speed usage 17 times.
+RUN_IN = 30.0
 
 #: The study's name in ``study.db`` and the file's name.
 STUDY = "tune"
@@ -84,8 +119,127 @@ STUDY_FILE = "study.db"
 
 
 def _log_scale(name: str) -> bool:
-    """Frequencies (breaks, returns) are searched on a log scale, the rest linearly."""
-    return bool(re.match(r"washout\.(break_|return_|tilt_break$)", name))
+    """Frequencies (breaks, returns) and the MPC's weights are searched on a log scale, the
+    rest linearly."""
+    return bool(re.match(r"washout\.(break_|return_|tilt_break$)|mpc\.weight_", name))
+
+
+# -- the MPC's parameters by name ----------------------------------------------------------
+
+#: ``MpcParameters`` fields that are not tuned: solver settings and the margins kept for the
+#: solver's tolerance, not choices of the cueing.
+MPC_FIXED = ("tolerance", "budget", "backoff", "speed_backoff")
+
+_COMPONENT = re.compile(r"^mpc\.([a-z_0-9]+)(?:\[([0-2])\])?$")
+
+
+def _mpc_class() -> type[MpcParameters]:
+    from hexamodel.cueing.mpc import MpcParameters
+
+    return MpcParameters
+
+
+def mpc_tunable() -> tuple[str, ...]:
+    """The MPC parameters that may be tuned: ``mpc.<field>`` for every ``MpcParameters``
+    field that is a number (and not in :data:`MPC_FIXED`), and for the per-axis fields (three
+    numbers) also each component ``mpc.<field>[0]`` ... ``[2]`` (``mpc.<field>`` sets the
+    three alike)."""
+    names = []
+    defaults = _mpc_class()()
+    for item in dataclasses.fields(defaults):
+        value = getattr(defaults, item.name)
+        if item.name in MPC_FIXED or isinstance(value, bool):
+            continue
+        if isinstance(value, float):
+            names.append(f"mpc.{item.name}")
+        elif isinstance(value, tuple) and len(value) == 3:
+            names += [f"mpc.{item.name}"] + [f"mpc.{item.name}[{k}]" for k in range(3)]
+    return tuple(names)
+
+
+def mpc_values(mpc: MpcParameters, names: Sequence[str]) -> dict[str, float]:
+    """The values of ``mpc``'s parameters ``names`` (of :func:`mpc_tunable`); a per-axis field
+    named whole must have its three components alike (``ValueError`` otherwise)."""
+    values = {}
+    for name in names:
+        field_name, component = _COMPONENT.match(name).groups()   # type: ignore[union-attr]
+        value = getattr(mpc, field_name)
+        if isinstance(value, tuple):
+            if component is not None:
+                value = value[int(component)]
+            elif len(set(value)) != 1:
+                raise ValueError(f"{name}: the start's three components differ ({value}); "
+                                 f"tune them as {name}[0], [1] and [2]")
+            else:
+                value = value[0]
+        values[name] = float(value)
+    return values
+
+
+def mpc_parameters(values: dict[str, float], base: MpcParameters) -> MpcParameters:
+    """``base`` with the parameters ``values`` (``{"mpc.weight_rate": 10.0, ...}``, names of
+    :func:`mpc_tunable`) changed; ``ValueError`` naming a bad one."""
+    changes: dict[str, Any] = {}
+    for name, value in values.items():
+        match = _COMPONENT.match(name)
+        if match is None:
+            raise ValueError(f"{name!r} is not an MPC parameter (mpc.<field> or "
+                             f"mpc.<field>[i])")
+        field_name, component = match.groups()
+        current = changes.get(field_name, getattr(base, field_name))
+        if component is not None:
+            parts = list(current)
+            parts[int(component)] = float(value)
+            changes[field_name] = tuple(parts)
+        else:
+            changes[field_name] = float(value)
+    return dataclasses.replace(base, **changes)
+
+
+def read_mpc_parameters(path: str | PathLike, base: MpcParameters | None = None
+                        ) -> MpcParameters:
+    """The ``[mpc]`` table of a TOML file (``mpc.toml`` of a tuning run) as ``MpcParameters``
+    (``base``'s, default the defaults, where absent); ``ValueError`` naming the file and the
+    bad or unknown key."""
+    MpcParameters = _mpc_class()
+    path = Path(path)
+    try:
+        document = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as error:
+        raise ValueError(f"{path}: not valid TOML: {error}") from None
+    table = document.get("mpc", {})
+    known = {item.name for item in dataclasses.fields(MpcParameters)}
+    unknown = sorted(set(table) - known) + sorted(set(document) - {"mpc"})
+    if unknown or not isinstance(table, dict):
+        raise ValueError(f"{path}: unknown key(s) {', '.join(unknown)}; give an [mpc] table "
+                         f"of MpcParameters fields")
+    values = {key: tuple(value) if isinstance(value, list) else value
+              for key, value in table.items()}
+    try:
+        return dataclasses.replace(MpcParameters() if base is None else base, **values)
+    except (ValueError, TypeError) as error:
+        raise ValueError(f"{path}: {error}") from None
+
+
+def mpc_toml(mpc: MpcParameters) -> str:
+    """``mpc`` as an ``[mpc]`` TOML table (:func:`read_mpc_parameters` reads it back); a
+    field that is ``None`` (no budget: deterministic) is left out, so it reads back as the
+    default."""
+    values = {f"mpc.{item.name}": getattr(mpc, item.name) for item in dataclasses.fields(mpc)
+              if getattr(mpc, item.name) is not None}
+    return ("# hexamodel MPC cueing parameters (hexamodel.cueing.mpc.MpcParameters)\n"
+            + files.dumps(values))
+
+
+def require(algorithm: str) -> None:
+    """Refuse an unknown algorithm (``ValueError``) or one whose extra is missing
+    (``ModuleNotFoundError`` naming it: the MPC needs CasADi, ``hexamodel[mpc]``)."""
+    if algorithm not in ALGORITHMS:
+        raise ValueError(f"algorithm must be one of {', '.join(ALGORITHMS)}, got "
+                         f"{algorithm!r}")
+    if algorithm == "mpc" and importlib.util.find_spec("casadi") is None:
+        raise ModuleNotFoundError("the MPC cueing needs CasADi, which is not installed: "
+                                  "pip install 'hexamodel[mpc]'", name="casadi")
 
 
 # -- free parameters -----------------------------------------------------------------------
@@ -93,13 +247,14 @@ def _log_scale(name: str) -> bool:
 
 @dataclass(frozen=True)
 class TuningVariable:
-    """One washout parameter the tuning may change, between bounds.
+    """One parameter the tuning may change, between bounds.
 
     Parameters
     ----------
     name : str
-        A dotted name of :data:`TUNABLE` (``"washout.gain_x"``; the ``washout.`` prefix may
-        be left out).
+        A washout parameter of :data:`TUNABLE` (``"washout.gain_x"``; the ``washout.``
+        prefix may be left out) or an MPC parameter of :func:`mpc_tunable`
+        (``"mpc.weight_rate"``, ``"mpc.weight_attitude[2]"``; for ``algorithm="mpc"``).
     low, high : float
         Bounds, ``low < high``, in the parameter's unit; both must be valid values of the
         parameter (e.g. ``washout.tilt_damping >= 1``).
@@ -107,7 +262,7 @@ class TuningVariable:
     Attributes
     ----------
     log : bool
-        Searched on a log scale (the filters' break frequencies).
+        Searched on a log scale (the filters' break frequencies, the MPC's weights).
     """
 
     name: str
@@ -115,8 +270,15 @@ class TuningVariable:
     high: float
 
     def __post_init__(self) -> None:
-        name = self.name if str(self.name).startswith("washout.") else f"washout.{self.name}"
-        if name not in TUNABLE:
+        name = str(self.name)
+        if not name.startswith(("washout.", "mpc.")):
+            name = f"washout.{name}"
+        if name.startswith("mpc."):
+            known = mpc_tunable()
+            if name not in known:
+                raise ValueError(f"{self.name!r} is not an MPC parameter that can be tuned; "
+                                 f"known: {', '.join(known)}")
+        elif name not in TUNABLE:
             raise ValueError(f"{self.name!r} is not a washout parameter that can be tuned; "
                              f"known: {', '.join(TUNABLE)}")
         object.__setattr__(self, "name", name)
@@ -124,7 +286,10 @@ class TuningVariable:
             value = finite_bound(name, bound, getattr(self, bound))
             object.__setattr__(self, bound, value)
             try:
-                WashoutParameters.from_parameters({name: value})
+                if name.startswith("mpc."):
+                    mpc_parameters({name: value}, _mpc_class()())
+                else:
+                    WashoutParameters.from_parameters({name: value})
             except ValueError as error:
                 raise ValueError(f"[{name!r}] {'min' if bound == 'low' else 'max'}: "
                                  f"{error}") from None
@@ -134,14 +299,22 @@ class TuningVariable:
     def log(self) -> bool:
         return _log_scale(self.name) and self.low > 0
 
+    @property
+    def algorithm(self) -> str:
+        """``"mpc"`` for an MPC parameter, ``"classical"`` for a washout parameter (which the
+        MPC reads too: its reference's gains, tilt limit and fallback)."""
+        return "mpc" if self.name.startswith("mpc.") else "classical"
+
 
 def read_variables(path: str | PathLike) -> tuple[TuningVariable, ...]:
-    """Free parameters from a TOML file: ``["washout.gain_x"]`` with ``min = ...`` and
-    ``max = ...`` per parameter; ``ValueError`` naming the file and the table."""
-    return read_bounds(path, TuningVariable, "washout parameters to tune")
+    """Free parameters from a TOML file: ``["washout.gain_x"]`` (or ``["mpc.weight_rate"]``)
+    with ``min = ...`` and ``max = ...`` per parameter; ``ValueError`` naming the file and the
+    table."""
+    return read_bounds(path, TuningVariable, "parameters to tune")
 
 
-#: The default free parameters: name and bounds (widened to hold the starting value).
+#: The classical washout's default free parameters: name and bounds (widened to hold the
+#: starting value).
 DEFAULT_BOUNDS: dict[str, tuple[float, float]] = {
     **{f"washout.gain_{axis}": (0.1, 1.0) for axis in ("x", "y", "z", "roll", "pitch", "yaw")},
     **{f"washout.break_{axis}": (0.5, 6.0) for axis in ("x", "y", "z")},
@@ -149,14 +322,41 @@ DEFAULT_BOUNDS: dict[str, tuple[float, float]] = {
     "washout.tilt_rate_limit": (math.radians(1.5), math.radians(6.0)),
 }
 
+#: The MPC's default free parameters: name and bounds (widened to hold the starting value),
+#: the one table to extend. The weights are relative to the specific force's (which stays
+#: 1: scaling every weight alike changes nothing), a decade either side of the defaults; the
+#: attitude's roll and pitch weights stay 0 (the cab free to tilt). The washout's gains are
+#: the scales of the MPC's reference (the aircraft's motion times ``washout.gain_*``).
+MPC_BOUNDS: dict[str, tuple[float, float]] = {
+    "mpc.weight_rate": (2.0, 200.0),
+    "mpc.weight_position": (0.02, 2.0),
+    "mpc.weight_velocity": (0.005, 0.5),
+    "mpc.weight_attitude[2]": (0.2, 20.0),
+    "mpc.weight_angular_velocity": (0.005, 0.5),
+    "mpc.weight_terminal": (0.1, 10.0),
+    **{f"washout.gain_{axis}": (0.1, 1.0) for axis in ("x", "y", "z", "roll", "pitch", "yaw")},
+}
 
-def default_variables(start: WashoutParameters | None = None) -> tuple[TuningVariable, ...]:
-    """The default free parameters, :data:`DEFAULT_BOUNDS`: the six gains in [0.1, 1], the
-    translational breaks in [0.5, 6] rad/s, the rotational ones in [0.1, 3] rad/s and the
-    tilt rate limit in [1.5, 6] °/s; each widened to hold ``start``'s value."""
+
+def default_variables(start: WashoutParameters | None = None, algorithm: str = "classical",
+                      mpc: MpcParameters | None = None) -> tuple[TuningVariable, ...]:
+    """The default free parameters of ``algorithm``, each widened to hold the start's value.
+
+    ``"classical"``: :data:`DEFAULT_BOUNDS`, the six gains in [0.1, 1], the translational
+    breaks in [0.5, 6] rad/s, the rotational ones in [0.1, 3] rad/s and the tilt rate limit in
+    [1.5, 6] °/s. ``"mpc"``: :data:`MPC_BOUNDS` about ``mpc`` (default ``MpcParameters()``).
+    """
+    if algorithm not in ALGORITHMS:
+        raise ValueError(f"algorithm must be one of {', '.join(ALGORITHMS)}, got "
+                         f"{algorithm!r}")
     values = (WashoutParameters() if start is None else start).parameters()
+    table = DEFAULT_BOUNDS
+    if algorithm == "mpc":
+        table = MPC_BOUNDS
+        names = [name for name in table if name.startswith("mpc.")]
+        values.update(mpc_values(_mpc_class()() if mpc is None else mpc, names))
     return tuple(TuningVariable(name, min(low, values[name]), max(high, values[name]))
-                 for name, (low, high) in DEFAULT_BOUNDS.items())
+                 for name, (low, high) in table.items())
 
 
 # -- flights -------------------------------------------------------------------------------
@@ -164,21 +364,27 @@ def default_variables(start: WashoutParameters | None = None) -> tuple[TuningVar
 
 @dataclass(frozen=True)
 class Flight:
-    """One flight of the set: the aircraft's motion at the pilot and its weight.
+    """One flight of the set: the aircraft's motion at the pilot, its window and its weight.
 
     Parameters
     ----------
     name : str
     motion : AircraftMotion
         Evenly sampled, at least 2 samples: specific force [m/s²] and body rates [rad/s],
-        aircraft body axes.
+        aircraft body axes; the run-in, then the window.
     weight : float
         Its weight in the objective, >= 0.
+    start : float, optional
+        Time [s] of the window's first sample; the samples before it are the run-in, cued
+        and perceived (so the window starts from the state the cueing, the legs and the
+        perception have at that time in the flight) but neither scored nor counted against
+        the limits. Default: the first sample (no run-in: cued from rest).
     """
 
     name: str
     motion: AircraftMotion = field(repr=False)
     weight: float = 1.0
+    start: float | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.motion, AircraftMotion):
@@ -192,6 +398,29 @@ class Flight:
             raise ValueError(f"flight {self.name!r}: weight must be a finite number >= 0, got "
                              f"{weight!r}")
         object.__setattr__(self, "weight", float(weight))
+        if self.start is not None:
+            start = self.start
+            if isinstance(start, bool | str) or not math.isfinite(float(start)):
+                raise ValueError(f"flight {self.name!r}: start must be a finite time, got "
+                                 f"{start!r}")
+            object.__setattr__(self, "start", float(start))
+            if self.motion.time.size - self.first < 2:
+                raise ValueError(f"flight {self.name!r}: start {start:g} s leaves fewer than "
+                                 f"2 samples (the flight ends at {self.motion.time[-1]:g} s)")
+
+    @property
+    def first(self) -> int:
+        """Index of the window's first sample (the run-in's length in samples)."""
+        if self.start is None:
+            return 0
+        time = self.motion.time
+        return int(np.searchsorted(time, self.start - 0.5 * self.motion.step))
+
+    @property
+    def window(self) -> AircraftMotion:
+        """The scored samples (times unchanged)."""
+        k, m = self.first, self.motion
+        return AircraftMotion(m.time[k:], m.specific_force[k:], m.angular_rate[k:])
 
 
 def parse_jsbsim(spec: str) -> tuple[str, int | None]:
@@ -207,69 +436,72 @@ def parse_jsbsim(spec: str) -> tuple[str, int | None]:
         raise ValueError(f"--jsbsim {spec!r}: the variant must be an integer") from None
 
 
-def _cache_name(script: str, variant: int | None, start: float, duration: float,
-                step: float) -> str:
+def _cache_name(script: str, variant: int | None, end: float, step: float) -> str:
     stem = re.sub(r"[^A-Za-z0-9_.-]", "_", Path(script).stem)
     part = "" if variant is None else f"-v{variant}"
-    return f"{stem}{part}-{start:g}-{start + duration:g}s-{step:g}.csv"
+    return f"{stem}{part}-0-{end:g}s-{step:g}.csv"
 
 
 def fly_window(spec: str, start: float = 0.0, duration: float = 60.0, step: float = 0.01,
-               cache: str | PathLike | None = None) -> AircraftMotion:
+               cache: str | PathLike | None = None, run_in: float = 0.0) -> AircraftMotion:
     """A JSBSim script (``"NAME[:VARIANT]"``) flown from 0 to ``start + duration`` [s],
-    kept from ``start`` on (times unchanged); cached as an aircraft-motion CSV in ``cache``.
+    kept from ``start - run_in`` on (at most from 0; times unchanged).
 
-    A flight is flown once: with ``cache`` it is written there and always read back from that
-    file (its numbers round-trip exactly), so a cached and a fresh flight are the same.
+    A flight is flown once: with ``cache`` the whole flight (from 0) is written there as an
+    aircraft-motion CSV and always read back from that file (its numbers round-trip
+    exactly), so a cached and a fresh flight are the same, whatever window is cut from it.
     """
     from hexamodel.io.aircraft_files import read_aircraft_motion, write_aircraft_motion
 
     script, variant = parse_jsbsim(spec)
     for label, value, low in (("start", start, 0.0), ("duration", duration, None),
-                              ("step", step, None)):
+                              ("step", step, None), ("run_in", run_in, 0.0)):
         if not math.isfinite(value) or (value < low if low is not None else value <= 0):
             raise ValueError(f"{label} must be finite and {'>= 0' if low is not None else '> 0'}"
                              f", got {value}")
-    path = None
-    if cache is not None:
-        path = Path(cache) / _cache_name(script, variant, start, duration, step)
-        if path.is_file():
-            return read_aircraft_motion(path)
-    from hexamodel.io.jsbsim import fly
+    path = None if cache is None else Path(cache) / _cache_name(script, variant,
+                                                                 start + duration, step)
+    if path is not None and path.is_file():
+        motion = read_aircraft_motion(path)
+    else:
+        from hexamodel.io.jsbsim import fly
 
-    properties = {} if variant is None else {"simulation/test-variant": variant}
-    motion = fly(script, start + duration, step, properties).motion
-    keep = motion.time >= start - 0.5 * step
-    if np.count_nonzero(keep) < 2:
+        properties = {} if variant is None else {"simulation/test-variant": variant}
+        motion = fly(script, start + duration, step, properties).motion
+        if path is not None:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            write_aircraft_motion(path, motion)
+            motion = read_aircraft_motion(path)
+    if np.count_nonzero(motion.time >= start - 0.5 * step) < 2:
         raise ValueError(f"{spec}: the flight ended at {motion.time[-1]:g} s, before "
                          f"{start:g} s")
-    motion = AircraftMotion(motion.time[keep], motion.specific_force[keep],
-                            motion.angular_rate[keep])
-    if path is None:
-        return motion
-    path.parent.mkdir(parents=True, exist_ok=True)
-    write_aircraft_motion(path, motion)
-    return read_aircraft_motion(path)
+    keep = motion.time >= start - run_in - 0.5 * step
+    return AircraftMotion(motion.time[keep], motion.specific_force[keep],
+                          motion.angular_rate[keep])
 
 
 def load_flights(jsbsim: Sequence[str] = (), motions: Sequence[str | PathLike] = (),
                  start: float = 0.0, duration: float = 60.0, step: float = 0.01,
                  cache: str | PathLike | None = None,
-                 weights: dict[str, float] | None = None) -> tuple[Flight, ...]:
+                 weights: dict[str, float] | None = None,
+                 run_in: float = RUN_IN) -> tuple[Flight, ...]:
     """The flight set: JSBSim scripts ``"NAME[:VARIANT]"`` (:func:`fly_window`, named as
-    given) and aircraft-motion CSV files (named by their stem); ``weights`` by name (default
-    1; an unknown name is an error)."""
+    given; scored from ``start`` for ``duration`` after a run-in of ``run_in`` seconds, at
+    most from 0) and aircraft-motion CSV files (named by their stem; scored whole, cued from
+    rest at their first sample); ``weights`` by name (default 1; an unknown name is an
+    error)."""
     from hexamodel.io.aircraft_files import read_aircraft_motion
 
-    named: list[tuple[str, AircraftMotion]] = []
+    named: list[tuple[str, AircraftMotion, float | None]] = []
     for spec in jsbsim:
-        named.append((str(spec), fly_window(spec, start, duration, step, cache)))
+        named.append((str(spec), fly_window(spec, start, duration, step, cache, run_in),
+                      start))
     for path in motions:
         path = Path(path)
         if not path.is_file():
             raise ValueError(f"--motion: no such file: {path}")
-        named.append((path.stem, read_aircraft_motion(path)))
-    names = [name for name, _ in named]
+        named.append((path.stem, read_aircraft_motion(path), None))
+    names = [name for name, _, _ in named]
     repeated = sorted({name for name in names if names.count(name) > 1})
     if repeated:
         raise ValueError(f"flights repeat: {', '.join(repeated)}")
@@ -278,7 +510,8 @@ def load_flights(jsbsim: Sequence[str] = (), motions: Sequence[str | PathLike] =
     if unknown:
         raise ValueError(f"weights for unknown flights: {', '.join(unknown)} (flights: "
                          f"{', '.join(names)})")
-    return tuple(Flight(name, motion, weights.get(name, 1.0)) for name, motion in named)
+    return tuple(Flight(name, motion, weights.get(name, 1.0), window)
+                 for name, motion, window in named)
 
 
 # -- one parameter set ---------------------------------------------------------------------
@@ -296,10 +529,14 @@ class FlightScore:
     axes : dict of str to float
         Normalised error per axis of :data:`AXES`, ``rms(c - a) / max(RMS(a), threshold)``.
     limited : float
-        Fraction of the samples where the safety layer acted, 0 to 1.
+        Fraction of the window's samples with limit activity, 0 to 1: the safety layer
+        acted, or (MPC) the sample fell back to the classical washout.
     usage : dict of str to float
-        Largest ``stroke``, ``speed`` and ``force`` usage over legs and samples (1 = at the
-        limit; stroke 0 at mid-stroke).
+        Largest ``stroke``, ``speed`` and ``force`` usage over legs and the window's samples
+        (1 = at the limit; stroke 0 at mid-stroke).
+    fallback : float
+        Fraction of the window's samples where the MPC fell back to the classical washout
+        (0 for the classical washout); counted in ``limited`` too.
     """
 
     name: str
@@ -307,6 +544,7 @@ class FlightScore:
     axes: dict[str, float]
     limited: float
     usage: dict[str, float]
+    fallback: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
@@ -352,24 +590,63 @@ class TuningEvaluation:
                    bool(data["feasible"]), str(data["error"]))
 
 
+# -- the cueing algorithms -----------------------------------------------------------------
+
+
+def cue_classical(platform: Platform, washout: WashoutParameters, mpc: MpcParameters | None,
+                  motion: AircraftMotion) -> tuple[CueingResult, np.ndarray]:
+    """The classical washout over ``motion`` from rest: its result and the fallback flags
+    (none: (T,) False)."""
+    result = MotionCueing(platform, washout, dt=motion.step).run(motion.specific_force,
+                                                                 motion.angular_rate)
+    return result, np.zeros(motion.time.size, dtype=bool)
+
+
+def cue_mpc(platform: Platform, washout: WashoutParameters, mpc: MpcParameters | None,
+            motion: AircraftMotion) -> tuple[CueingResult, np.ndarray]:
+    """The MPC cueing over ``motion`` from rest: its result and where it fell back to the
+    classical washout, (T,) bool. CasADi is imported here (by ``hexamodel.cueing.mpc``)."""
+    from hexamodel.cueing.mpc import MpcCueing
+
+    result = MpcCueing(platform, washout, dt=motion.step, mpc=mpc).run(motion.specific_force,
+                                                                        motion.angular_rate)
+    return result, np.asarray(result.fallback, dtype=bool)
+
+
+#: How each algorithm cues a flight: ``cue(platform, washout, mpc, motion) -> (result,
+#: fallback)``.
+CUEING = {"classical": cue_classical, "mpc": cue_mpc}
+
+
+# -- the problem ---------------------------------------------------------------------------
+
+
 @dataclass(frozen=True)
 class TuningProblem(cluster.BoundedProblem):
-    """What to tune: free parameters and flights, about a platform and a starting washout.
+    """What to tune: free parameters and flights, about a platform and a starting point.
 
     Parameters
     ----------
     platform : Platform
     start : WashoutParameters
-        The starting point (the platform file's ``[washout]``); parameters not free keep its
-        values.
+        The starting washout (the platform file's ``[washout]``); parameters not free keep
+        its values. The MPC reads it too (its reference's gains, the pilot's station, the
+        stroke margin and tilt limit, the fallback).
     variables : sequence of TuningVariable
     flights : sequence of Flight
     axis_weights : dict of str to float, optional
         Weight per axis of :data:`AXES` (default 1 each; those left out are 1), >= 0, not all 0.
     max_limited : float, optional
-        Fraction of each flight's samples the safety layer may act on, 0 to 1; default: the
+        Fraction of each flight's samples with limit activity allowed, 0 to 1; default: the
         starting point's fraction on that flight.
     perception : PerceptionParameters, optional
+    algorithm : str
+        The cueing tuned, of :data:`ALGORITHMS`: ``"classical"`` (``washout.*`` variables
+        only) or ``"mpc"`` (``mpc.*`` and ``washout.*`` variables).
+    mpc : MpcParameters, optional
+        The MPC's starting parameters (``algorithm="mpc"``); default ``MpcParameters`` with
+        ``budget=None``: every solve is used however long it takes, so an evaluation does not
+        depend on the machine's load (deterministic, as the tuning's resumption needs).
     """
 
     platform: Platform
@@ -379,15 +656,37 @@ class TuningProblem(cluster.BoundedProblem):
     axis_weights: dict[str, float] | None = None
     max_limited: float | None = None
     perception: PerceptionParameters = field(default_factory=PerceptionParameters)
+    algorithm: str = "classical"
+    mpc: MpcParameters | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "variables", tuple(self.variables))
         object.__setattr__(self, "flights", tuple(self.flights))
+        if self.algorithm not in ALGORITHMS:
+            raise ValueError(f"algorithm must be one of {', '.join(ALGORITHMS)}, got "
+                             f"{self.algorithm!r}")
+        if self.algorithm == "mpc":
+            MpcParameters = _mpc_class()
+            if self.mpc is None:
+                object.__setattr__(self, "mpc", MpcParameters(budget=None))
+            elif not isinstance(self.mpc, MpcParameters):
+                raise ValueError("mpc must be an MpcParameters")
+        elif self.mpc is not None:
+            raise ValueError("mpc: only with algorithm 'mpc'")
         if not self.variables:
-            raise ValueError("give at least one washout parameter to tune")
+            raise ValueError("give at least one parameter to tune")
         names = [v.name for v in self.variables]
         if len(set(names)) != len(names):
             raise ValueError(f"free parameters repeat: {', '.join(names)}")
+        foreign = [v.name for v in self.variables
+                   if v.algorithm == "mpc" and self.algorithm != "mpc"]
+        if foreign:
+            raise ValueError(f"{', '.join(foreign)}: MPC parameters, tuned only with "
+                             f"algorithm 'mpc'")
+        whole = {name.partition("[")[0] for name in names if "[" in name}
+        if whole & set(names):
+            raise ValueError(f"free parameters overlap: {', '.join(sorted(whole & set(names)))}"
+                             f" both whole and by component")
         if not self.flights:
             raise ValueError("give at least one flight")
         flight_names = [f.name for f in self.flights]
@@ -418,16 +717,38 @@ class TuningProblem(cluster.BoundedProblem):
                                  f"{self.max_limited}")
             object.__setattr__(self, "max_limited", value)
 
+    # -- parameter sets ---------------------------------------------------------------------
+
+    @property
+    def start_x(self) -> np.ndarray:
+        """The starting point's variables, shape (n,)."""
+        values = self.start.parameters()
+        if self.mpc is not None:
+            values.update(mpc_values(self.mpc, [n for n in self.names
+                                                if n.startswith("mpc.")]))
+        return np.array([float(values[name]) for name in self.names])
+
     def washout(self, x: np.ndarray) -> WashoutParameters:
-        """The parameter set ``x`` (n,) as washout parameters; ``ValueError`` naming a bad
-        one."""
+        """The parameter set ``x`` (n,) as washout parameters (its ``washout.*`` variables on
+        :attr:`start`); ``ValueError`` naming a bad one."""
         return WashoutParameters.from_parameters(
-            {name: float(value) for name, value in zip(self.names, x, strict=True)},
-            base=self.start)
+            {name: float(value) for name, value in zip(self.names, x, strict=True)
+             if name.startswith("washout.")}, base=self.start)
+
+    def mpc_parameters(self, x: np.ndarray) -> MpcParameters | None:
+        """The parameter set ``x`` (n,) as the MPC's parameters (its ``mpc.*`` variables on
+        :attr:`mpc`); None for the classical washout."""
+        if self.mpc is None:
+            return None
+        return mpc_parameters({name: float(value) for name, value in
+                               zip(self.names, x, strict=True) if name.startswith("mpc.")},
+                              self.mpc)
 
     def with_flights(self, flights: Sequence[Flight]) -> TuningProblem:
         """The same problem over other flights (e.g. held-out ones)."""
         return dataclasses.replace(self, flights=tuple(flights))
+
+    # -- what every evaluation shares -------------------------------------------------------
 
     @cached_property
     def _axis_weights(self) -> np.ndarray:
@@ -435,52 +756,78 @@ class TuningProblem(cluster.BoundedProblem):
 
     @cached_property
     def aircraft(self) -> tuple[Perceived, ...]:
-        """Each flight's perceived aircraft motion (computed once, before the problem is sent
-        to the workers)."""
-        return tuple(perceive(f.motion.specific_force, f.motion.angular_rate, f.motion.step,
-                              self.platform.gravity, self.perception) for f in self.flights)
+        """Each flight's perceived aircraft motion over its window (perceived from the
+        run-in's first sample on; computed once, before the problem is sent to the
+        workers)."""
+        return tuple(_window(perceive(f.motion.specific_force, f.motion.angular_rate,
+                                      f.motion.step, self.platform.gravity, self.perception),
+                             f.first) for f in self.flights)
+
+    @cached_property
+    def start_evaluation(self) -> TuningEvaluation:
+        """The starting point over the flights, computed once (``ValueError`` if it cannot
+        be); by default its limit activity is what the other sets are allowed."""
+        x = self.start_x
+        try:
+            scores = self.score_flights(self.washout(x), self.mpc_parameters(x))
+        except ValueError as error:
+            raise ValueError(f"the starting point cannot be evaluated: {error}") from None
+        allowed = (np.array([s.limited for s in scores]) if self.max_limited is None
+                   else np.full(len(scores), self.max_limited))
+        return self._judge(x, scores, allowed)
 
     @cached_property
     def allowed_limited(self) -> np.ndarray:
-        """Fraction of each flight's samples the safety layer may act on, shape (F,)."""
+        """Fraction of each flight's samples with limit activity allowed, shape (F,)."""
         if self.max_limited is not None:
             return np.full(len(self.flights), self.max_limited)
-        return np.array([score.limited for score in self.score_flights(self.start)])
+        return np.array([score.limited for score in self.start_evaluation.flights])
 
     def prepare(self) -> TuningProblem:
-        """Compute what every evaluation shares (the perceived flights, the allowed safety
-        layer activity) now; returns self."""
-        _ = self.aircraft, self.allowed_limited, self._axis_weights
+        """Compute what every evaluation shares (the perceived flights, the allowed limit
+        activity, the starting point's evaluation) now; returns self."""
+        _ = self.aircraft, self.allowed_limited, self._axis_weights, self.start_evaluation
         return self
 
-    def score_flights(self, washout: WashoutParameters) -> tuple[FlightScore, ...]:
-        """Cue, perceive and fly the legs of every flight with ``washout``."""
-        scores = []
-        for flight, aircraft in zip(self.flights, self.aircraft, strict=True):
-            motion = flight.motion
-            result = MotionCueing(self.platform, washout, dt=motion.step).run(
-                motion.specific_force, motion.angular_rate)
-            cue = perceive(result.cue_specific_force, result.cue_angular_rate, motion.step,
-                           self.platform.gravity, self.perception)
-            score = score_cues(aircraft, cue, motion.step, self.perception)
-            a = aircraft.stacked()
-            scale = np.maximum(np.sqrt(np.mean(a**2, axis=0)), self.perception.thresholds)
-            errors = {axis: score.axes[axis].rms / float(scale[i])
-                      for i, axis in enumerate(AXES)}
-            trajectory = Trajectory.from_relative(motion.time, result.pose, result.velocity,
-                                                  result.acceleration,
-                                                  self.platform.neutral_pose, flight.name)
-            legs = simulate(self.platform, trajectory)
-            actuator = self.platform.actuator
-            middle = 0.5 * (actuator.min_length + actuator.max_length)
-            usage = {
-                "stroke": float(np.max(np.abs(legs.lengths - middle)) / (0.5 * actuator.stroke)),
-                "speed": float(np.max(np.abs(legs.velocities)) / actuator.max_velocity),
-                "force": float(np.max(np.abs(legs.forces)) / actuator.max_force),
-            }
-            scores.append(FlightScore(flight.name, float(score.total), errors,
-                                      float(np.mean(result.limited)), usage))
-        return tuple(scores)
+    # -- one parameter set ------------------------------------------------------------------
+
+    def score_flights(self, washout: WashoutParameters,
+                      mpc: MpcParameters | None = None) -> tuple[FlightScore, ...]:
+        """Cue (run-in and window), perceive and fly the legs of every flight with
+        ``washout`` (and, for the MPC, ``mpc``; default :attr:`mpc`), scored over each
+        flight's window."""
+        if self.algorithm == "mpc" and mpc is None:
+            mpc = self.mpc
+        cue = CUEING[self.algorithm]
+        return tuple(self._score(flight, aircraft, *cue(self.platform, washout, mpc,
+                                                        flight.motion))
+                     for flight, aircraft in zip(self.flights, self.aircraft, strict=True))
+
+    def _score(self, flight: Flight, aircraft: Perceived, result: CueingResult,
+               fallback: np.ndarray) -> FlightScore:
+        """One flight's score over its window from a cueing result over the whole flight."""
+        motion, k = flight.motion, flight.first
+        cue = _window(perceive(result.cue_specific_force, result.cue_angular_rate, motion.step,
+                               self.platform.gravity, self.perception), k)
+        score = score_cues(aircraft, cue, motion.step, self.perception)
+        a = aircraft.stacked()
+        scale = np.maximum(np.sqrt(np.mean(a**2, axis=0)), self.perception.thresholds)
+        errors = {axis: score.axes[axis].rms / float(scale[i]) for i, axis in enumerate(AXES)}
+        trajectory = Trajectory.from_relative(motion.time[k:], result.pose[k:],
+                                              result.velocity[k:], result.acceleration[k:],
+                                              self.platform.neutral_pose, flight.name)
+        legs = simulate(self.platform, trajectory)
+        actuator = self.platform.actuator
+        middle = 0.5 * (actuator.min_length + actuator.max_length)
+        usage = {
+            "stroke": float(np.max(np.abs(legs.lengths - middle)) / (0.5 * actuator.stroke)),
+            "speed": float(np.max(np.abs(legs.velocities)) / actuator.max_velocity),
+            "force": float(np.max(np.abs(legs.forces)) / actuator.max_force),
+        }
+        fallback = np.asarray(fallback, dtype=bool)[k:]
+        active = np.asarray(result.limited, dtype=bool)[k:] | fallback
+        return FlightScore(flight.name, float(score.total), errors, float(np.mean(active)),
+                           usage, float(np.mean(fallback)))
 
     def objective(self, scores: Sequence[FlightScore]) -> float:
         """``sum_f w_f * sum_a w_a e_fa / sum_a w_a`` of the flights' scores."""
@@ -488,26 +835,37 @@ class TuningProblem(cluster.BoundedProblem):
         return float(sum(flight.weight * float(np.dot(w, [s.axes[a] for a in AXES])) / w.sum()
                          for flight, s in zip(self.flights, scores, strict=True)))
 
+    def constraints(self, scores: Sequence[FlightScore], allowed: np.ndarray) -> np.ndarray:
+        """:data:`CONSTRAINTS` of the flights' scores, shape (4,): the worst flight's limit
+        activity beyond ``allowed`` (F,), and each leg limit's largest usage minus one."""
+        limited = np.array([s.limited for s in scores])
+        return np.array([float(np.max(limited - allowed))]
+                        + [max(s.usage[name] for s in scores) - 1.0 for name in LIMITS])
+
+    def _judge(self, x: np.ndarray, scores: Sequence[FlightScore],
+               allowed: np.ndarray) -> TuningEvaluation:
+        constraints = self.constraints(scores, allowed)
+        objective = self.objective(scores)
+        feasible = bool(np.all(constraints <= 0.0) and math.isfinite(objective))
+        return TuningEvaluation(x, objective, constraints, tuple(scores), feasible)
+
     def evaluate(self, x: np.ndarray) -> TuningEvaluation:
-        """Parameter set ``x`` (n,) over every flight: objective, constraints and scores."""
+        """Parameter set ``x`` (n,) over every flight: objective, constraints and scores (the
+        starting point's is computed once, :attr:`start_evaluation`)."""
         x = np.asarray(x, dtype=float)
+        if "start_evaluation" in self.__dict__ and np.array_equal(x, self.start_x):
+            return self.start_evaluation
         try:
-            washout = self.washout(x)
-            scores = self.score_flights(washout)
+            washout, mpc = self.washout(x), self.mpc_parameters(x)
+            scores = self.score_flights(washout, mpc)
         except ValueError as error:
             return TuningEvaluation(x, math.nan, np.full(len(CONSTRAINTS), math.nan), (),
                                     False, str(error))
-        limited = np.array([s.limited for s in scores])
-        constraints = np.array(
-            [float(np.max(limited - self.allowed_limited))]
-            + [max(s.usage[name] for s in scores) - 1.0 for name in LIMITS])
-        objective = self.objective(scores)
-        feasible = bool(np.all(constraints <= 0.0) and math.isfinite(objective))
-        return TuningEvaluation(x, objective, constraints, scores, feasible)
+        return self._judge(x, scores, self.allowed_limited)
 
     def fingerprint(self) -> str:
         """A hash of everything that defines the problem (to check a study against)."""
-        flights = [(f.name, f.weight, hashlib.sha256(np.ascontiguousarray(np.hstack(
+        flights = [(f.name, f.weight, f.start, hashlib.sha256(np.ascontiguousarray(np.hstack(
             [f.motion.time[:, None], f.motion.specific_force, f.motion.angular_rate]))
             .tobytes()).hexdigest()) for f in self.flights]
         text = json.dumps([
@@ -515,9 +873,14 @@ class TuningProblem(cluster.BoundedProblem):
              for k, v in self.platform.parameters().items()},
             self.start.parameters(), [dataclasses.astuple(v) for v in self.variables],
             flights, self.axis_weights, self.max_limited,
-            dataclasses.asdict(self.perception)])
+            dataclasses.asdict(self.perception), self.algorithm,
+            None if self.mpc is None else repr(self.mpc)])
         return hashlib.sha256(text.encode()).hexdigest()
 
+
+def _window(perceived: Perceived, first: int) -> Perceived:
+    """The samples from ``first`` on."""
+    return Perceived(perceived.specific_force[first:], perceived.angular_rate[first:])
 
 # -- evaluators ----------------------------------------------------------------------------
 
@@ -626,8 +989,13 @@ class TuningResult:
 
     @property
     def tuned(self) -> WashoutParameters:
-        """The best set as washout parameters."""
+        """The best set's washout parameters."""
         return self.problem.washout(self.best.x)
+
+    @property
+    def tuned_mpc(self) -> MpcParameters | None:
+        """The best set's MPC parameters (None for the classical washout)."""
+        return self.problem.mpc_parameters(self.best.x)
 
     @property
     def improvement(self) -> float:
@@ -660,14 +1028,15 @@ class TuningResult:
                 "feasible": evaluation.feasible,
             }
 
-        tuned = self.tuned.parameters()
         data = {
+            "algorithm": problem.algorithm,
             "default": describe(problem, self.start),
             "tuned": describe(problem, self.best),
             "improvement": self.improvement,
             "variables": [{"name": v.name, "min": v.low, "max": v.high,
-                           "default": float(x0), "tuned": float(tuned[v.name])}
-                          for v, x0 in zip(problem.variables, self.start.x, strict=True)],
+                           "default": float(x0), "tuned": float(x1)}
+                          for v, x0, x1 in zip(problem.variables, self.start.x, self.best.x,
+                                               strict=True)],
             "axis_weights": dict(problem.axis_weights),
             "flight_weights": {f.name: f.weight for f in problem.flights},
             "trials": len(self.history),
@@ -693,6 +1062,8 @@ class TuningResult:
                 quantities = [(axis, s0.axes[axis], s1.axes[axis]) for axis in AXES]
                 quantities += [("total", s0.total, s1.total), ("limited", s0.limited,
                                                               s1.limited)]
+                if self.problem.algorithm == "mpc":
+                    quantities.append(("fallback", s0.fallback, s1.fallback))
                 quantities += [(f"{name}_usage", s0.usage[name], s1.usage[name])
                                for name in LIMITS]
                 for quantity, a, b in quantities:
@@ -722,7 +1093,8 @@ class TuningResult:
 
     def save(self, out: str | PathLike, held_out: HeldOut | None = None,
              plot: bool = True) -> dict[str, Path]:
-        """Write ``tuned.toml`` (the platform with its tuned ``[washout]``),
+        """Write ``tuned.toml`` (the platform with its tuned ``[washout]``), for the MPC
+        ``mpc.toml`` (its tuned ``[mpc]`` table, :func:`read_mpc_parameters`),
         ``comparison.json``, ``comparison.txt``, ``comparison.csv`` and (with matplotlib)
         ``convergence.png`` into ``out``; returns the paths by kind."""
         out = Path(out)
@@ -731,6 +1103,10 @@ class TuningResult:
                  "text": out / "comparison.txt", "csv": out / "comparison.csv"}
         files.write_file(paths["tuned"], {**self.problem.platform.parameters(),
                                           **self.tuned.parameters()})
+        tuned_mpc = self.tuned_mpc
+        if tuned_mpc is not None:
+            paths["mpc"] = out / "mpc.toml"
+            paths["mpc"].write_text(mpc_toml(tuned_mpc), encoding="utf-8")
         paths["json"].write_text(json.dumps(self.comparison(held_out), indent=2) + "\n",
                                  encoding="utf-8")
         paths["text"].write_text(self.to_text(held_out) + "\n", encoding="utf-8")
@@ -851,8 +1227,10 @@ def optimise(problem: TuningProblem, evaluator: Callable[..., list[TuningEvaluat
                for t in study.get_trials(deepcopy=False) if "evaluation" in t.user_attrs
                and t.state in (states.COMPLETE, states.FAIL)}
 
+    known = [problem.start_evaluation, *records.values()]
+
     def best() -> float:
-        values = [e.objective for e in records.values() if e.feasible]
+        values = [e.objective for e in known if e.feasible]
         return min(values) if values else math.nan
 
     def one_done() -> None:
@@ -888,6 +1266,7 @@ def optimise(problem: TuningProblem, evaluator: Callable[..., list[TuningEvaluat
             else:
                 study.tell(trial, state=states.FAIL)
             records[frozen.number] = evaluation
+            known.append(evaluation)
     history = tuple(records[k] for k in sorted(records))
     if not history:
         raise ValueError("no trial was evaluated")

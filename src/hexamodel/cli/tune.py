@@ -43,6 +43,18 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         help='free parameters (TOML: ["washout.gain_x"] min = ..., max = ...);'
                         " default: the six gains, the six high-pass breaks and the tilt rate "
                         "limit (docs/tuning.md)")
+    parser.add_argument("--algorithm", choices=("classical", "mpc"), default="classical",
+                        help="the cueing tuned: classical (the washout's parameters) or mpc "
+                        "(the MPC's weights and the washout gains that scale its reference, "
+                        "mpc.<field> in --variables; needs casadi: pip install "
+                        "'hexamodel[mpc]'; writes DIR/mpc.toml) (default: classical)")
+    parser.add_argument("--budget", type=float, metavar="S",
+                        help="mpc: wall time a solve may take before its sample falls back "
+                        "(default: none, every solve used: deterministic)")
+    parser.add_argument("--run-in", type=float, default=30.0, metavar="S",
+                        help="JSBSim flights: seconds before --start cued but not scored, so "
+                        "each window starts from the state the cueing has at that time in "
+                        "the flight (default: 30; at most from 0 s)")
     parser.add_argument("--jsbsim", action="extend", nargs="+", default=[],
                         metavar="NAME[:VARIANT]",
                         help="training flights: JSBSim scripts, e.g. ah1s_flight_test:2 "
@@ -104,15 +116,17 @@ def run(args: argparse.Namespace) -> int:
     if args.out.exists() and not args.out.is_dir():
         raise ValueError(f"--out: not a directory: {args.out}")
     common.check_workers(args)
+    _check_algorithm(args, tuning)
     options = tuning.SearchOptions(trials=args.trials, seed=args.seed, batch=args.batch)
     platform = load_config(args)
     start = (WashoutParameters() if args.config is None
              else WashoutParameters.from_file(args.config))
-    variables = (tuning.default_variables(start) if args.variables is None
+    mpc = _start_mpc(args)
+    variables = (tuning.default_variables(start, args.algorithm, mpc) if args.variables is None
                  else tuning.read_variables(args.variables))
     cache = args.out / "flights"
     window = {"start": args.start, "duration": args.duration, "step": args.step,
-              "cache": cache}
+              "cache": cache, "run_in": args.run_in}
     flights = tuning.load_flights(args.jsbsim, args.motion, weights=_pairs(args.weight,
                                                                            "--weight"),
                                   **window)
@@ -120,7 +134,8 @@ def run(args: argparse.Namespace) -> int:
             if args.held_out or args.held_out_motion else ())
     problem = tuning.TuningProblem(platform, start, variables, flights,
                                    axis_weights=_pairs(args.axis_weight, "--axis-weight"),
-                                   max_limited=args.max_limited)
+                                   max_limited=args.max_limited, algorithm=args.algorithm,
+                                   mpc=mpc)
     if not args.no_plot:
         from hexamodel.plotting.base import new_figure
 
@@ -129,11 +144,14 @@ def run(args: argparse.Namespace) -> int:
     print(f"tune: {len(variables)} parameters ({', '.join(problem.names)}), "
           f"{len(flights)} flights ({', '.join(f.name for f in flights)}), {options.trials} "
           f"trials in batches of {options.batch} on {where}, seed {options.seed}")
+    print(f"tune: evaluating the start ({args.algorithm}) on {len(flights)} flights")
+    problem.prepare()
     with common.open_cluster(args) as client:
         evaluator = tuning.DaskEvaluator(client, problem)
         with ProgressBar(f"tune {options.trials} trials", eta=True) as bar:
             def progress(done: int, total: int, best: float) -> None:
-                bar(done / total if total else 1.0, f"{done}/{total} sets, best {best:.4f}")
+                known = f"best {best:.4f}" if math.isfinite(best) else "none feasible yet"
+                bar(done / total if total else 1.0, f"{done}/{total} sets, {known}")
 
             result = tuning.optimise(problem, evaluator, options, storage=args.out,
                                      resume=args.resume, progress=progress)
@@ -143,3 +161,26 @@ def run(args: argparse.Namespace) -> int:
     for kind, path in {**paths, "flights": cache, "study": args.out / tuning.STUDY_FILE}.items():
         print(f"{kind}: {path}")
     return 0
+
+
+def _check_algorithm(args: argparse.Namespace, tuning) -> None:
+    """--algorithm, --budget and --run-in, before any work; a missing CasADi is one line."""
+    if args.budget is not None and args.algorithm != "mpc":
+        raise ValueError("--budget: only with --algorithm mpc")
+    if args.budget is not None and not (math.isfinite(args.budget) and args.budget >= 0):
+        raise ValueError(f"--budget must be a finite number of seconds >= 0, got {args.budget}")
+    if not (math.isfinite(args.run_in) and args.run_in >= 0):
+        raise ValueError(f"--run-in must be a finite number of seconds >= 0, got {args.run_in}")
+    try:
+        tuning.require(args.algorithm)
+    except ModuleNotFoundError as error:
+        raise ValueError(str(error)) from None
+
+
+def _start_mpc(args: argparse.Namespace):
+    """The MPC's starting parameters (no budget unless --budget), or None."""
+    if args.algorithm != "mpc":
+        return None
+    from hexamodel.cueing.mpc import MpcParameters
+
+    return MpcParameters(budget=args.budget)
