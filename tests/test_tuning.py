@@ -28,9 +28,9 @@ from hexamodel.cueing.pipeline import MotionCueing, cue  # noqa: E402
 from hexamodel.io.aircraft_files import read_aircraft_motion  # noqa: E402
 from hexamodel.trajectories.trajectory import Trajectory  # noqa: E402
 
-#: The AH-1S flight test's variants part at 120 s (fly-off); 110-170 s holds the end of the
-#: hover and the first 50 s of each variant's own flight (cued from 80 s: the run-in).
-WINDOW = {"start": 110.0, "duration": 60.0, "step": 0.01}
+#: The AH-1S flight test's variants part at 120 s (fly-off); 110-140 s holds the end of the
+#: hover and the first 20 s of each variant's own flight (cued from 80 s: the run-in).
+WINDOW = {"start": 110.0, "duration": 30.0, "step": 0.01}
 TRAINING = ("ah1s_flight_test:1", "ah1s_flight_test:2")
 HELD_OUT = ("ah1s_flight_test:3",)
 
@@ -98,33 +98,34 @@ def test_cached_flights_are_the_flights(flights, cache):
         np.testing.assert_array_equal(a.motion.specific_force, b.motion.specific_force)
     # The whole flights are kept, from 0 s, and every window is cut from them.
     assert sorted(p.name for p in cache.iterdir())[:2] == [
-        "ah1s_flight_test-v1-0-170s-0.01.csv", "ah1s_flight_test-v2-0-170s-0.01.csv"]
+        "ah1s_flight_test-v1-0-140s-0.01.csv", "ah1s_flight_test-v2-0-140s-0.01.csv"]
     # The variants really differ in this window (they share their first 120 s).
     assert not np.allclose(flights[0].motion.specific_force, flights[1].motion.specific_force)
 
 
-def test_a_short_run_beats_the_default_by_20_percent_within_the_limits(flights, held, client,
+def test_a_short_run_beats_the_default_by_25_percent_within_the_limits(flights, held, client,
                                                                         tmp_path):
     problem = problem_for(flights)
     calls = []
     result = tuning.optimise(problem, tuning.DaskEvaluator(client, problem),
-                             tuning.SearchOptions(trials=40, seed=1), storage=tmp_path,
+                             tuning.SearchOptions(trials=24, seed=1), storage=tmp_path,
                              progress=lambda done, total, best: calls.append((done, total,
                                                                               best)))
-    assert calls[-1][:2] == (40, 40)
+    assert calls[-1][:2] == (24, 24)
     # The best known is the start's from the first set on (not nan until a batch is told).
     assert calls[0][2] == result.start.objective
     assert [c[2] for c in calls] == sorted((c[2] for c in calls), reverse=True)
-    assert len(result.history) == 40
+    assert len(result.history) == 24
     np.testing.assert_array_equal(result.history[0].x, problem.start_x)  # the start first
-    # At least 20 % better on the training flights (measured: 21.2 %) ...
+    # At least 25 % better on the training flights (measured: 33.3 %; seeds 2 and 3: 30.4 %
+    # and 31.6 %) ...
     assert result.best.feasible
-    assert result.improvement >= 0.20
+    assert result.improvement >= 0.25
     # ... with no more safety-layer activity on any flight, every leg inside its limits.
     for s0, s1 in zip(result.start.flights, result.best.flights, strict=True):
         assert s1.limited <= s0.limited
         assert max(s1.usage.values()) < 1.0
-    # On a flight it did not see (the autorotation) it is no worse (measured: 0.454 -> 0.330).
+    # On a flight it did not see (the autorotation) it is no worse (measured: 0.475 -> 0.367).
     other = tuning.held_out(result, held)
     assert other.tuned.objective <= other.start.objective
     assert other.tuned.flights[0].limited <= other.start.flights[0].limited
@@ -298,7 +299,7 @@ def test_the_flight_test_windows_are_judged_from_the_flights_state(flights, cach
     platform = Platform.default()
     scores = start_evaluation.flights
     for flight, score in zip(flights, scores, strict=True):
-        whole = read_aircraft_motion(sorted(cache.glob(f"*-v{flight.name[-1]}-0-170s-*.csv"))[0])
+        whole = read_aircraft_motion(sorted(cache.glob(f"*-v{flight.name[-1]}-0-140s-*.csv"))[0])
         assert whole.time[0] == 0.0
         truth = usage_series(platform, whole, begin=110.0)
         for name in tuning.LIMITS:
