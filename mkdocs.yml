@@ -23,7 +23,7 @@ nav:
   - Motion cueing: cueing.md
   - OMCT and perception: omct.md
   - MPC motion cueing: mpc.md
-  - Tuning the washout: tuning.md
+  - Tuning the washout and the MPC: tuning.md
   - The FMU: fmu.md
   - GUI: gui.md
   - Command line: cli.md

@@ -613,6 +613,9 @@ def cue_mpc(platform: Platform, washout: WashoutParameters, mpc: MpcParameters |
     return result, np.asarray(result.fallback, dtype=bool)
 
 
+#: Each algorithm's name in titles.
+TITLES = {"classical": "Washout", "mpc": "MPC"}
+
 #: How each algorithm cues a flight: ``cue(platform, washout, mpc, motion) -> (result,
 #: fallback)``.
 CUEING = {"classical": cue_classical, "mpc": cue_mpc}
@@ -1120,7 +1123,8 @@ class TuningResult:
             paths["plot"] = out / "convergence.png"
             plot_convergence(np.array([e.objective for e in self.history]),
                              np.array([e.feasible for e in self.history], dtype=bool),
-                             self.best_so_far(), self.start.objective, paths["plot"])
+                             self.best_so_far(), self.start.objective, paths["plot"],
+                             title=f"{TITLES[self.problem.algorithm]} tuning: convergence")
         return paths
 
 

@@ -82,8 +82,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--axis-weight", action="append", metavar="AXIS=W",
                         help="weight of an axis, f_x, f_y, f_z, p, q or r (default 1 each)")
     parser.add_argument("--max-limited", type=float, metavar="FRACTION",
-                        help="fraction of each flight's samples the safety layer may act on "
-                        "(default: the start's on that flight)")
+                        help="fraction of each flight's samples with limit activity allowed "
+                        "(the safety layer acts or the MPC falls back; default: the start's "
+                        "on that flight)")
     parser.add_argument("--trials", type=int, default=40, metavar="N",
                         help="parameter sets evaluated in all, the start first (default: 40)")
     parser.add_argument("--batch", type=int, default=4, metavar="N",

@@ -1,4 +1,4 @@
-"""The convergence figure of a washout tuning run (:mod:`hexamodel.analysis.tuning`)."""
+"""The convergence figure of a tuning run (:mod:`hexamodel.analysis.tuning`)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,8 @@ from hexamodel.plotting.base import new_figure
 
 
 def plot_convergence(objective: np.ndarray, feasible: np.ndarray, best: np.ndarray,
-                     start: float, path: str | PathLike | None = None):
+                     start: float, path: str | PathLike | None = None,
+                     title: str = "Washout tuning: convergence"):
     """Each trial's objective, the best feasible one so far and the starting point's.
 
     Parameters
@@ -25,6 +26,7 @@ def plot_convergence(objective: np.ndarray, feasible: np.ndarray, best: np.ndarr
         The starting point's objective.
     path : path-like, optional
         Saved there if given.
+    title : str
 
     Returns
     -------
@@ -44,7 +46,7 @@ def plot_convergence(objective: np.ndarray, feasible: np.ndarray, best: np.ndarr
     axis.axhline(start, color="0.5", linestyle="--", linewidth=1.0, label="default (start)")
     axis.set_xlabel("trial")
     axis.set_ylabel("objective: weighted perception score (lower is better)")
-    axis.set_title("Washout tuning: convergence")
+    axis.set_title(title)
     axis.grid(True, alpha=0.3)
     axis.legend(loc="upper right", fontsize="small")
     if path is not None:
