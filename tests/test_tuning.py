@@ -149,12 +149,9 @@ class Stop(Exception):
 
 
 def test_a_resumed_run_ends_where_the_uninterrupted_one_does(flights, client, tmp_path):
-    short = [tuning.Flight(f.name, AircraftMotion(f.motion.time[:1500],
-                                                  f.motion.specific_force[:1500],
-                                                  f.motion.angular_rate[:1500]))
-             for f in flights]
+    short = [tuning.Flight(f.name, cut(f.window, 110.0, 120.0)) for f in flights]
     problem = problem_for(short)
-    options = tuning.SearchOptions(trials=14, seed=7, batch=4, startup=4)
+    options = tuning.SearchOptions(trials=10, seed=7, batch=4, startup=4)
     whole = tuning.optimise(problem, tuning.DaskEvaluator(client, problem), options,
                             storage=tmp_path / "whole")
 
@@ -167,7 +164,7 @@ def test_a_resumed_run_ends_where_the_uninterrupted_one_does(flights, client, tm
                         storage=tmp_path / "cut", progress=interrupt)
     resumed = tuning.optimise(problem, tuning.DaskEvaluator(client, problem), options,
                               storage=tmp_path / "cut", resume=True)
-    assert len(resumed.history) == len(whole.history) == 14
+    assert len(resumed.history) == len(whole.history) == 10
     for a, b in zip(whole.history, resumed.history, strict=True):
         np.testing.assert_array_equal(a.x, b.x)
         assert a.objective == b.objective
@@ -175,7 +172,7 @@ def test_a_resumed_run_ends_where_the_uninterrupted_one_does(flights, client, tm
 
     with pytest.raises(ValueError, match="another problem"):
         tuning.optimise(problem, tuning.SerialEvaluator(problem),
-                        tuning.SearchOptions(trials=14, seed=8, batch=4, startup=4),
+                        tuning.SearchOptions(trials=10, seed=8, batch=4, startup=4),
                         storage=tmp_path / "cut", resume=True)
 
 

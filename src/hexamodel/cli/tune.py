@@ -51,10 +51,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--budget", type=float, metavar="S",
                         help="mpc: wall time a solve may take before its sample falls back "
                         "(default: none, every solve used: deterministic)")
-    parser.add_argument("--run-in", type=float, default=30.0, metavar="S",
+    parser.add_argument("--run-in", type=float, metavar="S",
                         help="JSBSim flights: seconds before --start cued but not scored, so "
                         "each window starts from the state the cueing has at that time in "
-                        "the flight (default: 30; at most from 0 s)")
+                        "the flight (default: tuning.RUN_IN, 30; at most from 0 s)")
     parser.add_argument("--jsbsim", action="extend", nargs="+", default=[],
                         metavar="NAME[:VARIANT]",
                         help="training flights: JSBSim scripts, e.g. ah1s_flight_test:2 "
@@ -127,7 +127,7 @@ def run(args: argparse.Namespace) -> int:
                  else tuning.read_variables(args.variables))
     cache = args.out / "flights"
     window = {"start": args.start, "duration": args.duration, "step": args.step,
-              "cache": cache, "run_in": args.run_in}
+              "cache": cache, "run_in": tuning.RUN_IN if args.run_in is None else args.run_in}
     flights = tuning.load_flights(args.jsbsim, args.motion, weights=_pairs(args.weight,
                                                                            "--weight"),
                                   **window)
@@ -170,7 +170,7 @@ def _check_algorithm(args: argparse.Namespace, tuning) -> None:
         raise ValueError("--budget: only with --algorithm mpc")
     if args.budget is not None and not (math.isfinite(args.budget) and args.budget >= 0):
         raise ValueError(f"--budget must be a finite number of seconds >= 0, got {args.budget}")
-    if not (math.isfinite(args.run_in) and args.run_in >= 0):
+    if args.run_in is not None and not (math.isfinite(args.run_in) and args.run_in >= 0):
         raise ValueError(f"--run-in must be a finite number of seconds >= 0, got {args.run_in}")
     try:
         tuning.require(args.algorithm)
