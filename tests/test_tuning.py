@@ -371,7 +371,16 @@ def test_the_mpc_variables_are_named_after_its_parameters(tmp_path):
     tunable = tuning.mpc_tunable()
     assert set(tuning.MPC_BOUNDS) <= set(tunable) | set(tuning.TUNABLE)
     variables = tuning.default_variables(algorithm="mpc")
-    assert [v.name for v in variables] == list(tuning.MPC_BOUNDS)
+    names = [v.name for v in variables]
+    for name in tuning.MPC_BOUNDS:          # each named whole, or by its three components
+        assert name in names or [n for n in names if n.startswith(f"{name}[")] == [
+            f"{name}[{k}]" for k in range(3)]
+    # A per-axis field whose start has unequal components is tuned by component.
+    uneven = tuning.default_variables(algorithm="mpc",
+                                      mpc=MpcParameters(weight_rate=(20.0, 20.0, 200.0)))
+    rates = [(v.name, v.low, v.high) for v in uneven if v.name.startswith("mpc.weight_rate")]
+    assert rates == [("mpc.weight_rate[0]", 2.0, 200.0), ("mpc.weight_rate[1]", 2.0, 200.0),
+                     ("mpc.weight_rate[2]", 2.0, 200.0)]
     start = MpcParameters(budget=None)
     x = {v.name: v.high for v in variables if v.name.startswith("mpc.")}
     changed = tuning.mpc_parameters(x, start)
@@ -439,7 +448,8 @@ def test_the_mpc_is_tuned_on_dask_from_the_command_line(flights, tmp_path, capsy
     assert "none feasible yet" not in text.err and "fallback" in text.out
     data = json.loads((out / "comparison.json").read_text())
     assert data["algorithm"] == "mpc" and data["trials"] == 2
-    assert [v["name"] for v in data["variables"]] == list(tuning.MPC_BOUNDS)
+    assert [v["name"] for v in data["variables"]] == [
+        v.name for v in tuning.default_variables(algorithm="mpc")]
     assert data["tuned"]["total"] <= data["default"]["total"]
     assert set(data["tuned"]["constraints"]) == set(tuning.CONSTRAINTS)
     tuned = tuning.read_mpc_parameters(out / "mpc.toml")

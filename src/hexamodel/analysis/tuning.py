@@ -344,17 +344,25 @@ def default_variables(start: WashoutParameters | None = None, algorithm: str = "
 
     ``"classical"``: :data:`DEFAULT_BOUNDS`, the six gains in [0.1, 1], the translational
     breaks in [0.5, 6] rad/s, the rotational ones in [0.1, 3] rad/s and the tilt rate limit in
-    [1.5, 6] °/s. ``"mpc"``: :data:`MPC_BOUNDS` about ``mpc`` (default ``MpcParameters()``).
+    [1.5, 6] °/s. ``"mpc"``: :data:`MPC_BOUNDS` about ``mpc`` (default ``MpcParameters()``);
+    a per-axis field the table names whole whose start has unequal components is tuned by
+    component instead (``mpc.weight_rate[0]`` ... ``[2]``, each with the field's bounds).
     """
     if algorithm not in ALGORITHMS:
         raise ValueError(f"algorithm must be one of {', '.join(ALGORITHMS)}, got "
                          f"{algorithm!r}")
     values = (WashoutParameters() if start is None else start).parameters()
-    table = DEFAULT_BOUNDS
+    table = dict(DEFAULT_BOUNDS)
     if algorithm == "mpc":
-        table = MPC_BOUNDS
-        names = [name for name in table if name.startswith("mpc.")]
-        values.update(mpc_values(_mpc_class()() if mpc is None else mpc, names))
+        mpc = _mpc_class()() if mpc is None else mpc
+        table = {}
+        for name, bounds in MPC_BOUNDS.items():
+            value = getattr(mpc, name[4:], None) if name.startswith("mpc.") else None
+            if isinstance(value, tuple) and len(set(value)) > 1:
+                table.update({f"{name}[{k}]": bounds for k in range(len(value))})
+            else:
+                table[name] = bounds
+        values.update(mpc_values(mpc, [name for name in table if name.startswith("mpc.")]))
     return tuple(TuningVariable(name, min(low, values[name]), max(high, values[name]))
                  for name, (low, high) in table.items())
 
