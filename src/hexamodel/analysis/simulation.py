@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hexamodel import _batch
 from hexamodel.analysis.summary import SimulationSummary, summarize
 from hexamodel.io.results import write_results
 from hexamodel.kinematics.conditioning import SINGULARITY_THRESHOLD, condition_number
@@ -174,6 +175,8 @@ def simulate(
     trajectory: Trajectory,
     singularity_threshold: float = SINGULARITY_THRESHOLD,
     progress: Callable[[float], None] | None = None,
+    *,
+    compiled: bool | None = None,
 ) -> SimulationResult:
     """Inverse kinematics and dynamics over a whole trajectory, batched.
 
@@ -186,17 +189,24 @@ def simulate(
         Condition number above which a sample counts as singular.
     progress : callable, optional
         Called with the fraction done (0 to 1) after each block of :data:`BLOCK` samples.
+    compiled : bool, optional
+        None (default): the compiled batch core where it builds (every quantity of a sample in
+        one pass), else numpy; True: compiled or :class:`~hexamodel.step.native.KernelError`;
+        False: numpy (the reference).
     """
+    lib = _batch.library(compiled)
     parts = []
     for begin in range(0, len(trajectory), BLOCK):
         block = slice(begin, begin + BLOCK)
         pose = trajectory.pose[block]
         velocity, acceleration = trajectory.velocity[block], trajectory.acceleration[block]
-        motion = platform_motion(platform, pose, velocity, acceleration)
-        forces = platform.inverse_dynamics(pose, velocity, acceleration)
-        angles = joint_angles_of(platform, motion.legs)
-        parts.append((motion.legs.lengths, motion.leg_velocities, motion.leg_accelerations,
-                      forces, condition_number(platform, pose), *angles))
+        try:
+            if lib is None:
+                raise _batch.Refused
+            parts.append(_batch.simulate(lib, platform, pose, velocity, acceleration,
+                                         platform.geometry.platform_scale))
+        except _batch.Refused:   # numpy, or a sample numpy treats its own way (singular)
+            parts.append(_simulated_block(platform, pose, velocity, acceleration))
         if progress is not None:
             progress(min(1.0, (begin + BLOCK) / len(trajectory)))
     lengths, velocities, accelerations, forces, condition, *angles = (
@@ -204,3 +214,13 @@ def simulate(
     return SimulationResult.from_legs(platform, trajectory, lengths, velocities, accelerations,
                                       forces, condition, singularity_threshold,
                                       joint_angles=JointAngles(*angles))
+
+
+def _simulated_block(platform: Platform, pose: np.ndarray, velocity: np.ndarray,
+                     acceleration: np.ndarray) -> tuple:
+    """The numpy core's quantities of :func:`simulate` for one block of samples."""
+    motion = platform_motion(platform, pose, velocity, acceleration)
+    forces = platform.inverse_dynamics(pose, velocity, acceleration, compiled=False)
+    angles = joint_angles_of(platform, motion.legs)
+    return (motion.legs.lengths, motion.leg_velocities, motion.leg_accelerations, forces,
+            condition_number(platform, pose, compiled=False), *angles)

@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hexamodel import _batch
 from hexamodel._arrays import pose_array
 from hexamodel.dynamics import payload as payload_dynamics
 from hexamodel.dynamics.friction import friction_forces
@@ -54,6 +55,7 @@ def pose_accelerations(
     *,
     legs: bool = True,
     friction: bool = True,
+    compiled: bool | None = None,
 ) -> np.ndarray:
     """``q''`` from the equations of motion, given the actuator forces.
 
@@ -66,6 +68,9 @@ def pose_accelerations(
     legs, friction : bool
         Include the legs' mass and the actuators' friction, as in
         :func:`hexamodel.dynamics.legs.inverse_dynamics` (of which this is the inverse).
+    compiled : bool, optional
+        None (default): the compiled batch core where it builds, else numpy; True: compiled
+        or :class:`~hexamodel.step.native.KernelError`; False: numpy (the reference).
 
     Returns
     -------
@@ -75,6 +80,13 @@ def pose_accelerations(
     pose = pose_array(pose)
     rate = pose_array(pose_rate, "pose_rate")
     forces = pose_array(forces, "forces")
+    lib = _batch.library(compiled)
+    if lib is not None:
+        try:
+            return _batch.pose_accelerations(lib, platform, pose, rate, forces, legs,
+                                             friction)
+        except _batch.Refused:   # an exactly singular mass matrix: numpy raises
+            pass
     pose, rate, forces = np.broadcast_arrays(pose, rate, forces)
     motion = platform_motion(platform, pose, rate, np.zeros_like(pose))
     bias = generalized_forces(platform, motion, legs=legs)
@@ -107,6 +119,7 @@ def step(
     legs: bool = True,
     friction: bool = True,
     initial_forces: np.ndarray | None = None,
+    compiled: bool | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """One fixed step of the state ``(q, q')``.
 
@@ -124,6 +137,8 @@ def step(
         See the module docstring.
     initial_forces : array_like, shape (..., 6), optional
         ``forces(time, pose, pose_rate)`` if the caller has it already (saves one call).
+    compiled : bool, optional
+        For :func:`pose_accelerations` (the force law is called as it is).
 
     Returns
     -------
@@ -135,7 +150,8 @@ def step(
 
     def derivative(t, q, qd, tau=None):
         tau = forces(t, q, qd) if tau is None else tau
-        return qd, pose_accelerations(platform, q, qd, tau, legs=legs, friction=friction)
+        return qd, pose_accelerations(platform, q, qd, tau, legs=legs, friction=friction,
+                                      compiled=compiled)
 
     q, qd = np.asarray(pose, dtype=float), np.asarray(pose_rate, dtype=float)
     if method == "semi_implicit_euler":
@@ -191,6 +207,7 @@ def integrate(
     method: str = "rk4",
     legs: bool = True,
     friction: bool = True,
+    compiled: bool | None = None,
 ) -> ForwardDynamicsResult:
     """Integrate the equations of motion with fixed steps.
 
@@ -209,6 +226,8 @@ def integrate(
         The fixed-step method (module docstring).
     legs, friction : bool
         Plant model: include the legs' mass, the actuators' friction.
+    compiled : bool, optional
+        For :func:`pose_accelerations` (the force law is called as it is).
 
     Returns
     -------
@@ -237,7 +256,7 @@ def integrate(
         with np.errstate(all="ignore"):
             try:
                 q, qd = step(platform, forces, time[n], q, qd, dt, method=method, legs=legs,
-                             friction=friction, initial_forces=applied[n])
+                             friction=friction, initial_forces=applied[n], compiled=compiled)
             except np.linalg.LinAlgError:
                 finite = False
                 break

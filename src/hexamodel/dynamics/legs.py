@@ -150,6 +150,7 @@ def inverse_dynamics(
     *,
     legs: bool = True,
     friction: bool = True,
+    compiled: bool | None = None,
 ) -> np.ndarray:
     """Actuator forces for a motion of the platform, with leg mass and actuator friction.
 
@@ -161,6 +162,9 @@ def inverse_dynamics(
         Include the legs' inertia and weight (``platform.legs``).
     friction : bool
         Include the actuators' friction (``platform.actuator``).
+    compiled : bool, optional
+        None (default): the compiled batch core where it builds, else numpy; True: compiled
+        or :class:`~hexamodel.step.native.KernelError`; False: numpy (the reference).
 
     Returns
     -------
@@ -170,6 +174,10 @@ def inverse_dynamics(
         joints). ``legs=False, friction=False`` is the seed's model,
         :func:`hexamodel.dynamics.payload.inverse_dynamics`.
     """
+    forces = payload_dynamics.compiled_inverse_dynamics(
+        platform, pose, pose_rate, pose_acceleration, legs, friction, compiled)
+    if forces is not None:
+        return forces
     motion = platform_motion(platform, pose, pose_rate, pose_acceleration)
     # Balance the wrench about o with the twist Jacobian: the same as J^T tau = Q, without
     # the Euler-rate matrix, which is singular at pitch = ±90°.

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hexamodel import _batch
 from hexamodel._arrays import cross, pose_array
 from hexamodel._arrays import matvec as _matvec
 from hexamodel.kinematics.legs import leg_geometry, twist_jacobian_of
@@ -130,7 +131,8 @@ def solve_leg_forces(jacobian: np.ndarray, generalized_forces: np.ndarray) -> np
 
 
 def payload_inverse_dynamics(
-    platform: Platform, pose: np.ndarray, pose_rate: np.ndarray, pose_acceleration: np.ndarray
+    platform: Platform, pose: np.ndarray, pose_rate: np.ndarray, pose_acceleration: np.ndarray,
+    *, compiled: bool | None = None,
 ) -> np.ndarray:
     """Actuator forces for a motion of the payload (massless legs, frictionless joints).
 
@@ -139,11 +141,33 @@ def payload_inverse_dynamics(
     pose, pose_rate, pose_acceleration : array_like, shape (..., 6)
         Absolute pose [m, rad], its rate [m/s, rad/s] and acceleration [m/s², rad/s²]
         (Euler-angle derivatives; the docs' Conventions page).
+    compiled : bool, optional
+        As in :func:`hexamodel.kinematics.legs.inverse_kinematics`.
 
     Returns
     -------
     numpy.ndarray, shape (..., 6)
         Axial actuator forces [N], positive when a leg pushes the platform away from the base.
     """
+    forces = compiled_inverse_dynamics(platform, pose, pose_rate, pose_acceleration, False,
+                                       False, compiled)
+    if forces is not None:
+        return forces
     motion = platform_motion(platform, pose, pose_rate, pose_acceleration)
     return solve_leg_forces(twist_jacobian_of(motion.legs), payload_wrench(platform, motion))
+
+
+def compiled_inverse_dynamics(platform: Platform, pose, pose_rate, pose_acceleration,
+                              legs: bool, friction: bool, compiled: bool | None
+                              ) -> np.ndarray | None:
+    """The inverse dynamics by the compiled batch core, or None where numpy must run (it is
+    off, or some sample's Jacobian is exactly singular, where numpy decides by rank)."""
+    lib = _batch.library(compiled)
+    if lib is None:
+        return None
+    pose, rate, acceleration = (pose_array(pose), pose_array(pose_rate, "pose_rate"),
+                                pose_array(pose_acceleration, "pose_acceleration"))
+    try:
+        return _batch.inverse_dynamics(lib, platform, pose, rate, acceleration, legs, friction)
+    except _batch.Refused:
+        return None

@@ -12,6 +12,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hexamodel import _batch
+from hexamodel._arrays import pose_array
 from hexamodel.kinematics.legs import twist_jacobian
 
 if TYPE_CHECKING:
@@ -19,7 +21,8 @@ if TYPE_CHECKING:
 
 
 def condition_number(
-    platform: Platform, pose: np.ndarray, length_scale: float | None = None
+    platform: Platform, pose: np.ndarray, length_scale: float | None = None, *,
+    compiled: bool | None = None,
 ) -> np.ndarray:
     """Condition number of the dimensionally consistent twist Jacobian.
 
@@ -33,6 +36,9 @@ def condition_number(
     pose : array_like, shape (..., 6)
     length_scale : float, optional
         Characteristic length [m].
+    compiled : bool, optional
+        As in :func:`hexamodel.kinematics.legs.inverse_kinematics` (the compiled path:
+        one-sided Jacobi rotations, singular values to LAPACK's accuracy).
 
     Returns
     -------
@@ -41,7 +47,14 @@ def condition_number(
     scale = platform.geometry.platform_scale if length_scale is None else float(length_scale)
     if not scale > 0:
         raise ValueError(f"length_scale must be positive, got {length_scale}")
-    J = twist_jacobian(platform, pose)
+    pose = pose_array(pose)
+    lib = _batch.library(compiled)
+    if lib is not None:
+        try:
+            return _batch.condition(lib, platform, pose, scale)
+        except _batch.Refused:   # a non-finite Jacobian: numpy's SVD decides
+            pass
+    J = twist_jacobian(platform, pose, compiled=False)
     J[..., 3:] /= scale
     singular_values = np.linalg.svd(J, compute_uv=False)
     with np.errstate(divide="ignore"):
@@ -53,7 +66,8 @@ SINGULARITY_THRESHOLD = 100.0
 
 
 def is_singular(
-    platform: Platform, pose: np.ndarray, threshold: float = SINGULARITY_THRESHOLD
+    platform: Platform, pose: np.ndarray, threshold: float = SINGULARITY_THRESHOLD, *,
+    compiled: bool | None = None,
 ) -> np.ndarray:
     """True where :func:`condition_number` exceeds ``threshold``; shape (...,)."""
-    return condition_number(platform, pose) > threshold
+    return condition_number(platform, pose, compiled=compiled) > threshold

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hexamodel import _batch
 from hexamodel._arrays import pose_array
 from hexamodel.errors import ConvergenceError
 from hexamodel.kinematics.legs import LegGeometry, leg_geometry, pose_jacobian_of
@@ -98,6 +99,7 @@ def solve_forward_kinematics(
     max_iterations: int = 30,
     max_angle_step: float = 0.5,
     continuation: bool = True,
+    compiled: bool | None = None,
 ) -> ForwardKinematicsResult:
     """Pose from leg lengths by Newton-Raphson with the analytic Jacobian.
 
@@ -121,6 +123,10 @@ def solve_forward_kinematics(
         another branch of solutions. ``inf`` gives plain Newton.
     continuation : bool
         Retry each failed sample of a batch from the nearest earlier converged sample.
+    compiled : bool, optional
+        None (default): the compiled batch core where it builds, else numpy; True: compiled
+        or :class:`~hexamodel.step.native.KernelError`; False: numpy (the reference). Both
+        run the same iteration (steps, damping, continuation, convergence test).
 
     Samples with a NaN or infinite leg length never converge: their pose is NaN.
 
@@ -140,6 +146,18 @@ def solve_forward_kinematics(
     flat = lengths.reshape(-1, 6)
     start = platform.neutral_pose if guess is None else pose_array(guess, "guess")
     start = np.broadcast_to(start, lengths.shape).reshape(-1, 6)
+    lib = _batch.library(compiled)
+    if lib is not None:
+        try:
+            pose, converged, iterations, residual = _batch.forward_kinematics(
+                lib, platform, flat, start, tolerance, int(max_iterations),
+                float(max_angle_step), continuation)
+        except _batch.Refused:   # an exactly singular Jacobian: numpy's pseudo-inverse
+            pass
+        else:
+            return ForwardKinematicsResult(pose.reshape(shape + (6,)),
+                                           converged.reshape(shape),
+                                           iterations.reshape(shape), residual.reshape(shape))
     pose, converged, iterations, residual = _newton(
         platform, flat, start, tolerance, int(max_iterations), float(max_angle_step)
     )

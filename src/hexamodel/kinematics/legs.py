@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
+from hexamodel import _batch
 from hexamodel._arrays import cross, pose_array
 from hexamodel.kinematics.rotation import euler_rate_matrices, rotation_matrices
 
@@ -54,19 +55,27 @@ def leg_geometry(platform: Platform, pose: np.ndarray) -> LegGeometry:
     return LegGeometry(rotation, arms, lengths, directions)
 
 
-def inverse_kinematics(platform: Platform, pose: np.ndarray) -> np.ndarray:
+def inverse_kinematics(platform: Platform, pose: np.ndarray, *,
+                       compiled: bool | None = None) -> np.ndarray:
     """Leg lengths ``l_i = |p + R a_i - b_i|`` (closed form).
 
     Parameters
     ----------
     pose : array_like, shape (..., 6)
         Absolute pose [m, rad].
+    compiled : bool, optional
+        None (default): the compiled batch core where it builds, else numpy; True: compiled
+        or :class:`~hexamodel.step.native.KernelError`; False: numpy (the reference).
 
     Returns
     -------
     numpy.ndarray, shape (..., 6)
         Leg lengths [m].
     """
+    pose = pose_array(pose)
+    lib = _batch.library(compiled)
+    if lib is not None:
+        return _batch.legs(lib, platform, pose)[0]
     return leg_geometry(platform, pose).lengths
 
 
@@ -76,7 +85,8 @@ def twist_jacobian_of(legs: LegGeometry) -> np.ndarray:
     return np.concatenate([legs.directions, moment_arms], axis=-1)
 
 
-def twist_jacobian(platform: Platform, pose: np.ndarray) -> np.ndarray:
+def twist_jacobian(platform: Platform, pose: np.ndarray, *,
+                   compiled: bool | None = None) -> np.ndarray:
     """Jacobian from the platform's twist ``[v, omega]`` to the leg rates.
 
     Unlike :func:`jacobian` it does not contain the Euler-rate matrix, so its conditioning
@@ -86,17 +96,26 @@ def twist_jacobian(platform: Platform, pose: np.ndarray) -> np.ndarray:
     -------
     numpy.ndarray, shape (..., 6, 6)
         Row ``i`` is ``[u_i, (R a_i) x u_i]`` (units 1 and m).
+
+    ``compiled`` as in :func:`inverse_kinematics`.
     """
+    pose = pose_array(pose)
+    lib = _batch.library(compiled)
+    if lib is not None:
+        return _batch.jacobian(lib, platform, pose, twist=True)
     return twist_jacobian_of(leg_geometry(platform, pose))
 
 
-def jacobian(platform: Platform, pose: np.ndarray) -> np.ndarray:
+def jacobian(platform: Platform, pose: np.ndarray, *,
+             compiled: bool | None = None) -> np.ndarray:
     """Jacobian of the inverse kinematics: ``leg rates = J @ pose rates``.
 
     Parameters
     ----------
     pose : array_like, shape (..., 6)
         Absolute pose [m, rad].
+    compiled : bool, optional
+        As in :func:`inverse_kinematics`.
 
     Returns
     -------
@@ -104,6 +123,9 @@ def jacobian(platform: Platform, pose: np.ndarray) -> np.ndarray:
         Row ``i`` is ``[u_i, ((R a_i) x u_i) @ E]`` (units 1 and m/rad).
     """
     pose = pose_array(pose)
+    lib = _batch.library(compiled)
+    if lib is not None:
+        return _batch.jacobian(lib, platform, pose, twist=False)
     legs = leg_geometry(platform, pose)
     return pose_jacobian_of(legs, euler_rate_matrices(pose[..., 3:]))
 
@@ -114,13 +136,17 @@ def pose_jacobian_of(legs: LegGeometry, rate_matrix: np.ndarray) -> np.ndarray:
     return np.concatenate([legs.directions, moment_arms @ rate_matrix], axis=-1)
 
 
-def leg_velocities(platform: Platform, pose: np.ndarray, pose_rate: np.ndarray) -> np.ndarray:
+def leg_velocities(platform: Platform, pose: np.ndarray, pose_rate: np.ndarray, *,
+                   compiled: bool | None = None) -> np.ndarray:
     """Leg speeds ``l' = J(q) q'``.
 
     Parameters
     ----------
     pose, pose_rate : array_like, shape (..., 6)
         Pose [m, rad] and its time derivative [m/s, rad/s].
+    compiled : bool, optional
+        As in :func:`inverse_kinematics` (the compiled path: ``u_i . A_i'``, the same
+        quantity as the platform joints' velocity along the legs).
 
     Returns
     -------
@@ -128,7 +154,11 @@ def leg_velocities(platform: Platform, pose: np.ndarray, pose_rate: np.ndarray) 
         Leg speeds [m/s], positive when extending.
     """
     pose_rate = pose_array(pose_rate, "pose_rate")
-    return np.einsum("...ij,...j->...i", jacobian(platform, pose), pose_rate)
+    pose = pose_array(pose)
+    lib = _batch.library(compiled)
+    if lib is not None:
+        return _batch.legs(lib, platform, pose, pose_rate, lengths=False, speeds=True)[0]
+    return np.einsum("...ij,...j->...i", jacobian(platform, pose, compiled=False), pose_rate)
 
 
 class JointAngles(NamedTuple):
@@ -163,7 +193,8 @@ def joint_angles_of(platform: Platform, legs: LegGeometry) -> JointAngles:
     return JointAngles(base, top, base_cosine, top_cosine)
 
 
-def joint_angles(platform: Platform, pose: np.ndarray) -> JointAngles:
+def joint_angles(platform: Platform, pose: np.ndarray, *,
+                 compiled: bool | None = None) -> JointAngles:
     """The angle of each leg from its joints' mounting axes.
 
     At the base joint, between the leg's direction ``u_i`` and the base joint's axis ``n_Bi``
@@ -180,5 +211,11 @@ def joint_angles(platform: Platform, pose: np.ndarray) -> JointAngles:
     -------
     JointAngles
         ``base`` and ``platform`` [rad], shape (..., 6) each, and their cosines.
+
+    ``compiled`` as in :func:`inverse_kinematics`.
     """
+    pose = pose_array(pose)
+    lib = _batch.library(compiled)
+    if lib is not None:
+        return JointAngles(*_batch.joint_angles(lib, platform, pose))
     return joint_angles_of(platform, leg_geometry(platform, pose))

@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hexamodel import _batch
 from hexamodel._arrays import cross, pose_array
 from hexamodel._arrays import dot as _dot
 from hexamodel.kinematics.legs import LegGeometry, leg_geometry, pose_jacobian_of
@@ -103,7 +104,8 @@ def platform_motion(
 
 
 def leg_accelerations(
-    platform: Platform, pose: np.ndarray, pose_rate: np.ndarray, pose_acceleration: np.ndarray
+    platform: Platform, pose: np.ndarray, pose_rate: np.ndarray, pose_acceleration: np.ndarray,
+    *, compiled: bool | None = None,
 ) -> np.ndarray:
     """Leg accelerations ``l''`` (closed form, from ``l l' = s.s'``).
 
@@ -111,11 +113,19 @@ def leg_accelerations(
     ----------
     pose, pose_rate, pose_acceleration : array_like, shape (..., 6)
         Pose and its first and second time derivatives (SI).
+    compiled : bool, optional
+        As in :func:`hexamodel.kinematics.legs.inverse_kinematics`.
 
     Returns
     -------
     numpy.ndarray, shape (..., 6)
         Leg accelerations [m/s²].
     """
+    lib = _batch.library(compiled)
+    if lib is not None:
+        pose, rate, acceleration = (pose_array(pose), pose_array(pose_rate, "pose_rate"),
+                                    pose_array(pose_acceleration, "pose_acceleration"))
+        return _batch.legs(lib, platform, pose, rate, acceleration, lengths=False,
+                           accelerations=True)[0]
     motion = platform_motion(platform, pose, pose_rate, pose_acceleration)
     return motion.leg_accelerations

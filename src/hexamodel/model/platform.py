@@ -369,13 +369,14 @@ class Platform:
 
     # -- kinematics and dynamics (see the modules for the details) ---------------------------
 
-    def inverse_kinematics(self, pose: np.ndarray) -> np.ndarray:
+    def inverse_kinematics(self, pose: np.ndarray, *,
+                           compiled: bool | None = None) -> np.ndarray:
         """Leg lengths [m], shape (..., 6), at absolute poses ``(..., 6)``."""
-        return kinematics.inverse_kinematics(self, pose)
+        return kinematics.inverse_kinematics(self, pose, compiled=compiled)
 
-    def jacobian(self, pose: np.ndarray) -> np.ndarray:
+    def jacobian(self, pose: np.ndarray, *, compiled: bool | None = None) -> np.ndarray:
         """``J`` with ``leg rates = J @ pose rates``, shape (..., 6, 6)."""
-        return kinematics.jacobian(self, pose)
+        return kinematics.jacobian(self, pose, compiled=compiled)
 
     def forward_kinematics(self, lengths: np.ndarray, guess: np.ndarray | None = None,
                            **options: Any) -> np.ndarray:
@@ -387,18 +388,22 @@ class Platform:
         """Forward kinematics returning a result with per-sample convergence."""
         return kinematics.solve_forward_kinematics(self, lengths, guess, **options)
 
-    def leg_velocities(self, pose: np.ndarray, pose_rate: np.ndarray) -> np.ndarray:
+    def leg_velocities(self, pose: np.ndarray, pose_rate: np.ndarray, *,
+                       compiled: bool | None = None) -> np.ndarray:
         """Leg speeds [m/s], shape (..., 6)."""
-        return kinematics.leg_velocities(self, pose, pose_rate)
+        return kinematics.leg_velocities(self, pose, pose_rate, compiled=compiled)
 
     def leg_accelerations(self, pose: np.ndarray, pose_rate: np.ndarray,
-                          pose_acceleration: np.ndarray) -> np.ndarray:
+                          pose_acceleration: np.ndarray, *,
+                          compiled: bool | None = None) -> np.ndarray:
         """Leg accelerations [m/s²], shape (..., 6)."""
-        return kinematics.leg_accelerations(self, pose, pose_rate, pose_acceleration)
+        return kinematics.leg_accelerations(self, pose, pose_rate, pose_acceleration,
+                                            compiled=compiled)
 
-    def condition_number(self, pose: np.ndarray) -> np.ndarray:
+    def condition_number(self, pose: np.ndarray, *,
+                         compiled: bool | None = None) -> np.ndarray:
         """Condition number of the scaled twist Jacobian, shape (...,)."""
-        return kinematics.condition_number(self, pose)
+        return kinematics.condition_number(self, pose, compiled=compiled)
 
     def is_singular(self, pose: np.ndarray,
                     threshold: float = kinematics.SINGULARITY_THRESHOLD) -> np.ndarray:
@@ -407,14 +412,14 @@ class Platform:
 
     def inverse_dynamics(self, pose: np.ndarray, pose_rate: np.ndarray,
                          pose_acceleration: np.ndarray, *, legs: bool = True,
-                         friction: bool = True) -> np.ndarray:
+                         friction: bool = True, compiled: bool | None = None) -> np.ndarray:
         """Actuator forces [N], + = pushing, shape (..., 6): payload, legs and friction.
 
         ``legs=False, friction=False`` gives the seed's model (massless legs, no friction);
-        see :func:`hexamodel.dynamics.legs.inverse_dynamics`.
+        see :func:`hexamodel.dynamics.legs.inverse_dynamics` (also for ``compiled``).
         """
         return leg_dynamics.inverse_dynamics(self, pose, pose_rate, pose_acceleration,
-                                             legs=legs, friction=friction)
+                                             legs=legs, friction=friction, compiled=compiled)
 
     def mass_matrix(self, pose: np.ndarray, *, legs: bool = True) -> np.ndarray:
         """Mass matrix in pose coordinates (payload and, by default, legs); (..., 6, 6)."""

@@ -23,20 +23,27 @@ into the FMU's copy of this package (:func:`hexamodel.fmi.build.build_fmu`), whe
 from __future__ import annotations
 
 import ctypes
-import hashlib
 import os
-import platform as host_platform
-import shlex
-import shutil
-import subprocess
-import sys
-import tempfile
 import threading
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hexamodel._native import (  # the build machinery, shared with the batch core
+    CFLAGS,
+    NO_NATIVE_ENV,
+    SOURCE_DIR,
+    KernelError,
+    build_key,
+    cache_dir,
+    cached_build,
+    compile_kernel,
+    find_compiler,
+    kernel_filename,
+    native_disabled,
+    sources,
+)
 from hexamodel.kinematics.conditioning import SINGULARITY_THRESHOLD
 from hexamodel.step.contract import (
     CONSTANT_COUNT,
@@ -52,87 +59,18 @@ if TYPE_CHECKING:
 
     from hexamodel.model.platform import Platform
 
-#: The C step library's folder (package data): every ``*.c`` there goes into the library.
-SOURCE_DIR = Path(__file__).with_name("csrc")
+__all__ = ["CFLAGS", "KERNEL_SOURCE", "NO_NATIVE_ENV", "SOURCE_DIR", "KernelError",
+           "NativeStepModel", "StepKernel", "build_key", "cache_dir", "compile_kernel",
+           "default_kernel_path", "find_compiler", "kernel_filename", "load_kernel",
+           "shared_kernel", "sources"]
+
 #: The one-sample kernel's C source (``hexastep_evaluate``).
 KERNEL_SOURCE = SOURCE_DIR / "hexastep.c"
-#: Set to 1 to keep :func:`shared_kernel` from compiling or loading anything.
-NO_NATIVE_ENV = "HEXAMODEL_NO_NATIVE"
-#: Compiler flags: optimised and position independent, with IEEE arithmetic enforced after
-#: whatever ``$CC`` carries: no fast-math (the limit check relies on NaN comparing false) and
-#: no fused multiply-adds (results as the Python step's, on any machine).
-CFLAGS = ("-O2", "-std=c99", "-fPIC", "-shared", "-fno-fast-math", "-ffp-contract=off")
-
-
-class KernelError(OSError):
-    """The compiled step cannot be built or loaded (the message says why)."""
-
-
-def kernel_filename() -> str:
-    """The library's file name for this machine, e.g. ``_hexastep-linux-x86_64.so``."""
-    suffix = {"win32": ".dll", "darwin": ".dylib"}.get(sys.platform, ".so")
-    return f"_hexastep-{sys.platform}-{host_platform.machine().lower()}{suffix}"
 
 
 def default_kernel_path() -> Path:
     """Where :func:`load_kernel` looks by default: beside this module."""
     return Path(__file__).with_name(kernel_filename())
-
-
-def find_compiler() -> list[str] | None:
-    """The C compiler command: ``$CC`` if set, else the first of cc, gcc, clang on the PATH."""
-    configured = os.environ.get("CC", "").strip()
-    if configured:
-        return shlex.split(configured)
-    for name in ("cc", "gcc", "clang"):
-        found = shutil.which(name)
-        if found:
-            return [found]
-    return None
-
-
-def sources() -> list[Path]:
-    """The C files compiled into the library (every ``*.c`` of :data:`SOURCE_DIR`)."""
-    return sorted(SOURCE_DIR.glob("*.c"))
-
-
-def compile_kernel(dest_dir: str | os.PathLike, compiler: Sequence[str] | None = None,
-                   filename: str | None = None) -> Path:
-    """Compile the C step library (:func:`sources`) into ``dest_dir`` as :func:`kernel_filename`.
-
-    Parameters
-    ----------
-    dest_dir : path
-        An existing folder.
-    compiler : sequence of str, optional
-        The compiler command (default: :func:`find_compiler`).
-    filename : str, optional
-        The library's file name (default: :func:`kernel_filename`).
-
-    Returns
-    -------
-    Path
-        The library written.
-
-    Raises
-    ------
-    KernelError
-        If there is no compiler or it fails (the message holds its output).
-    """
-    command = list(compiler) if compiler is not None else find_compiler()
-    if not command:
-        raise KernelError("no C compiler found (set CC, or install cc, gcc or clang)")
-    target = Path(dest_dir) / (filename or kernel_filename())
-    try:
-        done = subprocess.run([*command, *CFLAGS, f"-I{SOURCE_DIR}", "-o", str(target),
-                               *map(str, sources()), "-lm"],
-                              capture_output=True, text=True, timeout=300, check=False)
-    except (OSError, subprocess.SubprocessError) as error:
-        raise KernelError(f"cannot run the C compiler {command[0]}: {error}") from error
-    if done.returncode != 0 or not target.is_file():
-        raise KernelError(f"compiling the C step library failed (exit {done.returncode}): "
-                          f"{(done.stderr or done.stdout).strip()}")
-    return target
 
 
 class StepKernel:
@@ -191,23 +129,6 @@ _shared_lock = threading.Lock()
 _shared: dict[str, StepKernel | None] = {}
 
 
-def cache_dir() -> Path:
-    """Where :func:`shared_kernel` keeps its builds: ``$XDG_CACHE_HOME/hexamodel`` (default
-    ``~/.cache/hexamodel``), one sub-folder per build (a hash of the sources and flags)."""
-    base = os.environ.get("XDG_CACHE_HOME", "").strip()
-    return (Path(base) if base else Path.home() / ".cache") / "hexamodel"
-
-
-def build_key(compiler: Sequence[str]) -> str:
-    """A hash of everything the library depends on: the sources and headers, the compiler
-    command and flags, the machine."""
-    digest = hashlib.sha256()
-    for path in sorted([*SOURCE_DIR.glob("*.c"), *SOURCE_DIR.glob("*.h")]):
-        digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
-    digest.update(repr((list(compiler), CFLAGS, kernel_filename())).encode())
-    return digest.hexdigest()[:20]
-
-
 def shared_kernel() -> StepKernel | None:
     """The complete compiled step library for this process, built once per user and machine.
 
@@ -223,7 +144,7 @@ def shared_kernel() -> StepKernel | None:
         or the environment variable ``HEXAMODEL_NO_NATIVE`` is 1: callers then use numpy or
         plain Python.
     """
-    if os.environ.get(NO_NATIVE_ENV, "").strip() not in ("", "0"):
+    if native_disabled():
         return None
     compiler = find_compiler()
     if not compiler:
@@ -239,21 +160,15 @@ def shared_kernel() -> StepKernel | None:
 
 
 def _build_shared(key: str, compiler: list[str]) -> StepKernel | None:
-    folder = cache_dir() / key
-    target = folder / kernel_filename()
     try:
-        if target.is_file():
-            try:
-                kernel = StepKernel(target)
-                if kernel.complete:
-                    return kernel
-            except KernelError:
-                pass  # damaged: built again below, then renamed over it
-        folder.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory(prefix="build-", dir=folder) as temp:
-            built = compile_kernel(temp, compiler)
-            os.replace(built, target)
-        kernel = StepKernel(target)
+        target = cached_build(key, compiler)
+        try:
+            kernel = StepKernel(target)
+            if kernel.complete:
+                return kernel
+        except KernelError:
+            pass  # damaged: built again below, then renamed over it
+        kernel = StepKernel(cached_build(key, compiler, fresh=True))
         return kernel if kernel.complete else None
     except (OSError, ValueError):
         return None

@@ -1,0 +1,890 @@
+/* The batch core in compiled code (see hexa_batch.h): the numpy core's kinematics and
+   dynamics (hexamodel.kinematics, hexamodel.dynamics), one sample at a time inside a loop over
+   the batch. Each helper names the numpy function it follows; the products and sums are
+   written in numpy's order so that the results agree to rounding. */
+
+#include "hexa_batch.h"
+
+#include <math.h>
+#include <string.h>
+
+int hexa_batch_constants(void) { return HB_CONSTANTS; }
+
+static void cross(const double a[3], const double b[3], double out[3])
+{
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* y = M v */
+static void matvec3(const double m[3][3], const double v[3], double y[3])
+{
+    for (int i = 0; i < 3; ++i)
+        y[i] = m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2];
+}
+
+/* y = M^T v */
+static void matvec3_t(const double m[3][3], const double v[3], double y[3])
+{
+    for (int i = 0; i < 3; ++i)
+        y[i] = m[0][i] * v[0] + m[1][i] * v[1] + m[2][i] * v[2];
+}
+
+/* The kinematic state of one sample (hexamodel.kinematics.platform_motion.PlatformMotion). */
+typedef struct {
+    double cp, sp, cy, sy; /* cos and sin of pitch and yaw */
+    double R[3][3], E[3][3];
+    double arm[6][3], length[6], u[6][3];
+    double v[3], a[3], omega[3], alpha[3];
+    double jv[6][3], ja[6][3], speed[6], acceleration[6];
+} motion;
+
+/* kinematics.rotation.rotation_matrices (keeps the cosines and sines of pitch and yaw) */
+static void rotation(const double angles[3], motion *m)
+{
+    const double cr = cos(angles[0]), cp = cos(angles[1]), cy = cos(angles[2]);
+    const double sr = sin(angles[0]), sp = sin(angles[1]), sy = sin(angles[2]);
+    double (*R)[3] = m->R;
+    m->cp = cp;
+    m->sp = sp;
+    m->cy = cy;
+    m->sy = sy;
+    R[0][0] = cy * cp;
+    R[0][1] = cy * sp * sr - sy * cr;
+    R[0][2] = cy * sp * cr + sy * sr;
+    R[1][0] = sy * cp;
+    R[1][1] = sy * sp * sr + cy * cr;
+    R[1][2] = sy * sp * cr - cy * sr;
+    R[2][0] = -sp;
+    R[2][1] = cp * sr;
+    R[2][2] = cp * cr;
+}
+
+/* kinematics.rotation.euler_rate_matrices, from the angles' cosines and sines in m */
+static void rate_matrix(motion *m)
+{
+    const double cp = m->cp, cy = m->cy, sp = m->sp, sy = m->sy;
+    double (*E)[3] = m->E;
+    E[0][0] = cy * cp;
+    E[0][1] = -sy;
+    E[0][2] = 0.0;
+    E[1][0] = sy * cp;
+    E[1][1] = cy;
+    E[1][2] = 0.0;
+    E[2][0] = -sp;
+    E[2][1] = 0.0;
+    E[2][2] = 1.0;
+}
+
+/* The leg lengths alone (kinematics.legs.inverse_kinematics). */
+static void lengths_of(const double *c, const double pose[6], motion *m, double *lengths)
+{
+    rotation(pose + 3, m);
+    for (int i = 0; i < 6; ++i) {
+        const double *a = c + HB_TOP + 3 * i, *b = c + HB_BASE + 3 * i;
+        double leg[3];
+        for (int r = 0; r < 3; ++r)
+            leg[r] = pose[r] + (a[0] * m->R[r][0] + a[1] * m->R[r][1] + a[2] * m->R[r][2]) -
+                     b[r];
+        lengths[i] = sqrt(leg[0] * leg[0] + leg[1] * leg[1] + leg[2] * leg[2]);
+    }
+}
+
+/* kinematics.legs.leg_geometry */
+static void geometry(const double *c, const double pose[6], motion *m)
+{
+    rotation(pose + 3, m);
+    for (int i = 0; i < 6; ++i) {
+        const double *a = c + HB_TOP + 3 * i, *b = c + HB_BASE + 3 * i;
+        double leg[3];
+        for (int r = 0; r < 3; ++r) {
+            m->arm[i][r] = a[0] * m->R[r][0] + a[1] * m->R[r][1] + a[2] * m->R[r][2];
+            leg[r] = pose[r] + m->arm[i][r] - b[r];
+        }
+        m->length[i] = sqrt(leg[0] * leg[0] + leg[1] * leg[1] + leg[2] * leg[2]);
+        for (int r = 0; r < 3; ++r)
+            m->u[i][r] = leg[r] / m->length[i];
+    }
+}
+
+/* kinematics.platform_motion.platform_motion; rate, acceleration NULL for zero. */
+static void kinematics(const double *c, const double pose[6], const double *rate,
+                       const double *acceleration, motion *m)
+{
+    static const double zero[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    const double *qd = rate ? rate : zero, *qdd = acceleration ? acceleration : zero;
+    geometry(c, pose, m);
+    rate_matrix(m);
+    const double cp = m->cp, cy = m->cy, sp = m->sp, sy = m->sy;
+    const double dp = qd[4], dy = qd[5];
+    const double dE[3][3] = {
+        {-sy * cp * dy - cy * sp * dp, -cy * dy, 0.0},
+        {cy * cp * dy - sy * sp * dp, -sy * dy, 0.0},
+        {-cp * dp, 0.0, 0.0}};
+    double e_acc[3], de_rate[3];
+    matvec3(m->E, qd + 3, m->omega);
+    matvec3(m->E, qdd + 3, e_acc);
+    matvec3(dE, qd + 3, de_rate);
+    for (int r = 0; r < 3; ++r) {
+        m->alpha[r] = e_acc[r] + de_rate[r];
+        m->v[r] = qd[r];
+        m->a[r] = qdd[r];
+    }
+    for (int i = 0; i < 6; ++i) {
+        double w_arm[3], a_arm[3], ww_arm[3];
+        cross(m->omega, m->arm[i], w_arm);
+        cross(m->alpha, m->arm[i], a_arm);
+        cross(m->omega, w_arm, ww_arm);
+        for (int r = 0; r < 3; ++r) {
+            m->jv[i][r] = qd[r] + w_arm[r];
+            m->ja[i][r] = qdd[r] + a_arm[r] + ww_arm[r];
+        }
+        const double l_dot = dot3(m->u[i], m->jv[i]);
+        m->speed[i] = l_dot;
+        m->acceleration[i] = (dot3(m->jv[i], m->jv[i]) - l_dot * l_dot) / m->length[i] +
+                             dot3(m->u[i], m->ja[i]);
+    }
+}
+
+/* Rows [u_i, (R a_i) x u_i] (twist) or [u_i, ((R a_i) x u_i) E] (pose). */
+static void jacobian_rows(const motion *m, int twist, double J[6][6])
+{
+    for (int i = 0; i < 6; ++i) {
+        double moment[3];
+        cross(m->arm[i], m->u[i], moment);
+        for (int r = 0; r < 3; ++r)
+            J[i][r] = m->u[i][r];
+        if (twist)
+            for (int r = 0; r < 3; ++r)
+                J[i][3 + r] = moment[r];
+        else
+            for (int r = 0; r < 3; ++r)
+                J[i][3 + r] = moment[0] * m->E[0][r] + moment[1] * m->E[1][r] +
+                              moment[2] * m->E[2][r];
+    }
+}
+
+/* Solve A x = b (transposed: A^T x = b) by LU with partial pivoting (the first largest
+   pivot, as LAPACK). Returns 1 where a pivot is exactly zero (x is then NaN), else 0. */
+static int solve6(const double A[6][6], int transposed, const double b[6], double x[6])
+{
+    double a[6][6], y[6];
+    int perm[6];
+    for (int i = 0; i < 6; ++i) {
+        perm[i] = i;
+        for (int j = 0; j < 6; ++j)
+            a[i][j] = transposed ? A[j][i] : A[i][j];
+    }
+    for (int k = 0; k < 6; ++k) {
+        int p = k;
+        double largest = fabs(a[k][k]);
+        for (int i = k + 1; i < 6; ++i)
+            if (fabs(a[i][k]) > largest) {
+                largest = fabs(a[i][k]);
+                p = i;
+            }
+        if (a[p][k] == 0.0) {
+            for (int i = 0; i < 6; ++i)
+                x[i] = NAN;
+            return 1;
+        }
+        if (p != k) {
+            double row[6];
+            memcpy(row, a[k], sizeof row);
+            memcpy(a[k], a[p], sizeof row);
+            memcpy(a[p], row, sizeof row);
+            const int swap = perm[k];
+            perm[k] = perm[p];
+            perm[p] = swap;
+        }
+        for (int i = k + 1; i < 6; ++i) {
+            const double factor = a[i][k] / a[k][k];
+            a[i][k] = factor;
+            for (int j = k + 1; j < 6; ++j)
+                a[i][j] -= factor * a[k][j];
+        }
+    }
+    for (int i = 0; i < 6; ++i) {
+        double sum = b[perm[i]];
+        for (int j = 0; j < i; ++j)
+            sum -= a[i][j] * y[j];
+        y[i] = sum;
+    }
+    for (int i = 5; i >= 0; --i) {
+        double sum = y[i];
+        for (int j = i + 1; j < 6; ++j)
+            sum -= a[i][j] * x[j];
+        x[i] = sum / a[i][i];
+    }
+    return 0;
+}
+
+/* dynamics.payload.world_inertia */
+static void world_inertia(const double *c, const double R[3][3], double I[3][3])
+{
+    const double *tensor = c + HB_INERTIA;
+    if (c[HB_PRODUCTS] == 0.0) {
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                I[i][j] = R[i][0] * tensor[0] * R[j][0] + R[i][1] * tensor[4] * R[j][1] +
+                          R[i][2] * tensor[8] * R[j][2];
+        return;
+    }
+    double T[3][3];
+    for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k)
+            T[i][k] = R[i][0] * tensor[k] + R[i][1] * tensor[3 + k] + R[i][2] * tensor[6 + k];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            I[i][j] = T[i][0] * R[j][0] + T[i][1] * R[j][1] + T[i][2] * R[j][2];
+}
+
+/* dynamics.payload.payload_wrench: [F; r x F + N] about o, base frame. */
+static void payload_wrench(const double *c, const motion *m, double wrench[6])
+{
+    double r[3], ar[3], wr[3], wwr[3], force[3], I[3][3], Ia[3], Iw[3], wIw[3], rF[3];
+    matvec3(m->R, c + HB_COM, r);
+    cross(m->alpha, r, ar);
+    cross(m->omega, r, wr);
+    cross(m->omega, wr, wwr);
+    const double gravity[3] = {0.0, 0.0, -c[HB_GRAVITY]};
+    for (int k = 0; k < 3; ++k)
+        force[k] = c[HB_MASS] * (m->a[k] + ar[k] + wwr[k] - gravity[k]);
+    world_inertia(c, m->R, I);
+    matvec3(I, m->alpha, Ia);
+    matvec3(I, m->omega, Iw);
+    cross(m->omega, Iw, wIw);
+    cross(r, force, rF);
+    for (int k = 0; k < 3; ++k) {
+        wrench[k] = force[k];
+        wrench[3 + k] = rF[k] + (Ia[k] + wIw[k]);
+    }
+}
+
+/* dynamics.legs.leg_joint_forces and joint_wrench: the legs' wrench about o. */
+static void leg_wrench(const double *c, const motion *m, double wrench[6])
+{
+    const double m1 = c[HB_LEGS], e1 = c[HB_LEGS + 1], I1 = c[HB_LEGS + 2];
+    const double m2 = c[HB_LEGS + 3], e2 = c[HB_LEGS + 4], I2 = c[HB_LEGS + 5];
+    const double gravity[3] = {0.0, 0.0, -c[HB_GRAVITY]};
+    const double inertia = I1 + I2;
+    double force[3] = {0.0, 0.0, 0.0}, moment[3] = {0.0, 0.0, 0.0};
+    for (int i = 0; i < 6; ++i) {
+        const double l = m->length[i], l_dot = m->speed[i], l_ddot = m->acceleration[i];
+        double u_dot[3], u_ddot[3], cylinder[3], piston[3], transverse[3], f[3], arm_f[3];
+        for (int k = 0; k < 3; ++k)
+            u_dot[k] = (m->jv[i][k] - l_dot * m->u[i][k]) / l;
+        for (int k = 0; k < 3; ++k)
+            u_ddot[k] = (m->ja[i][k] - l_ddot * m->u[i][k] - 2.0 * l_dot * u_dot[k]) / l;
+        for (int k = 0; k < 3; ++k) {
+            cylinder[k] = m1 * (e1 * u_ddot[k] - gravity[k]);
+            piston[k] = m2 * (m->ja[i][k] - e2 * u_ddot[k] - gravity[k]);
+            transverse[k] = (e1 * cylinder[k] - e2 * piston[k] + inertia * u_ddot[k]) / l;
+        }
+        const double along = dot3(m->u[i], transverse);
+        for (int k = 0; k < 3; ++k)
+            f[k] = piston[k] + (transverse[k] - m->u[i][k] * along);
+        cross(m->arm[i], f, arm_f);
+        for (int k = 0; k < 3; ++k) {
+            force[k] += f[k];
+            moment[k] += arm_f[k];
+        }
+    }
+    for (int k = 0; k < 3; ++k) {
+        wrench[k] = force[k];
+        wrench[3 + k] = moment[k];
+    }
+}
+
+static int has_friction(const double *c)
+{
+    return c[HB_FRICTION] > 0.0 || c[HB_FRICTION + 1] > 0.0;
+}
+
+/* dynamics.friction.friction_forces */
+static double friction_force(const double *c, double speed)
+{
+    return c[HB_FRICTION] * speed + c[HB_FRICTION + 1] * tanh(speed / c[HB_FRICTION + 2]);
+}
+
+/* dynamics.legs.inverse_dynamics for one sample; returns 1 if J is exactly singular. */
+static int forces_of(const double *c, const motion *m, int legs, int friction,
+                     double tau[6])
+{
+    double wrench[6], J[6][6];
+    payload_wrench(c, m, wrench);
+    if (legs && c[HB_MASSLESS] == 0.0) {
+        double extra[6];
+        leg_wrench(c, m, extra);
+        for (int k = 0; k < 6; ++k)
+            wrench[k] += extra[k];
+    }
+    jacobian_rows(m, 1, J);
+    const int singular = solve6(J, 1, wrench, tau);
+    if (friction && has_friction(c))
+        for (int i = 0; i < 6; ++i)
+            tau[i] += friction_force(c, m->speed[i]);
+    return singular;
+}
+
+/* kinematics.legs.joint_angles_of for one sample. */
+static void angles_of(const double *c, const motion *m, double base[6], double top[6],
+                      double base_cosine[6], double top_cosine[6])
+{
+    for (int i = 0; i < 6; ++i) {
+        const double *nb = c + HB_BASE_AXES + 3 * i, *np_ = c + HB_TOP_AXES + 3 * i;
+        double nt[3], s[3];
+        for (int r = 0; r < 3; ++r)
+            nt[r] = np_[0] * m->R[r][0] + np_[1] * m->R[r][1] + np_[2] * m->R[r][2];
+        double cosine = dot3(m->u[i], nb);
+        cross(m->u[i], nb, s);
+        base[i] = atan2(sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]), cosine);
+        base_cosine[i] = cosine;
+        cosine = dot3(m->u[i], nt);
+        cross(m->u[i], nt, s);
+        top[i] = atan2(sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]), cosine);
+        top_cosine[i] = cosine;
+    }
+}
+
+/* The 2-norm condition number of a 6x6 matrix by one-sided Jacobi rotations of its rows
+   (singular values to high relative accuracy, as LAPACK's). Returns 1 if it is not finite. */
+static int condition_of(const double J[6][6], double *condition)
+{
+    double a[6][6];
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j) {
+            if (!isfinite(J[i][j]))
+                return 1;
+            a[i][j] = J[i][j];
+        }
+    for (int sweep = 0; sweep < 60; ++sweep) {
+        int rotated = 0;
+        for (int p = 0; p < 5; ++p)
+            for (int q = p + 1; q < 6; ++q) {
+                double alpha = 0.0, beta = 0.0, gamma = 0.0;
+                for (int k = 0; k < 6; ++k) {
+                    alpha += a[p][k] * a[p][k];
+                    beta += a[q][k] * a[q][k];
+                    gamma += a[p][k] * a[q][k];
+                }
+                if (gamma == 0.0 || fabs(gamma) <= 1e-15 * sqrt(alpha * beta))
+                    continue;
+                rotated = 1;
+                const double zeta = (beta - alpha) / (2.0 * gamma);
+                const double t = (zeta >= 0.0 ? 1.0 : -1.0) /
+                                 (fabs(zeta) + sqrt(1.0 + zeta * zeta));
+                const double cs = 1.0 / sqrt(1.0 + t * t), sn = cs * t;
+                for (int k = 0; k < 6; ++k) {
+                    const double x = a[p][k], y = a[q][k];
+                    a[p][k] = cs * x - sn * y;
+                    a[q][k] = sn * x + cs * y;
+                }
+            }
+        if (!rotated)
+            break;
+    }
+    double largest = 0.0, smallest = INFINITY;
+    for (int i = 0; i < 6; ++i) {
+        const double sigma = sqrt(dot3(a[i], a[i]) + dot3(a[i] + 3, a[i] + 3));
+        largest = sigma > largest ? sigma : largest;
+        smallest = sigma < smallest ? sigma : smallest;
+    }
+    *condition = largest / smallest;
+    return 0;
+}
+
+static int condition_at(const motion *m, double scale, double *condition)
+{
+    double J[6][6];
+    jacobian_rows(m, 1, J);
+    for (int i = 0; i < 6; ++i)
+        for (int r = 3; r < 6; ++r)
+            J[i][r] /= scale;
+    return condition_of(J, condition);
+}
+
+void hexa_batch_legs(const double *c, size_t n, const double *pose, const double *rate,
+                     const double *acceleration, double *lengths, double *speeds,
+                     double *accelerations)
+{
+    motion m;
+    for (size_t s = 0; s < n; ++s) {
+        if (speeds == NULL && accelerations == NULL) {
+            if (lengths)
+                lengths_of(c, pose + 6 * s, &m, lengths + 6 * s);
+            continue;
+        }
+            kinematics(c, pose + 6 * s, rate ? rate + 6 * s : NULL,
+                       acceleration ? acceleration + 6 * s : NULL, &m);
+        for (int i = 0; i < 6; ++i) {
+            if (lengths)
+                lengths[6 * s + i] = m.length[i];
+            if (speeds)
+                speeds[6 * s + i] = m.speed[i];
+            if (accelerations)
+                accelerations[6 * s + i] = m.acceleration[i];
+        }
+    }
+}
+
+void hexa_batch_jacobian(const double *c, size_t n, const double *pose, int twist,
+                         double *jacobian)
+{
+    motion m;
+    for (size_t s = 0; s < n; ++s) {
+        geometry(c, pose + 6 * s, &m);
+        rate_matrix(&m);
+        jacobian_rows(&m, twist, (double(*)[6])(jacobian + 36 * s));
+    }
+}
+
+void hexa_batch_joint_angles(const double *c, size_t n, const double *pose, double *base,
+                             double *top, double *base_cosine, double *top_cosine)
+{
+    motion m;
+    for (size_t s = 0; s < n; ++s) {
+        geometry(c, pose + 6 * s, &m);
+        angles_of(c, &m, base + 6 * s, top + 6 * s, base_cosine + 6 * s, top_cosine + 6 * s);
+    }
+}
+
+size_t hexa_batch_condition(const double *c, size_t n, const double *pose, double scale,
+                            double *condition)
+{
+    motion m;
+    size_t refused = 0;
+    for (size_t s = 0; s < n; ++s) {
+        geometry(c, pose + 6 * s, &m);
+        if (condition_at(&m, scale, condition + s)) {
+            condition[s] = NAN;
+            ++refused;
+        }
+    }
+    return refused;
+}
+
+size_t hexa_batch_inverse_dynamics(const double *c, size_t n, const double *pose,
+                                   const double *rate, const double *acceleration, int legs,
+                                   int friction, double *forces)
+{
+    motion m;
+    size_t singular = 0;
+    for (size_t s = 0; s < n; ++s) {
+        kinematics(c, pose + 6 * s, rate + 6 * s, acceleration + 6 * s, &m);
+        singular += (size_t)forces_of(c, &m, legs, friction, forces + 6 * s);
+    }
+    return singular;
+}
+
+size_t hexa_batch_simulate(const double *c, size_t n, const double *pose, const double *rate,
+                           const double *acceleration, double scale, double *lengths,
+                           double *speeds, double *accelerations, double *forces,
+                           double *condition, double *base, double *top,
+                           double *base_cosine, double *top_cosine)
+{
+    motion m;
+    size_t refused = 0;
+    for (size_t s = 0; s < n; ++s) {
+        kinematics(c, pose + 6 * s, rate + 6 * s, acceleration + 6 * s, &m);
+        for (int i = 0; i < 6; ++i) {
+            lengths[6 * s + i] = m.length[i];
+            speeds[6 * s + i] = m.speed[i];
+            accelerations[6 * s + i] = m.acceleration[i];
+        }
+        refused += (size_t)forces_of(c, &m, 1, 1, forces + 6 * s);
+        refused += (size_t)condition_at(&m, scale, condition + s);
+        angles_of(c, &m, base + 6 * s, top + 6 * s, base_cosine + 6 * s, top_cosine + 6 * s);
+    }
+    return refused;
+}
+
+/* dynamics.legs.generalized_forces: Q of the payload and (legs) the legs, pose coordinates. */
+static void generalized_forces(const double *c, const motion *m, int legs, double Q[6])
+{
+    double wrench[6];
+    payload_wrench(c, m, wrench);
+    for (int k = 0; k < 3; ++k)
+        Q[k] = wrench[k];
+    matvec3_t(m->E, wrench + 3, Q + 3);
+    if (legs) {
+        double extra[6], angular[3];
+        if (c[HB_MASSLESS] == 0.0)
+            leg_wrench(c, m, extra);
+        else
+            for (int k = 0; k < 6; ++k)
+                extra[k] = 0.0;
+        matvec3_t(m->E, extra + 3, angular);
+        for (int k = 0; k < 3; ++k) {
+            Q[k] += extra[k];
+            Q[3 + k] += angular[k];
+        }
+    }
+}
+
+/* C = A B for 3x3. */
+static void mul3(const double A[3][3], const double B[3][3], double C[3][3])
+{
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            C[i][j] = A[i][0] * B[0][j] + A[i][1] * B[1][j] + A[i][2] * B[2][j];
+}
+
+static void skew(const double v[3], double S[3][3])
+{
+    S[0][0] = 0.0;
+    S[0][1] = -v[2];
+    S[0][2] = v[1];
+    S[1][0] = v[2];
+    S[1][1] = 0.0;
+    S[1][2] = -v[0];
+    S[2][0] = -v[1];
+    S[2][1] = v[0];
+    S[2][2] = 0.0;
+}
+
+static void transpose3(const double A[3][3], double T[3][3])
+{
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            T[i][j] = A[j][i];
+}
+
+/* dynamics.payload.payload_mass_matrix, plus (legs) dynamics.legs._leg_mass_matrix. */
+static void mass_matrix(const double *c, const motion *m, int legs, double M[6][6])
+{
+    const double mass = c[HB_MASS];
+    double r[3], S[3][3], Et[3][3], I[3][3], X[3][3], Y[3][3];
+    matvec3(m->R, c + HB_COM, r);
+    skew(r, S);
+    transpose3(m->E, Et);
+    world_inertia(c, m->R, I);
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+            M[i][j] = 0.0;
+    for (int i = 0; i < 3; ++i)
+        M[i][i] = mass;
+    double mS[3][3], nS[3][3], mEt[3][3];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            nS[i][j] = -mass * S[i][j];
+            mS[i][j] = mass * S[i][j];
+            mEt[i][j] = mass * Et[i][j];
+        }
+    mul3(nS, m->E, X);
+    mul3(mEt, S, Y);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            M[i][3 + j] = X[i][j];
+            M[3 + i][j] = Y[i][j];
+        }
+    double mSS[3][3], inner[3][3], left[3][3], block[3][3];
+    mul3(mS, S, mSS);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            inner[i][j] = I[i][j] - mSS[i][j];
+    mul3(Et, inner, left);
+    mul3(left, m->E, block);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            M[3 + i][3 + j] = block[i][j];
+    if (!legs)
+        return;
+    const double m1 = c[HB_LEGS], e1 = c[HB_LEGS + 1], I1 = c[HB_LEGS + 2];
+    const double m2 = c[HB_LEGS + 3], e2 = c[HB_LEGS + 4], I2 = c[HB_LEGS + 5];
+    const double constant = m1 * (e1 * e1);
+    double k[6], weighted[6][3], first[3] = {0.0, 0.0, 0.0}, second[3][3], total = 0.0;
+    for (int i = 0; i < 6; ++i) {
+        const double l = m->length[i], d = l - e2;
+        k[i] = (constant + m2 * (d * d) + I1 + I2) / (l * l);
+        for (int a = 0; a < 3; ++a)
+            weighted[i][a] = k[i] * m->arm[i][a];
+    }
+    for (int i = 0; i < 6; ++i)
+        for (int a = 0; a < 3; ++a)
+            first[a] += weighted[i][a];
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) {
+            double sum = 0.0;
+            for (int i = 0; i < 6; ++i)
+                sum += weighted[i][a] * m->arm[i][b];
+            second[a][b] = sum;
+        }
+    const double spread = second[0][0] + second[1][1] + second[2][2];
+    for (int i = 0; i < 6; ++i)
+        total += k[i];
+    double P[6][6] = {{0.0}};
+    double F[3][3], nF[3][3];
+    skew(first, F);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            nF[i][j] = -F[i][j];
+    for (int i = 0; i < 3; ++i)
+        P[i][i] = total;
+    mul3(nF, m->E, X);
+    mul3(Et, F, Y);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            P[i][3 + j] = X[i][j];
+            P[3 + i][j] = Y[i][j];
+            inner[i][j] = (i == j ? spread : 0.0) - second[i][j];
+        }
+    mul3(Et, inner, left);
+    mul3(left, m->E, block);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            P[3 + i][3 + j] = block[i][j];
+    double J[6][6];
+    jacobian_rows(m, 0, J);
+    for (int a = 0; a < 6; ++a)
+        for (int b = 0; b < 6; ++b) {
+            double sum = 0.0;
+            for (int i = 0; i < 6; ++i)
+                sum += J[i][a] * (m2 - k[i]) * J[i][b];
+            M[a][b] += P[a][b] + sum;
+        }
+}
+
+/* dynamics.forward.pose_accelerations for one sample; returns 1 if M is exactly singular. */
+static int accelerations_of(const double *c, const double pose[6], const double rate[6],
+                            const double tau[6], int legs, int friction, double qdd[6])
+{
+    motion m;
+    double bias[6], net[6], rhs[6], J[6][6], M[6][6];
+    kinematics(c, pose, rate, NULL, &m);
+    generalized_forces(c, &m, legs, bias);
+    for (int i = 0; i < 6; ++i)
+        net[i] = friction ? tau[i] - friction_force(c, m.speed[i]) : tau[i];
+    jacobian_rows(&m, 0, J);
+    for (int a = 0; a < 6; ++a) {
+        double sum = 0.0;
+        for (int j = 0; j < 6; ++j)
+            sum += J[j][a] * net[j];
+        rhs[a] = sum - bias[a];
+    }
+    mass_matrix(c, &m, legs, M);
+    return solve6(M, 0, rhs, qdd);
+}
+
+size_t hexa_batch_pose_accelerations(const double *c, size_t n, const double *pose,
+                                     const double *rate, const double *forces, int legs,
+                                     int friction, double *pose_acceleration)
+{
+    size_t singular = 0;
+    for (size_t s = 0; s < n; ++s)
+        singular += (size_t)accelerations_of(c, pose + 6 * s, rate + 6 * s, forces + 6 * s,
+                                             legs, friction, pose_acceleration + 6 * s);
+    return singular;
+}
+
+/* dynamics.control.PDGravity for one sample; returns 1 if J is exactly singular. */
+static int servo_forces(const double *c, const double *servo, const double pose[6],
+                        const double rate[6], const double ref_pose[6],
+                        const double ref_rate[6], double tau[6])
+{
+    motion at_rest, wanted;
+    double J[6][6], Q[6], gravity[6];
+    kinematics(c, pose, NULL, NULL, &at_rest);
+    jacobian_rows(&at_rest, 0, J);
+    generalized_forces(c, &at_rest, servo[2] != 0.0, Q);
+    const int singular = solve6(J, 1, Q, gravity);
+    kinematics(c, ref_pose, ref_rate, NULL, &wanted);
+    for (int i = 0; i < 6; ++i) {
+        double leg_rate = 0.0;
+        for (int j = 0; j < 6; ++j)
+            leg_rate += J[i][j] * rate[j];
+        tau[i] = gravity[i] + servo[0] * (wanted.length[i] - at_rest.length[i]) +
+                 servo[1] * (wanted.speed[i] - leg_rate);
+    }
+    return singular;
+}
+
+size_t hexa_batch_servo_step(const double *c, size_t n, const double *reference_pose,
+                             const double *reference_rate, const double *servo, int legs,
+                             int friction, double dt, int method, double *pose, double *rate,
+                             double *forces)
+{
+    size_t singular = 0;
+    const double half = 0.5 * dt, sixth = dt / 6.0;
+    for (size_t s = 0; s < n; ++s) {
+        double *q = pose + 6 * s, *qd = rate + 6 * s, *tau = forces + 6 * s;
+        const double *rp[3], *rr[3];
+        for (int k = 0; k < 3; ++k) {
+            rp[k] = reference_pose + 6 * (k * n + s);
+            rr[k] = reference_rate + 6 * (k * n + s);
+        }
+        int bad = servo_forces(c, servo, q, qd, rp[0], rr[0], tau);
+        double k1v[6], k2q[6], k2v[6], k3q[6], k3v[6], k4q[6], k4v[6], x[6], xd[6], t[6];
+        bad |= accelerations_of(c, q, qd, tau, legs, friction, k1v);
+        if (method == 1) {
+            for (int i = 0; i < 6; ++i) {
+                qd[i] = qd[i] + dt * k1v[i];
+                q[i] = q[i] + dt * qd[i];
+            }
+            singular += (size_t)bad;
+            continue;
+        }
+        for (int i = 0; i < 6; ++i) {
+            x[i] = q[i] + half * qd[i];
+            xd[i] = qd[i] + half * k1v[i];
+        }
+        memcpy(k2q, xd, sizeof k2q);
+        bad |= servo_forces(c, servo, x, xd, rp[1], rr[1], t);
+        bad |= accelerations_of(c, x, xd, t, legs, friction, k2v);
+        for (int i = 0; i < 6; ++i) {
+            x[i] = q[i] + half * k2q[i];
+            xd[i] = qd[i] + half * k2v[i];
+        }
+        memcpy(k3q, xd, sizeof k3q);
+        bad |= servo_forces(c, servo, x, xd, rp[1], rr[1], t);
+        bad |= accelerations_of(c, x, xd, t, legs, friction, k3v);
+        for (int i = 0; i < 6; ++i) {
+            x[i] = q[i] + dt * k3q[i];
+            xd[i] = qd[i] + dt * k3v[i];
+        }
+        memcpy(k4q, xd, sizeof k4q);
+        bad |= servo_forces(c, servo, x, xd, rp[2], rr[2], t);
+        bad |= accelerations_of(c, x, xd, t, legs, friction, k4v);
+        for (int i = 0; i < 6; ++i) {
+            const double q_new = q[i] + sixth * (qd[i] + 2.0 * k2q[i] + 2.0 * k3q[i] + k4q[i]);
+            const double v_new =
+                qd[i] + sixth * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
+            q[i] = q_new;
+            qd[i] = v_new;
+        }
+        singular += (size_t)bad;
+    }
+    return singular;
+}
+
+/* Newton-Raphson from pose (in: the start, out: the last iterate) for one sample, as
+   kinematics.forward._newton; returns 1 if a step met an exactly singular Jacobian. */
+static int newton(const double *c, const double lengths[6], double pose[6], double tolerance,
+                  int max_iterations, double max_angle_step, int *converged,
+                  long *iterations, double *residual)
+{
+    motion m;
+    *converged = 0;
+    *iterations = 0;
+    *residual = INFINITY;
+    for (int iteration = 0; iteration <= max_iterations; ++iteration) {
+        double error[6], res = 0.0;
+        int nan = 0;
+        geometry(c, pose, &m);
+        for (int i = 0; i < 6; ++i) {
+            error[i] = m.length[i] - lengths[i];
+            const double e = fabs(error[i]);
+            if (isnan(e))
+                nan = 1;
+            else if (e > res)
+                res = e;
+        }
+        if (nan)
+            res = NAN;
+        *residual = res;
+        if (res <= tolerance) {
+            *converged = 1;
+            return 0;
+        }
+        if (!isfinite(res) || iteration == max_iterations)
+            return 0;
+        double J[6][6], step[6];
+        rate_matrix(&m);
+        jacobian_rows(&m, 0, J);
+        if (solve6(J, 0, error, step))
+            return 1;
+        double largest = 0.0;
+        int step_nan = 0;
+        for (int i = 3; i < 6; ++i) {
+            const double a = fabs(step[i]);
+            if (isnan(a))
+                step_nan = 1;
+            else if (a > largest)
+                largest = a;
+        }
+        double scale;
+        if (step_nan)
+            scale = NAN;
+        else {
+            scale = max_angle_step / (largest > 1e-300 ? largest : 1e-300);
+            scale = (scale < 1.0 || isnan(scale)) ? scale : 1.0;
+        }
+        for (int i = 0; i < 6; ++i)
+            pose[i] -= step[i] * scale;
+        *iterations += 1;
+    }
+    return 0;
+}
+
+size_t hexa_batch_forward_kinematics(const double *c, size_t n, const double *lengths,
+                                     const double *guess, double tolerance,
+                                     int max_iterations, double max_angle_step,
+                                     int continuation, double *pose, int *converged,
+                                     long *iterations, double *residual)
+{
+    size_t singular = 0;
+    for (size_t s = 0; s < n; ++s) {
+        memcpy(pose + 6 * s, guess + 6 * s, 6 * sizeof(double));
+        singular += (size_t)newton(c, lengths + 6 * s, pose + 6 * s, tolerance,
+                                   max_iterations, max_angle_step, converged + s,
+                                   iterations + s, residual + s);
+    }
+    if (continuation && n > 1) {
+        /* Retry each failure from the closest earlier converged sample (retries that
+           converge serve the later ones). */
+        long last = -1;
+        for (size_t s = 0; s < n; ++s) {
+            if (converged[s]) {
+                last = (long)s;
+                continue;
+            }
+            if (last < 0)
+                continue;
+            double warm[6];
+            int ok;
+            long more;
+            memcpy(warm, pose + 6 * last, sizeof warm);
+            singular += (size_t)newton(c, lengths + 6 * s, warm, tolerance, max_iterations,
+                                       max_angle_step, &ok, &more, residual + s);
+            memcpy(pose + 6 * s, warm, sizeof warm);
+            converged[s] = ok;
+            iterations[s] += more;
+            if (ok)
+                last = (long)s;
+        }
+    }
+    for (size_t s = 0; s < n; ++s)
+        if (!converged[s])
+            for (int i = 0; i < 6; ++i)
+                pose[6 * s + i] = NAN;
+    return singular;
+}
+
+void hexa_batch_filter(const double *phi, const double *gamma0, const double *gamma1,
+                       const double *c_row, double d, const double *x0, size_t n,
+                       const double *u, double *y)
+{
+    double x[2][3];
+    memcpy(x, x0, sizeof x);
+    for (int j = 0; j < 3; ++j)
+        y[j] = (c_row[0] * x[0][j] + c_row[1] * x[1][j]) + d * u[j];
+    for (size_t k = 1; k < n; ++k) {
+        const double *now = u + 3 * k, *before = now - 3;
+        for (int j = 0; j < 3; ++j) {
+            const double change = now[j] - before[j];
+            const double x0_new = phi[0] * x[0][j] + phi[1] * x[1][j] + gamma0[0] * before[j] +
+                                  gamma1[0] * change;
+            const double x1_new = phi[2] * x[0][j] + phi[3] * x[1][j] + gamma0[1] * before[j] +
+                                  gamma1[1] * change;
+            x[0][j] = x0_new;
+            x[1][j] = x1_new;
+            y[3 * k + j] = (c_row[0] * x0_new + c_row[1] * x1_new) + d * now[j];
+        }
+    }
+}
