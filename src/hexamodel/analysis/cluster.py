@@ -223,3 +223,14 @@ class DaskEvaluator:
         """Evaluations of the points ``X`` (N, n), in order; ``done()`` as each arrives."""
         return map_in_order(self.client, evaluate, list(np.asarray(X, dtype=float)), done,
                             problem=self._problem)
+
+
+def client_mapper(client: Any) -> Callable[[Callable[[Any], V], Sequence[Any],
+                                            Callable[[], None] | None], list[V]]:
+    """``mapper(function, items, done)``: :func:`map_in_order` on ``client``, one task per
+    item (the form :func:`hexamodel.cueing.omct.run_omct` takes for its batches)."""
+    def mapper(function: Callable[[Any], V], items: Sequence[Any],
+               done: Callable[[], None] | None = None) -> list[V]:
+        return map_in_order(client, function, items, done)
+
+    return mapper

@@ -8,6 +8,7 @@ import html
 import json
 from pathlib import Path
 
+from hexamodel.cli import common
 from hexamodel.cli.common import add_config_argument, load_config
 
 
@@ -38,8 +39,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--regions", type=Path, metavar="FILE.csv",
                         help="fidelity regions to draw: test, k, gain_min, gain_max, "
                         "phase_min_deg, phase_max_deg (the shipped file holds none)")
-    parser.add_argument("--workers", type=int, default=2, metavar="N",
-                        help="processes (default 2)")
+    common.add_cluster_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--out", type=Path, metavar="DIR",
                         help="write omct.json, omct.csv, omct.png and omct.html there")
@@ -92,6 +92,7 @@ stroke). Input {html.escape(title.split(' | ')[-1])}. Fidelity regions:
 
 
 def run(args: argparse.Namespace) -> int:
+    from hexamodel.analysis.cluster import client_mapper
     from hexamodel.cli.progress import ProgressBar
     from hexamodel.cueing import omct
     from hexamodel.model.washout_parameters import WashoutParameters
@@ -103,9 +104,10 @@ def run(args: argparse.Namespace) -> int:
         if not args.derive_amplitudes.parent.is_dir():
             raise ValueError(f"--derive-amplitudes: no such directory: "
                              f"{args.derive_amplitudes.parent}")
-        with ProgressBar("amplitudes") as bar:
-            table = omct.derive_amplitudes(platform, parameters, workers=args.workers,
-                                           progress=bar)
+        common.check_workers(args)
+        with common.open_cluster(args) as client, ProgressBar("amplitudes") as bar:
+            table = omct.derive_amplitudes(platform, parameters, progress=bar,
+                                           mapper=client_mapper(client))
         omct.write_amplitudes(args.derive_amplitudes, table,
                               f"Computed for {args.config or 'Platform.default()'} and its "
                               f"washout.")
@@ -123,9 +125,13 @@ def run(args: argparse.Namespace) -> int:
     if frequencies is not None and not all(0 <= k < len(omct.FREQUENCIES)
                                            for k in frequencies):
         raise ValueError(f"--frequencies: indices 0 to 11, got {list(frequencies)}")
-    with ProgressBar(f"omct ({args.chain}, {args.algorithm})") as bar:
-        result = omct.run_omct(platform, parameters, amplitudes, options,
-                               workers=args.workers, progress=bar, frequencies=frequencies)
+    common.check_workers(args)
+    with common.open_cluster(args) as client, \
+            ProgressBar(f"omct ({args.chain}, {args.algorithm})") as bar:
+        workers = len(client.scheduler_info()["workers"]) or args.workers
+        result = omct.run_omct(platform, parameters, amplitudes, options, workers=workers,
+                               progress=bar, frequencies=frequencies,
+                               mapper=client_mapper(client))
     data = result.to_dict()
     if args.json:
         print(json.dumps(data))

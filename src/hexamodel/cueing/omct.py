@@ -53,11 +53,8 @@ could not obtain) but this platform's, by the rule in its file (:func:`derive_am
 
 from __future__ import annotations
 
-import concurrent.futures
 import csv
-import multiprocessing
-import threading
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from importlib import resources
 from os import PathLike
@@ -65,7 +62,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hexamodel import _validate
+from hexamodel import _batch, _validate
 from hexamodel.cueing.aircraft import attitude_to_platform, body_to_platform
 from hexamodel.cueing.cues import pilot_cues
 from hexamodel.cueing.pipeline import MotionCueing
@@ -154,6 +151,10 @@ class OmctOptions:
         ``"mpc"``'s parameters; default ``MpcParameters(compiled=True, budget=None)``: no time
         budget, so no sample falls back for being slow and the result does not depend on the
         machine's load (CasADi needed: ``pip install "hexamodel[mpc]"``).
+    compiled : bool, optional
+        The ``platform`` chain's servo and RK4 steps in the compiled batch core (None, the
+        default: where it builds; True: required; False: numpy,
+        :func:`hexamodel.dynamics.forward.step`).
     """
 
     chain: str = "platform"
@@ -168,6 +169,7 @@ class OmctOptions:
     lead_time: float = 1.0
     algorithm: str = "classical"
     mpc: MpcParameters | None = None
+    compiled: bool | None = None
 
     def __post_init__(self) -> None:
         if self.chain not in CHAINS:
@@ -670,6 +672,8 @@ def _run_lanes(platform: Platform, parameters: WashoutParameters, options: OmctO
 
     servo = PDGravity(platform, reference, stiffness=options.servo_stiffness,
                       damping=options.servo_damping, legs=options.legs)
+    gains = (options.servo_stiffness, options.servo_damping, options.legs)
+    lib = _batch.library(options.compiled)
     q, qd = np.empty((batch, 6)), np.empty((batch, 6))
     poses, rates, taus = (np.empty((length, batch, 6)) for _ in range(3))
     every = max(1, length // 100)
@@ -680,6 +684,18 @@ def _run_lanes(platform: Platform, parameters: WashoutParameters, options: OmctO
         for slots, pose, rate in starts.get(n, ()):
             q[slots], qd[slots] = pose, rate
         poses[n], rates[n] = q, qd
+        if lib is not None and n + 1 < length:
+            try:   # the servo's forces and one RK4 step of the whole batch in one C call
+                _batch.servo_step(lib, platform, reference_pose[2 * n:2 * n + 3],
+                                  reference_rate[2 * n:2 * n + 3], gains, options.legs,
+                                  options.friction, h, 0, q, qd, taus[n])
+            except _batch.Refused:   # an exactly singular matrix: numpy's step from here
+                q[:], qd[:] = poses[n], rates[n]
+                lib = None
+            else:
+                if report is not None and n % every == 0:
+                    report(n / length)
+                continue
         taus[n] = servo(n * h, q, qd)
         if n + 1 < length:
             q, qd = forward_step(platform, servo, n * h, q, qd, h, legs=options.legs,
@@ -774,87 +790,60 @@ class OmctResult:
         }
 
 
-def _context():
-    # fork is quick and needs no main guard, but is unsafe once threads run (the GUI calls
-    # from a worker thread): spawn then, which re-imports the caller's main module.
-    single = threading.active_count() == 1
-    method = "fork" if single and "fork" in multiprocessing.get_all_start_methods() else "spawn"
-    return multiprocessing.get_context(method)
+#: ``mapper(function, items, done)``: ``[function(item) for item in items]`` in order,
+#: anywhere (e.g. one task per item on a Dask cluster:
+#: :func:`hexamodel.analysis.cluster.client_mapper`), ``done()`` as each finishes.
+Mapper = Callable[[Callable, Sequence, Callable[[], None] | None], list]
 
 
-def _pool(workers: int, context=None):
-    return concurrent.futures.ProcessPoolExecutor(
-        max_workers=workers, mp_context=_context() if context is None else context)
+def serial_mapper(function: Callable, items: Sequence,
+                  done: Callable[[], None] | None = None) -> list:
+    """The :data:`Mapper` of this process: the items one after the other."""
+    results = []
+    for item in items:
+        results.append(function(item))
+        if done is not None:
+            done()
+    return results
 
 
-class _Cancelled(Exception):
-    """Raised in a worker's batch once the caller's progress callback raised."""
+def _pack_job(job: tuple) -> dict:
+    """:func:`_run_lanes` of one job tuple (what a mapper's worker runs)."""
+    return _run_lanes(*job, None)
 
 
-@dataclass(frozen=True)
-class _Reporter:
-    """``report(fraction)`` of one worker's batch: puts ``(pack, fraction)`` on a manager's
-    queue for the caller's progress callback, and stops the batch once ``cancel`` is set."""
-
-    queue: object
-    cancel: object
-    pack: int
-
-    def __call__(self, fraction: float) -> None:
-        if self.cancel.is_set():
-            raise _Cancelled
-        self.queue.put((self.pack, fraction))
+def _frequency_job(job: tuple) -> list:
+    """:func:`_run_frequency` of one job tuple."""
+    return _run_frequency(*job)
 
 
-def _run_packs(platform, parameters, options, packs, tests, amplitudes, progress):
-    """:func:`_run_lanes` of each pack of lanes (in this process when there is one, else one
-    worker process each); ``progress`` sees the fraction of all their steps done, and an
-    exception it raises stops the batches and propagates. Returns the packs' points."""
+def _run_packs(platform, parameters, options, packs, tests, amplitudes, progress, mapper):
+    """:func:`_run_lanes` of each pack of lanes: in this process, reporting as the batch
+    advances, when there is one pack and no ``mapper``; else through ``mapper`` (default
+    :func:`serial_mapper`), reporting as packs finish. Returns the packs' points."""
+    if len(packs) == 1 and mapper is None:
+        return [_run_lanes(platform, parameters, options, packs[0], tests, amplitudes,
+                           progress)]
     weights = np.array([max(_lane_length(lane) for lane in pack) for pack in packs],
                        dtype=float)
     weights /= weights.sum()
-    if len(packs) == 1:
-        report = None if progress is None else (lambda fraction: progress(fraction))
-        return [_run_lanes(platform, parameters, options, packs[0], tests, amplitudes,
-                           report)]
-    context = _context()
-    pool = _pool(len(packs), context)
-    manager = None
-    try:
-        if progress is not None:
-            manager = context.Manager()
-            queue, cancel = manager.Queue(), manager.Event()
-        futures = [pool.submit(_run_lanes, platform, parameters, options, pack, tests,
-                               amplitudes, None if progress is None else
-                               _Reporter(queue, cancel, i)) for i, pack in enumerate(packs)]
-        if progress is not None:
-            fractions = np.zeros(len(packs))
-            try:
-                while not all(f.done() for f in futures):
-                    try:
-                        pack, fraction = queue.get(timeout=0.2)
-                    except Exception:         # queue.Empty, through the manager
-                        continue
-                    fractions[pack] = fraction
-                    progress(float(weights @ fractions))   # may raise to cancel
-            except BaseException:
-                cancel.set()
-                raise
-        points = [f.result() for f in futures]
-        if progress is not None:
-            progress(1.0)
-        return points
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
-        if manager is not None:
-            manager.shutdown()
+    finished = []
+
+    def done():
+        finished.append(1)
+        if progress is not None:   # packs finish in any order: the share of the work done
+            progress(float(np.sort(weights)[:len(finished)].sum()))
+
+    jobs = [(platform, parameters, options, pack, tests, amplitudes) for pack in packs]
+    return (mapper or serial_mapper)(_pack_job, jobs, done)
 
 
 def run_omct(platform: Platform, parameters: WashoutParameters | None = None,
              amplitudes: np.ndarray | None = None, options: OmctOptions | None = None, *,
              workers: int = 2, progress: Callable[[float], None] | None = None,
              tests: tuple[int, ...] | None = None,
-             frequencies: tuple[int, ...] | None = None) -> OmctResult:
+             frequencies: tuple[int, ...] | None = None,
+             mapper: Mapper | None = None) -> OmctResult:
     """Run an OMCT: every test at every frequency.
 
     Parameters
@@ -866,16 +855,20 @@ def run_omct(platform: Platform, parameters: WashoutParameters | None = None,
         :func:`read_amplitudes` of the shipped table.
     options : OmctOptions, optional
     workers : int
-        Processes to run the frequencies in (1: in this process); the ``platform`` chain
-        uses at most one per lane (four for all twelve frequencies).
+        Batches the ``platform`` chain's runs are shared among (one per worker of the
+        ``mapper``; at most one per lane, four for all twelve frequencies); 1: one batch.
     progress : callable, optional
-        Called with the fraction done (0 to 1) as frequencies finish (``platform`` chain: as
-        the batches advance, about every 1 % of their steps); an exception it raises cancels
-        the frequencies not yet started (``platform``: stops the batches) and propagates.
+        Called with the fraction done (0 to 1) as frequencies finish (``platform`` chain in
+        one batch in this process: as it advances, about every 1 % of its steps; in several:
+        as each finishes); an exception it raises stops the run and propagates.
     tests : tuple of int, optional
         Test numbers to run (default all); rows of the others are NaN.
     frequencies : tuple of int, optional
         Indices k of :data:`FREQUENCIES` to run (default all); columns of the others are NaN.
+    mapper : callable, optional
+        Where the batches (``commanded`` chain: the frequencies) run: a :data:`Mapper`, e.g.
+        :func:`hexamodel.analysis.cluster.client_mapper` of a Dask client (what
+        ``hexamodel omct`` does); default this process, one after the other.
 
     Returns
     -------
@@ -901,7 +894,7 @@ def run_omct(platform: Platform, parameters: WashoutParameters | None = None,
         raise ValueError(f"frequencies must be indices 0 to 11, got {frequencies}")
     order = sorted(chosen_k, key=lambda k: -options.timing(FREQUENCIES[k])[3])
     weight = {k: options.timing(FREQUENCIES[k])[3] for k in order}
-    total, done = float(sum(weight.values())), 0.0
+    total = float(sum(weight.values()))
     shape = (len(TESTS), len(FREQUENCIES))
     gain, phase, distortion = (np.full(shape, np.nan) for _ in range(3))
     limits = [[() for _ in FREQUENCIES] for _ in TESTS]
@@ -919,32 +912,24 @@ def run_omct(platform: Platform, parameters: WashoutParameters | None = None,
         packs = _packs(options, order, workers)
         job_amplitudes = {k: tuple(float(amplitudes[r, k]) for r in rows) for k in order}
         for points in _run_packs(platform, parameters, options, packs, chosen,
-                                 job_amplitudes, progress):
+                                 job_amplitudes, progress, mapper):
             for k, p in points.items():
                 store(k, p)
         return OmctResult(np.array(FREQUENCIES), options.chain, TESTS, amplitudes.copy(),
                           gain, phase, distortion, tuple(tuple(row) for row in limits),
                           options.algorithm)
-    jobs = {k: (platform, parameters, options, k, chosen,
-                tuple(float(amplitudes[r, k]) for r in rows)) for k in order}
-    if workers == 1:
-        for k in order:
-            store(k, _run_frequency(*jobs[k]))
-            done += weight[k]
-            if progress is not None:
-                progress(done / total)
-    else:
-        pool = _pool(workers)
-        try:
-            futures = {pool.submit(_run_frequency, *jobs[k]): k for k in order}
-            for future in concurrent.futures.as_completed(futures):
-                k = futures[future]
-                store(k, future.result())
-                done += weight[k]
-                if progress is not None:
-                    progress(done / total)   # may raise to cancel (the GUI's Worker)
-        finally:
-            pool.shutdown(wait=True, cancel_futures=True)
+    jobs = [(platform, parameters, options, k, chosen,
+             tuple(float(amplitudes[r, k]) for r in rows)) for k in order]
+    finished = []
+
+    def done():   # frequencies finish in any order: the share of the work done, at least
+        finished.append(1)
+        if progress is not None:   # may raise to cancel (the GUI's Worker)
+            progress(float(sum(sorted(weight.values())[:len(finished)])) / total)
+
+    for k, points in zip(order, (mapper or serial_mapper)(_frequency_job, jobs, done),
+                         strict=True):
+        store(k, points)
     return OmctResult(np.array(FREQUENCIES), options.chain, TESTS, amplitudes.copy(), gain,
                       phase, distortion, tuple(tuple(row) for row in limits), options.algorithm)
 
@@ -1069,28 +1054,35 @@ def _largest_safe(platform, parameters, options, k, test, cap, iterations):
     return low
 
 
+def _largest_safe_job(job: tuple) -> float:
+    return _largest_safe(*job)
+
+
 def derive_amplitudes(platform: Platform, parameters: WashoutParameters | None = None,
-                      fraction: float = 0.5, *, iterations: int = 10, workers: int = 2,
-                      progress: Callable[[float], None] | None = None) -> np.ndarray:
+                      fraction: float = 0.5, *, iterations: int = 10,
+                      progress: Callable[[float], None] | None = None,
+                      mapper: Mapper | None = None) -> np.ndarray:
     """Amplitudes (10, 12) by this project's rule (the ICAO table being unavailable).
 
     For each test and frequency: the largest amplitude, up to :data:`AMPLITUDE_CAPS`, at
     which the safety layer does not act on the ``commanded`` chain of ``platform`` with
     ``parameters`` (log bisection, ``iterations`` halvings of the ratio), times
-    ``fraction``, rounded down to two significant digits.
+    ``fraction``, rounded down to two significant digits. The 120 searches run through
+    ``mapper`` (:func:`run_omct`; default this process).
     """
     parameters = WashoutParameters() if parameters is None else parameters
     fraction = _validate.positive("fraction", fraction)
     options = OmctOptions(chain="commanded")
     jobs = [(platform, parameters, options, k, test, AMPLITUDE_CAPS[test.input_unit],
              int(iterations)) for test in TESTS for k in range(len(FREQUENCIES))]
-    largest = np.empty(len(jobs))
-    with _pool(max(1, int(workers))) as pool:
-        futures = {pool.submit(_largest_safe, *job): n for n, job in enumerate(jobs)}
-        for done, future in enumerate(concurrent.futures.as_completed(futures), start=1):
-            largest[futures[future]] = future.result()
-            if progress is not None:
-                progress(done / len(jobs))
+    finished = []
+
+    def done():
+        finished.append(1)
+        if progress is not None:
+            progress(len(finished) / len(jobs))
+
+    largest = np.array((mapper or serial_mapper)(_largest_safe_job, jobs, done))
     value = fraction * largest.reshape(len(TESTS), len(FREQUENCIES))
     scale = 10.0 ** (np.floor(np.log10(value)) - 1)
     return np.floor(value / scale * (1 + 1e-9)) * scale

@@ -46,7 +46,7 @@ from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
-from hexamodel import _validate
+from hexamodel import _batch, _validate
 from hexamodel.cueing.discretisation import first_order_hold
 
 #: The six axes of the score: specific force x, y, z and the body rates p, q, r.
@@ -111,11 +111,14 @@ def _channels(p: PerceptionParameters):
     return otolith, canal
 
 
-def _filter(system, u: np.ndarray, dt: float) -> np.ndarray:
-    """One SISO channel over (T, 3) inputs, three axes at once, from steady state."""
+def _filter(system, u: np.ndarray, dt: float, lib=None) -> np.ndarray:
+    """One SISO channel over (T, 3) inputs, three axes at once, from steady state (the loop
+    over samples in C with ``lib``, the compiled batch core)."""
     A, B, C, D = system
     Phi, Gamma0, Gamma1 = first_order_hold(A, B, dt)
     x = -np.linalg.solve(A, B) @ u[:1]                 # (2, 3): steady state for u[0]
+    if lib is not None:
+        return _batch.second_order_filter(lib, Phi, Gamma0[:, 0], Gamma1[:, 0], C[0], D, x, u)
     y = np.empty_like(u)
     y[0] = C @ x + D * u[0]
     for k in range(1, u.shape[0]):
@@ -145,7 +148,8 @@ class Perceived:
 
 
 def perceive(specific_force: np.ndarray, angular_rate: np.ndarray, dt: float,
-             gravity: float, parameters: PerceptionParameters | None = None) -> Perceived:
+             gravity: float, parameters: PerceptionParameters | None = None, *,
+             compiled: bool | None = None) -> Perceived:
     """What the otoliths and canals make of a motion.
 
     Parameters
@@ -157,6 +161,10 @@ def perceive(specific_force: np.ndarray, angular_rate: np.ndarray, dt: float,
     gravity : float
         [m/s²]: rest is ``(0, 0, -gravity)``.
     parameters : PerceptionParameters, optional
+    compiled : bool, optional
+        None (default): the filters' loop over samples in compiled code where the C step
+        library builds, else numpy; True: compiled or
+        :class:`~hexamodel.step.native.KernelError`; False: numpy (the reference).
 
     Returns
     -------
@@ -173,7 +181,8 @@ def perceive(specific_force: np.ndarray, angular_rate: np.ndarray, dt: float,
     dt = _validate.positive("dt", dt)
     otolith, canal = _channels(p)
     rest = np.array([0.0, 0.0, -_validate.non_negative("gravity", gravity)])
-    return Perceived(_filter(otolith, force - rest, dt), _filter(canal, rate, dt))
+    lib = _batch.library(compiled)
+    return Perceived(_filter(otolith, force - rest, dt, lib), _filter(canal, rate, dt, lib))
 
 
 @dataclass(frozen=True)

@@ -4,6 +4,7 @@
    written in numpy's order so that the results agree to rounding. */
 
 #include "hexa_batch.h"
+#include "hexastep.h"
 
 #include <math.h>
 #include <string.h>
@@ -374,6 +375,8 @@ static int condition_of(const double J[6][6], double *condition)
                     beta += a[q][k] * a[q][k];
                     gamma += a[p][k] * a[q][k];
                 }
+                if (!(alpha > 0.0 && beta > 0.0))
+                    continue;
                 if (gamma == 0.0 || fabs(gamma) <= 1e-15 * sqrt(alpha * beta))
                     continue;
                 rotated = 1;
@@ -400,6 +403,10 @@ static int condition_of(const double J[6][6], double *condition)
     return 0;
 }
 
+/* Below this condition number the Gram matrix's eigenvalues (hexastep.c, fast; relative
+   error about eps * condition^2) are as good as an SVD's to 1e-13; above it, Jacobi. */
+#define HB_GRAM_CONDITION 30.0
+
 static int condition_at(const motion *m, double scale, double *condition)
 {
     double J[6][6];
@@ -407,6 +414,11 @@ static int condition_at(const motion *m, double scale, double *condition)
     for (int i = 0; i < 6; ++i)
         for (int r = 3; r < 6; ++r)
             J[i][r] /= scale;
+    const double quick = hexastep_condition_of_rows((const double(*)[6])J);
+    if (quick < HB_GRAM_CONDITION) {
+        *condition = quick;
+        return 0;
+    }
     return condition_of(J, condition);
 }
 

@@ -36,7 +36,7 @@ int hexastep_layout(void) { return HEXA_LAYOUT; }
    the extreme eigenvalues of its Gram matrix G = rows rows^T (as StepModel does with LAPACK;
    relative error about eps * condition^2). G is reduced to tridiagonal form by Householder
    reflections, whose eigenvalues implicit QR steps with Wilkinson shifts then find. */
-static double condition_of_rows(const double rows[6][6])
+double hexastep_condition_of_rows(const double rows[6][6])
 {
     double g[6][6];
     for (int i = 0; i < 6; ++i)
@@ -301,7 +301,7 @@ int hexastep_evaluate(const double *constants, const double *state, double *out)
                               mz * inverse_scale};
     double forces[6];
     solve_transposed((const double (*)[6])rows, wrench, forces);
-    const double condition = condition_of_rows((const double (*)[6])rows);
+    const double condition = hexastep_condition_of_rows((const double (*)[6])rows);
 
     const int friction = constants[HX_HAS_FRICTION] != 0.0;
     const double viscous = constants[HX_FRICTION], coulomb = constants[HX_FRICTION + 1];

@@ -24,5 +24,7 @@
 int hexastep_constants(void);
 int hexastep_layout(void);
 int hexastep_evaluate(const double *constants, const double *state, double *out);
+/* The condition number of a 6x6 matrix from its rows' Gram matrix (hexastep.c). */
+double hexastep_condition_of_rows(const double rows[6][6]);
 
 #endif
