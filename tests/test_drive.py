@@ -93,10 +93,13 @@ def test_file_refusals_name_the_file_and_the_key(tmp_path):
 # -- along a motion ------------------------------------------------------------------------
 
 
-def test_constant_acceleration_analytic():
+@pytest.mark.parametrize("gear_ratio", [1.0, 2.5])
+def test_constant_acceleration_analytic(gear_ratio):
     """A leg pushing a constant force F while accelerating at a from rest: every quantity in
-    closed form."""
-    drive = Drive.electric_1500kg()
+    closed form. A gear ratio N other than 1 tells apart where N and N^2 belong (the speed
+    scales with N, the screw's inertia seen by the motor with 1 / N^2)."""
+    drive = dataclasses.replace(Drive.electric_1500kg(), gear_ratio=gear_ratio,
+                                screw_inertia=2.0e-3)
     a, force, duration = 2.0, 5000.0, 0.5
     t = np.linspace(0.0, duration, 501)
     v = np.broadcast_to((a * t)[:, None], (t.size, 6))

@@ -818,15 +818,24 @@ def _frequency_job(job: tuple) -> list:
 
 
 def _run_packs(platform, parameters, options, packs, tests, amplitudes, progress, mapper):
-    """:func:`_run_lanes` of each pack of lanes: in this process, reporting as the batch
-    advances, when there is one pack and no ``mapper``; else through ``mapper`` (default
-    :func:`serial_mapper`), reporting as packs finish. Returns the packs' points."""
-    if len(packs) == 1 and mapper is None:
-        return [_run_lanes(platform, parameters, options, packs[0], tests, amplitudes,
-                           progress)]
+    """:func:`_run_lanes` of each pack of lanes: in this process without a ``mapper``,
+    reporting as the batches advance; else through ``mapper``, reporting as packs finish.
+    Returns the packs' points."""
     weights = np.array([max(_lane_length(lane) for lane in pack) for pack in packs],
                        dtype=float)
     weights /= weights.sum()
+    if mapper is None:
+        points = []
+        for i, pack in enumerate(packs):
+            before = float(weights[:i].sum())
+            report = None if progress is None else (
+                lambda fraction, before=before, share=weights[i]:
+                progress(before + share * fraction))
+            points.append(_run_lanes(platform, parameters, options, pack, tests, amplitudes,
+                                     report))
+        if progress is not None:
+            progress(1.0)
+        return points
     finished = []
 
     def done():
@@ -835,7 +844,7 @@ def _run_packs(platform, parameters, options, packs, tests, amplitudes, progress
             progress(float(np.sort(weights)[:len(finished)].sum()))
 
     jobs = [(platform, parameters, options, pack, tests, amplitudes) for pack in packs]
-    return (mapper or serial_mapper)(_pack_job, jobs, done)
+    return mapper(_pack_job, jobs, done)
 
 
 def run_omct(platform: Platform, parameters: WashoutParameters | None = None,

@@ -1,0 +1,293 @@
+"""The compiled batch core (hexa_batch.c through hexamodel._batch) computes what the numpy core
+computes, sample for sample, and fails where and as numpy fails.
+
+numpy is the reference. Each quantity is held to 1e-12 of its sample's largest magnitude
+(forces also 1e-9 N) on seeded random batches that include products of inertia, joint limits
+with tilted mounting axes, near-singular poses (condition up to 1e3; beyond, any two stable
+solvers differ by about eps times the condition, which is what is held there), unreachable
+leg lengths (FK failures), NaN and infinite inputs. Whether the compiled path is there at all
+(no compiler, HEXAMODEL_NO_NATIVE) is checked in fresh processes.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import subprocess
+import sys
+import warnings
+
+import numpy as np
+import pytest
+from fmu_support import require_compiler
+
+from hexamodel import Platform, _batch, dynamics, kinematics, simulate
+from hexamodel.cueing.perception import perceive
+from hexamodel.dynamics.control import PDGravity
+from hexamodel.kinematics.platform_motion import leg_accelerations
+from hexamodel.model.parts import JointLimits
+from hexamodel.trajectories import manoeuvre
+
+SPAN = np.array([0.25, 0.25, 0.2, 0.3, 0.3, 0.6])
+
+
+@pytest.fixture(scope="module", autouse=True)
+def compiled():
+    require_compiler()   # optional for users (numpy runs), never on CI
+    assert _batch.library(True) is not None
+
+
+def platforms():
+    default = Platform.default()
+    tilted = np.array(default.base_joint_axes) + [0.05, -0.03, 0.0]
+    return {
+        "default": default,
+        "seed model": default.seed_model(),
+        "products of inertia, joint limits": dataclasses.replace(default.replace(**{
+            "payload.Ixy": 40.0, "payload.Ixz": -25.0, "payload.Iyz": 15.0,
+            "payload.com_x": 0.12, "payload.com_z": 0.3}), joint_limits=JointLimits(
+                base_max_angle=0.5, platform_max_angle=0.6, base_axes=tilted)),
+    }
+
+
+def states(platform, n=800, seed=7):
+    """Random poses (some far out: near-singular or unreachable), rates, accelerations; the
+    last rows NaN or infinite in one entry."""
+    rng = np.random.default_rng(seed)
+    pose = platform.neutral_pose + rng.uniform(-1, 1, (n, 6)) * SPAN
+    pose[: n // 4, 5] = rng.uniform(-np.pi, np.pi, n // 4)     # large yaw: near-singular
+    pose[n // 4: n // 4 + 41, 5] = np.linspace(-0.03, 0.03, 41) + np.pi / 2   # singular at 90°
+    rate, acceleration = rng.normal(0, 0.4, (n, 6)), rng.normal(0, 3.0, (n, 6))
+    for row, (array, column, value) in enumerate([(pose, 3, np.nan), (rate, 1, np.nan),
+                                                  (acceleration, 5, np.inf), (rate, 0, np.inf)]):
+        array[n - 1 - row, column] = value
+    return pose, rate, acceleration
+
+
+def assert_agrees(got, want, absolute=0.0, condition=None):
+    """Same NaN and infinity pattern; elsewhere within 1e-12 of each sample's largest |value|
+    (times condition / 1e3 where the condition number exceeds 1e3), plus ``absolute``."""
+    got, want = np.asarray(got, float), np.asarray(want, float)
+    assert got.shape == want.shape
+    np.testing.assert_array_equal(np.isnan(got), np.isnan(want))
+    np.testing.assert_array_equal(np.isposinf(got), np.isposinf(want))
+    finite = np.isfinite(want)
+    rows = want.reshape(want.shape[0], -1) if want.ndim > 1 else want[:, None]
+    scale = np.max(np.where(np.isfinite(rows), np.abs(rows), 0.0), axis=-1)
+    if condition is not None:
+        scale = scale * np.maximum(1.0, np.nan_to_num(condition, nan=1.0) / 1e3)
+    scale = scale.reshape((-1,) + (1,) * (want.ndim - 1))
+    with np.errstate(invalid="ignore"):
+        error = np.where(finite, np.abs(got - want), 0.0)
+    assert np.all(error <= 1e-12 * scale + absolute), float(np.max(error - 1e-12 * scale))
+
+
+@pytest.mark.parametrize("name", list(platforms()))
+def test_kinematics_and_dynamics_agree_with_numpy(name):
+    platform = platforms()[name]
+    pose, rate, acceleration = states(platform)
+    condition = kinematics.condition_number(platform, pose[:-1], compiled=False)
+    assert np.nanmax(condition) > 1e3 and np.sum((condition > 100) & (condition < 1e3)) >= 3
+    condition = np.append(condition, np.nan)
+    for function in (kinematics.inverse_kinematics, kinematics.jacobian,
+                     kinematics.twist_jacobian):
+        assert_agrees(function(platform, pose), function(platform, pose, compiled=False))
+    assert_agrees(kinematics.leg_velocities(platform, pose, rate),
+                  kinematics.leg_velocities(platform, pose, rate, compiled=False))
+    assert_agrees(leg_accelerations(platform, pose, rate, acceleration),
+                  leg_accelerations(platform, pose, rate, acceleration, compiled=False))
+    for got, want in zip(kinematics.joint_angles(platform, pose),
+                         kinematics.joint_angles(platform, pose, compiled=False), strict=True):
+        assert_agrees(got, want)
+    assert_agrees(kinematics.condition_number(platform, pose[:-1]), condition[:-1],
+                  condition=condition[:-1])
+    for legs, friction in ((True, True), (True, False), (False, True), (False, False)):
+        want = dynamics.inverse_dynamics(platform, pose, rate, acceleration, legs=legs,
+                                         friction=friction, compiled=False)
+        assert_agrees(dynamics.inverse_dynamics(platform, pose, rate, acceleration, legs=legs,
+                                                friction=friction), want, 1e-9, condition)
+    assert_agrees(dynamics.payload_inverse_dynamics(platform, pose, rate, acceleration),
+                  dynamics.payload_inverse_dynamics(platform, pose, rate, acceleration,
+                                                    compiled=False), 1e-9, condition)
+    forces = dynamics.inverse_dynamics(platform, pose, rate, acceleration, compiled=False)
+    for legs in (True, False):
+        want = dynamics.pose_accelerations(platform, pose, rate, forces, legs=legs,
+                                           compiled=False)
+        assert_agrees(dynamics.pose_accelerations(platform, pose, rate, forces, legs=legs),
+                      want, 0.0, condition)
+
+
+def test_leading_shapes_and_broadcasting_are_numpy_s():
+    platform = Platform.default()
+    pose, rate, acceleration = (a[:24].reshape(2, 3, 4, 6) for a in states(platform))
+    got = dynamics.inverse_dynamics(platform, pose, rate[0, 0, 0], acceleration)
+    assert got.shape == (2, 3, 4, 6)
+    assert_agrees(got.reshape(-1, 6), dynamics.inverse_dynamics(
+        platform, pose, rate[0, 0, 0], acceleration, compiled=False).reshape(-1, 6), 1e-9)
+    assert kinematics.jacobian(platform, platform.neutral_pose).shape == (6, 6)
+    assert kinematics.condition_number(platform, pose).shape == (2, 3, 4)
+
+
+@pytest.mark.parametrize("name", list(platforms()))
+def test_forward_kinematics_iterates_as_numpy(name):
+    """Same poses, convergence, iteration counts and residuals, with continuation, damping
+    and failures: unreachable lengths, NaN and infinite lengths."""
+    platform = platforms()[name]
+    pose, _, _ = states(platform, 300, seed=11)
+    lengths = kinematics.inverse_kinematics(platform, pose[:-4], compiled=False)
+    rng = np.random.default_rng(5)
+    lengths = np.concatenate([lengths, rng.uniform(0.5, 4.0, (20, 6)),   # mostly unreachable
+                              [[np.nan] * 6, [np.inf] + [2.0] * 5]])
+    for options in ({}, {"max_angle_step": np.inf}, {"continuation": False},
+                    {"tolerance": 1e-6, "max_iterations": 3}):
+        got = kinematics.solve_forward_kinematics(platform, lengths, **options)
+        want = kinematics.solve_forward_kinematics(platform, lengths, compiled=False, **options)
+        assert not want.success and want.converged.sum() > 100
+        np.testing.assert_array_equal(got.converged, want.converged)
+        np.testing.assert_array_equal(got.iterations, want.iterations)
+        assert_agrees(got.pose, want.pose)
+        # Converged: the same residual. Failed: the iterates of an unreachable target wander
+        # (rounding grows over the iterations), so only the verdict is the same.
+        ok = want.converged
+        assert_agrees(got.residual[ok, None], want.residual[ok, None], 1e-15)
+        np.testing.assert_array_equal(np.isnan(got.residual), np.isnan(want.residual))
+        assert np.all(~(got.residual[~ok] <= options.get("tolerance", 1e-11)))
+
+
+def test_simulate_agrees_and_a_non_finite_pose_fails_as_in_numpy():
+    platform = platforms()["products of inertia, joint limits"]
+    trajectory = manoeuvre("hover_sequence", platform, sample_rate=50.0)
+    got, want = simulate(platform, trajectory), simulate(platform, trajectory, compiled=False)
+    for field in ("lengths", "velocities", "accelerations"):
+        assert_agrees(getattr(got, field), getattr(want, field))
+    for field in ("base_joint_angles", "platform_joint_angles"):   # from unit vectors: to
+        assert_agrees(getattr(got, field), getattr(want, field), 1e-15)   # 1e-15 rad
+    assert_agrees(got.forces, want.forces, 1e-9)
+    assert_agrees(got.condition[:, None], want.condition[:, None])
+    for field in ("within_stroke", "within_speed", "within_force", "within_joint", "singular"):
+        np.testing.assert_array_equal(getattr(got, field), getattr(want, field))
+    pose = trajectory.pose[:20].copy()
+    pose[7, 4] = np.nan              # a trajectory refuses it; the condition number raises
+    for compiled in (None, False):
+        with pytest.raises(np.linalg.LinAlgError):
+            kinematics.condition_number(platform, pose, compiled=compiled)
+
+
+def test_perception_filters_agree_with_numpy():
+    rng = np.random.default_rng(2)
+    force = rng.normal(0, 1, (3000, 3)) + [0.0, 0.0, -9.80665]
+    rate = rng.normal(0, 0.1, (3000, 3))
+    rate[1700, 1] = np.nan
+    got = perceive(force, rate, 0.01, 9.80665)
+    want = perceive(force, rate, 0.01, 9.80665, compiled=False)
+    assert_agrees(got.specific_force, want.specific_force)
+    assert_agrees(got.angular_rate, want.angular_rate)
+    assert np.isnan(got.angular_rate[1700:, 1]).all() and np.isfinite(got.angular_rate[:1700]).all()
+
+
+def test_the_servo_step_is_pd_gravity_with_rk4():
+    """One compiled step of N runs under the leg servo against PDGravity and
+    dynamics.forward.step (numpy), RK4 and semi-implicit Euler."""
+    platform = Platform.default()
+    rng = np.random.default_rng(4)
+    n, dt = 16, 0.005
+    pose = platform.neutral_pose + rng.uniform(-1, 1, (n, 6)) * SPAN * 0.5
+    rate = rng.normal(0, 0.2, (n, 6))
+    reference_pose = pose + rng.normal(0, 0.002, (3, n, 6))
+    reference_rate = rate + rng.normal(0, 0.01, (3, n, 6))
+
+    def reference(t):
+        stage = int(round(2.0 * t / dt))
+        return reference_pose[stage], reference_rate[stage], None
+
+    servo = PDGravity(platform, reference, stiffness=2e6, damping=6e4)
+    for method, name in ((0, "rk4"), (1, "semi_implicit_euler")):
+        q, qd, tau = pose.copy(), rate.copy(), np.empty((n, 6))
+        _batch.servo_step(_batch.library(True), platform, reference_pose, reference_rate,
+                          (2e6, 6e4, True), True, True, dt, method, q, qd, tau)
+        want_q, want_qd = dynamics.step(platform, servo, 0.0, pose, rate, dt, method=name,
+                                        compiled=False)
+        assert_agrees(tau, servo(0.0, pose, rate), 1e-9)
+        assert_agrees(q - pose, want_q - pose, 1e-15)
+        assert_agrees(qd, want_qd, 1e-13)
+
+
+def test_compiled_false_and_the_environment_choose_numpy(monkeypatch):
+    assert _batch.library(False) is None
+    monkeypatch.setenv("HEXAMODEL_NO_NATIVE_CORE", "1")
+    assert _batch.library() is None
+    with pytest.raises(OSError, match="turns the compiled core off"):
+        kinematics.inverse_kinematics(Platform.default(), Platform.default().neutral_pose,
+                                      compiled=True)
+
+
+SCRIPT = """
+import json, os, sys, warnings
+from pathlib import Path
+cache = Path(os.environ["XDG_CACHE_HOME"])
+import hexamodel
+from hexamodel import _batch, _native
+before = sorted(str(p) for p in cache.rglob("*"))
+import numpy as np
+from hexamodel import Platform, simulate, manoeuvre
+from hexamodel.cueing.perception import perceive
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    p = Platform.default()
+    q = p.neutral_pose + np.full((5, 6), 0.01)
+    same = [np.array_equal(p.inverse_kinematics(q), p.inverse_kinematics(q, compiled=False)),
+            np.array_equal(p.inverse_dynamics(q, q * 0, q * 0),
+                           p.inverse_dynamics(q, q * 0, q * 0, compiled=False)),
+            np.array_equal(p.forward_kinematics(p.inverse_kinematics(q)),
+                           p.forward_kinematics(p.inverse_kinematics(q), compiled=False))]
+    simulate(p, manoeuvre("hover_sequence", p, sample_rate=20.0))
+    perceive(np.zeros((10, 3)), np.zeros((10, 3)), 0.01, 9.81)
+try:
+    p.inverse_kinematics(q, compiled=True)
+    refused = ""
+except OSError as error:
+    refused = str(error)
+print(json.dumps({"before": before, "after": sorted(str(p) for p in cache.rglob("*.so")),
+                  "warnings": [str(w.message) for w in caught
+                               if w.category is _batch.CompiledCoreWarning],
+                  "same": same, "refused": refused}))
+"""
+
+
+def run_fresh(tmp_path, **environment):
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    env = {key: value for key, value in os.environ.items()
+           if key not in ("HEXAMODEL_NO_NATIVE", "HEXAMODEL_NO_NATIVE_CORE")}
+    env.update(XDG_CACHE_HOME=str(cache), **environment)
+    done = subprocess.run([sys.executable, "-c", SCRIPT], env=env, capture_output=True,
+                          text=True, timeout=300, check=False)
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def test_without_a_compiler_numpy_runs_with_one_warning(tmp_path):
+    report = run_fresh(tmp_path, CC=str(tmp_path / "no-such-cc"))
+    assert report["before"] == [] and report["after"] == []
+    assert len(report["warnings"]) == 1 and "numpy core runs" in report["warnings"][0]
+    assert all(report["same"])
+    assert "cannot be built or loaded" in report["refused"]
+
+
+def test_import_compiles_nothing_and_the_first_use_builds_once(tmp_path):
+    report = run_fresh(tmp_path)
+    assert report["before"] == []            # import hexamodel: nothing in the cache
+    assert len(report["after"]) == 1 and not report["warnings"] and not report["refused"]
+
+
+def test_no_native_turns_it_off_without_a_warning(tmp_path):
+    report = run_fresh(tmp_path, HEXAMODEL_NO_NATIVE="1")
+    assert report["after"] == [] and not report["warnings"] and all(report["same"])
+    assert "turns the compiled core off" in report["refused"]
+
+
+def test_the_warning_is_not_raised_where_the_library_builds():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        kinematics.inverse_kinematics(Platform.default(), Platform.default().neutral_pose)
