@@ -218,3 +218,24 @@ def test_import_hexamodel_stays_light():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
                          check=True)
     assert out.stdout.strip() == "[]"
+
+
+@pytest.mark.parametrize("side", ["platform", "base"])
+def test_joint_angle_constraint_is_the_limited_side_s(side):
+    """With one side limited (each in turn), the constraint is that side's largest angle over
+    every manoeuvre (from simulate) over its limit, minus one (the other side's, against 90°,
+    stays far below); and it is positive exactly where simulate finds a sample outside."""
+    start = Platform.default()
+    trajectories = [load_trajectory(name, start, RATE) for name in MANOEUVRES]
+    free = [simulate(start, t) for t in trajectories]
+    largest = max(float(np.max(getattr(r, f"{side}_joint_angles"))) for r in free)
+    for limit in (1.05 * largest, 0.9 * largest):   # just clear, then just exceeded
+        limits = dataclasses.replace(start.joint_limits, **{f"{side}_max_angle": limit})
+        platform = dataclasses.replace(start, joint_limits=limits)
+        p = problem(objectives=("peak_force",), platform=platform)
+        g = dict(zip(p.constraint_names, p.evaluate(p.start_x).constraints, strict=True))
+        results = [simulate(platform, t) for t in trajectories]
+        angle = max(float(np.max(getattr(r, f"{side}_joint_angles"))) for r in results)
+        np.testing.assert_allclose(g["joint_angle"], angle / limit - 1.0, rtol=1e-12)
+        outside = not all(np.all(r.within_joint) for r in results)
+        assert (g["joint_angle"] > 0) == outside

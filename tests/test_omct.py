@@ -310,3 +310,30 @@ def test_command_line_json_and_report(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "hexamodel", "omct", "--scale", "0"], env=env,
                          capture_output=True, text=True, timeout=60)
     assert bad.returncode == 2 and "--scale" in bad.stderr
+
+
+def test_batches_on_a_dask_cluster_are_the_serial_batches_and_compiled_is_numpy():
+    """The platform chain's two batches on a local Dask cluster (the helpers of design and
+    tuning) give the numbers of the same batches run here; the compiled servo and RK4 steps
+    give numpy's to rounding."""
+    pytest.importorskip("distributed")
+    from hexamodel.analysis.cluster import client_mapper, open_client
+
+    options = omct.OmctOptions(chain="platform", measure_time=1.0, settle_time=0.0,
+                               fade_time=1.0)
+    run = {"tests": (1, 4), "frequencies": (9, 10, 11), "workers": 2}
+    here = omct.run_omct(PLATFORM, PARAMETERS, _small(), options, **run)
+    with open_client(workers=2) as client:
+        seen = []
+        there = omct.run_omct(PLATFORM, PARAMETERS, _small(), options, progress=seen.append,
+                              mapper=client_mapper(client), **run)
+    np.testing.assert_array_equal(there.gain, here.gain)
+    np.testing.assert_array_equal(there.phase_deg, here.phase_deg)
+    assert there.limits == here.limits and seen[0] == 0.0 and seen[-1] == 1.0
+    numpy = omct.run_omct(PLATFORM, PARAMETERS, _small(), omct.OmctOptions(
+        chain="platform", measure_time=1.0, settle_time=0.0, fade_time=1.0, compiled=False),
+        **run)
+    finite = np.isfinite(here.gain)
+    assert finite.sum() == 6
+    np.testing.assert_allclose(here.gain[finite], numpy.gain[finite], rtol=1e-10)
+    np.testing.assert_allclose(here.phase_deg[finite], numpy.phase_deg[finite], atol=1e-8)
