@@ -1,19 +1,54 @@
-"""Throughput of the core on a batch of N samples, beside a per-sample Python loop.
+"""Throughput of the core on a batch of N samples: the compiled batch core, the numpy core
+(``compiled=False``) and a plain C floor, in one run.
 
-Run: ``python benchmarks/core_throughput.py [N]``. Prints a Markdown table. The loop column
-calls the same functions one sample at a time (the way most Stewart-platform code is used);
-it is timed on a subset and reported as samples per second, so both columns come from the
-same run on the same machine.
+Run: ``PYTHONPATH=src python benchmarks/core_throughput.py [N]``. Prints a Markdown table.
+The floor is ``benchmarks/core_floor.c``, compiled here with the step library's flags: plain
+C loops over the same poses for inverse kinematics and the seed model's inverse dynamics
+(checked against the core before it counts); "share of the floor" is the compiled core's rate
+over the floor's. The library call includes its Python side (validation, broadcasting, output
+arrays). Every rate is the best of a few repeats, the numpy and compiled paths alternating.
 """
 
 from __future__ import annotations
 
+import subprocess
 import sys
+import tempfile
+from pathlib import Path
 
 import numpy as np
 from timing import best_time
 
-from hexamodel import Platform
+from hexamodel import Platform, simulate
+from hexamodel.trajectories import multisine
+from hexamodel._native import CFLAGS, find_compiler
+
+HERE = Path(__file__).resolve().parent
+
+
+def floor_rates(platform: Platform, q, qd, qdd) -> tuple[float, float]:
+    """The plain C floor's (inverse kinematics, seed-model inverse dynamics) samples/s."""
+    n = q.shape[0]
+    payload = platform.payload
+    constants = np.concatenate([platform.base_joints.ravel(), platform.platform_joints.ravel(),
+                                [payload.mass, payload.Ixx, payload.Iyy, payload.Izz,
+                                 platform.gravity], platform.payload_com])
+    with tempfile.TemporaryDirectory() as folder:
+        folder = Path(folder)
+        constants.tofile(folder / "c.bin")
+        np.hstack([q, qd, qdd]).tofile(folder / "q.bin")
+        flags = [f for f in CFLAGS if f not in ("-shared", "-fPIC")]
+        subprocess.run([*find_compiler(), *flags, "-o", str(folder / "floor"),
+                        str(HERE / "core_floor.c"), "-lm"], check=True)
+        done = subprocess.run([str(folder / "floor"), str(folder / "c.bin"),
+                               str(folder / "q.bin"), str(n)], check=True,
+                              capture_output=True, text=True)
+        forces = np.fromfile(folder / "q.bin")[18 * n:].reshape(n, 6)
+    want = platform.inverse_dynamics(q, qd, qdd, compiled=False)
+    error = np.max(np.abs(forces - want)) / np.max(np.abs(want))
+    assert error < 1e-9, f"the floor's forces differ from the core's by {error:.1e}"
+    ik, dynamics, _ = done.stdout.split()
+    return float(ik), float(dynamics)
 
 
 def main(n: int = 100_000) -> None:
@@ -25,35 +60,45 @@ def main(n: int = 100_000) -> None:
     qd = rng.normal(0, 0.3, (n, 6))
     qdd = rng.normal(0, 2.0, (n, 6))
     lengths = platform.inverse_kinematics(q)
-    loop_n = min(n, 2000)
+    floor_ik, floor_id = floor_rates(seed, q, qd, qdd)
 
     cases = {
-        "inverse kinematics": (lambda: platform.inverse_kinematics(q),
-                               lambda i: platform.inverse_kinematics(q[i])),
-        "Jacobian": (lambda: platform.jacobian(q), lambda i: platform.jacobian(q[i])),
-        "forward kinematics": (lambda: platform.forward_kinematics(lengths),
-                               lambda i: platform.forward_kinematics(lengths[i])),
+        "inverse kinematics": (lambda c: platform.inverse_kinematics(q, compiled=c), floor_ik),
+        "Jacobian": (lambda c: platform.jacobian(q, compiled=c), None),
+        "forward kinematics (residual ≤ 1e-11 m)": (
+            lambda c: platform.forward_kinematics(lengths, compiled=c), None),
         "inverse dynamics, seed model": (
-            lambda: seed.inverse_dynamics(q, qd, qdd),
-            lambda i: seed.inverse_dynamics(q[i], qd[i], qdd[i])),
+            lambda c: seed.inverse_dynamics(q, qd, qdd, compiled=c), floor_id),
         "inverse dynamics, legs + friction": (
-            lambda: platform.inverse_dynamics(q, qd, qdd),
-            lambda i: platform.inverse_dynamics(q[i], qd[i], qdd[i])),
+            lambda c: platform.inverse_dynamics(q, qd, qdd, compiled=c), None),
+        "condition number": (lambda c: platform.condition_number(q, compiled=c), None),
     }
     result = platform.solve_forward_kinematics(lengths)
     print(f"N = {n} samples, numpy {np.__version__}; FK max residual "
           f"{np.max(result.residual):.1e} m, max pose error {np.max(np.abs(result.pose - q)):.1e}")
     print()
-    print("| operation | batch [samples/s] | per-sample loop [samples/s] | speed-up "
-          "| single-sample latency [µs] |")
-    print("|---|---:|---:|---:|---:|")
-    for name, (batch, single) in cases.items():
-        batch_rate = n / best_time(batch, 3)
-        loop_time = best_time(lambda single=single: [single(i) for i in range(loop_n)], 2)
-        loop_rate = loop_n / loop_time
-        latency = best_time(lambda single=single: [single(0) for _ in range(200)], 3) / 200
-        print(f"| {name} | {batch_rate:,.0f} | {loop_rate:,.0f} | {batch_rate / loop_rate:,.0f}× "
-              f"| {latency * 1e6:,.1f} |")
+    print("| operation | compiled [samples/s] | numpy [samples/s] | compiled / numpy "
+          "| plain C floor [samples/s] | share of the floor |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for name, (run, floor) in cases.items():
+        best = {True: 0.0, False: 0.0}
+        for _ in range(3):
+            for compiled in (True, False):
+                best[compiled] = max(best[compiled],
+                                     n / best_time(lambda run=run, c=compiled: run(c), 1))
+        share = (f"{floor:,.0f} | {best[True] / floor:.0%}" if floor else " | ")
+        print(f"| {name} | {best[True]:,.0f} | {best[False]:,.0f} | "
+              f"{best[True] / best[False]:.1f}× | {share} |")
+
+    # 60 s at 1 kHz of six-axis multisine (as benchmarks/workspace_and_trajectories.py)
+    trajectory = multisine(platform.neutral_pose, [0.05, 0.05, 0.04, 0.03, 0.03, 0.05],
+                           60.0, 1000.0)
+    times = {c: best_time(lambda c=c: simulate(platform, trajectory, compiled=c), 3)
+             for c in (True, False)}
+    print()
+    print(f"simulate, {len(trajectory)} samples ({trajectory.duration:g} s at 1 kHz): compiled "
+          f"{times[True] * 1e3:.0f} ms, numpy {times[False] * 1e3:.0f} ms "
+          f"({times[False] / times[True]:.1f}×)")
 
 
 if __name__ == "__main__":
