@@ -36,7 +36,7 @@ def main() -> None:
     platform = Platform.default()
     chains = ("commanded", "platform") if args.chain == "both" else (args.chain,)
     with open_client(workers=args.workers) as client:
-        client.run(lambda: __import__("hexamodel")._batch.library())   # build, load once
+        client.run(lambda: __import__("hexamodel")._batch.library() is not None)   # build once
         for chain in chains:
             _one(platform, chain, args, client)
 
