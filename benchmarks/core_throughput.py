@@ -20,8 +20,8 @@ import numpy as np
 from timing import best_time
 
 from hexamodel import Platform, simulate
+from hexamodel._compiled.build import CFLAGS, find_compiler
 from hexamodel.trajectories import multisine
-from hexamodel._native import CFLAGS, find_compiler
 
 HERE = Path(__file__).resolve().parent
 

@@ -36,9 +36,15 @@ def main() -> None:
     platform = Platform.default()
     chains = ("commanded", "platform") if args.chain == "both" else (args.chain,)
     with open_client(workers=args.workers) as client:
-        client.run(lambda: __import__("hexamodel")._batch.library() is not None)   # build once
+        client.run(_warm)   # each worker builds (or finds) the library once, before the clock
         for chain in chains:
             _one(platform, chain, args, client)
+
+
+def _warm() -> bool:
+    from hexamodel._compiled import batch
+
+    return batch.library() is not None
 
 
 def _one(platform, chain, args, client) -> None:

@@ -1,5 +1,5 @@
-"""The compiled batch core (hexa_batch.c through hexamodel._batch) computes what the numpy core
-computes, sample for sample, and fails where and as numpy fails.
+"""The compiled batch core (hexa_batch.c through hexamodel._compiled.batch) computes what the
+numpy core computes, sample for sample, and fails where and as numpy fails.
 
 numpy is the reference. Each quantity is held to 1e-12 of its sample's largest magnitude
 (forces also 1e-9 N) on seeded random batches that include products of inertia, joint limits
@@ -22,7 +22,8 @@ import numpy as np
 import pytest
 from fmu_support import require_compiler
 
-from hexamodel import Platform, _batch, dynamics, kinematics, simulate
+from hexamodel import Platform, dynamics, kinematics, simulate
+from hexamodel._compiled import batch as _batch
 from hexamodel.cueing.perception import perceive
 from hexamodel.dynamics.control import PDGravity
 from hexamodel.kinematics.platform_motion import leg_accelerations
@@ -227,7 +228,7 @@ import json, os, sys, warnings
 from pathlib import Path
 cache = Path(os.environ["XDG_CACHE_HOME"])
 import hexamodel
-from hexamodel import _batch, _native
+from hexamodel._compiled import batch as _batch
 before = sorted(str(p) for p in cache.rglob("*"))
 import numpy as np
 from hexamodel import Platform, simulate, manoeuvre

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hexamodel import _batch
+from hexamodel._compiled import batch as _batch
 from hexamodel.analysis.summary import SimulationSummary, summarize
 from hexamodel.io.results import write_results
 from hexamodel.kinematics.conditioning import SINGULARITY_THRESHOLD, condition_number

@@ -62,7 +62,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hexamodel import _batch, _validate
+from hexamodel import _validate
+from hexamodel._compiled import batch as _batch
 from hexamodel.cueing.aircraft import attitude_to_platform, body_to_platform
 from hexamodel.cueing.cues import pilot_cues
 from hexamodel.cueing.pipeline import MotionCueing

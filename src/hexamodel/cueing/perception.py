@@ -46,7 +46,8 @@ from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
-from hexamodel import _batch, _validate
+from hexamodel import _validate
+from hexamodel._compiled import batch as _batch
 from hexamodel.cueing.discretisation import first_order_hold
 
 #: The six axes of the score: specific force x, y, z and the body rates p, q, r.

@@ -30,8 +30,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hexamodel import _batch
 from hexamodel._arrays import pose_array
+from hexamodel._compiled import batch as _batch
 from hexamodel.dynamics import payload as payload_dynamics
 from hexamodel.dynamics.friction import friction_forces
 from hexamodel.dynamics.legs import _leg_mass_matrix, generalized_forces

@@ -18,9 +18,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hexamodel import _batch
 from hexamodel._arrays import cross, pose_array
 from hexamodel._arrays import matvec as _matvec
+from hexamodel._compiled import batch as _batch
 from hexamodel.kinematics.legs import leg_geometry, twist_jacobian_of
 from hexamodel.kinematics.platform_motion import PlatformMotion, platform_motion
 from hexamodel.kinematics.rotation import euler_rate_matrices, skew

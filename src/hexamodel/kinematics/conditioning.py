@@ -12,8 +12,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hexamodel import _batch
 from hexamodel._arrays import pose_array
+from hexamodel._compiled import batch as _batch
 from hexamodel.kinematics.legs import twist_jacobian
 
 if TYPE_CHECKING:

@@ -12,8 +12,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hexamodel import _batch
 from hexamodel._arrays import pose_array
+from hexamodel._compiled import batch as _batch
 from hexamodel.errors import ConvergenceError
 from hexamodel.kinematics.legs import LegGeometry, leg_geometry, pose_jacobian_of
 from hexamodel.kinematics.rotation import euler_rate_matrices

@@ -13,8 +13,8 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
-from hexamodel import _batch
 from hexamodel._arrays import cross, pose_array
+from hexamodel._compiled import batch as _batch
 from hexamodel.kinematics.rotation import euler_rate_matrices, rotation_matrices
 
 if TYPE_CHECKING:

@@ -7,9 +7,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hexamodel import _batch
 from hexamodel._arrays import cross, pose_array
 from hexamodel._arrays import dot as _dot
+from hexamodel._compiled import batch as _batch
 from hexamodel.kinematics.legs import LegGeometry, leg_geometry, pose_jacobian_of
 from hexamodel.kinematics.rotation import euler_rate_matrices, euler_rate_matrix_derivatives
 

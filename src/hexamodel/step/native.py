@@ -30,7 +30,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hexamodel._native import (  # the build machinery, shared with the batch core
+from hexamodel._compiled.build import (  # the build machinery, shared with the batch core
     CFLAGS,
     NO_NATIVE_ENV,
     SOURCE_DIR,

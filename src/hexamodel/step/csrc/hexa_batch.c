@@ -9,6 +9,11 @@
 #include <math.h>
 #include <string.h>
 
+/* A matrix as read-only, for a parameter declared const (C before C2X does not convert
+   double (*)[3] to const double (*)[3] silently). */
+#define RO3(a) ((const double(*)[3])(a))
+#define RO6(a) ((const double(*)[6])(a))
+
 int hexa_batch_constants(void) { return HB_CONSTANTS; }
 
 static void cross(const double a[3], const double b[3], double out[3])
@@ -129,8 +134,8 @@ static void kinematics(const double *c, const double pose[6], const double *rate
         {cy * cp * dy - sy * sp * dp, -sy * dy, 0.0},
         {-cp * dp, 0.0, 0.0}};
     double e_acc[3], de_rate[3];
-    matvec3(m->E, qd + 3, m->omega);
-    matvec3(m->E, qdd + 3, e_acc);
+    matvec3(RO3(m->E), qd + 3, m->omega);
+    matvec3(RO3(m->E), qdd + 3, e_acc);
     matvec3(dE, qd + 3, de_rate);
     for (int r = 0; r < 3; ++r) {
         m->alpha[r] = e_acc[r] + de_rate[r];
@@ -258,8 +263,8 @@ static void payload_wrench(const double *c, const motion *m, double wrench[6])
     for (int k = 0; k < 3; ++k)
         force[k] = c[HB_MASS] * (m->a[k] + ar[k] + wwr[k] - gravity[k]);
     world_inertia(c, m->R, I);
-    matvec3(I, m->alpha, Ia);
-    matvec3(I, m->omega, Iw);
+    matvec3(RO3(I), m->alpha, Ia);
+    matvec3(RO3(I), m->omega, Iw);
     cross(m->omega, Iw, wIw);
     cross(r, force, rF);
     for (int k = 0; k < 3; ++k) {
@@ -327,7 +332,7 @@ static int forces_of(const double *c, const motion *m, int legs, int friction,
             wrench[k] += extra[k];
     }
     jacobian_rows(m, 1, J);
-    const int singular = solve6(J, 1, wrench, tau);
+    const int singular = solve6(RO6(J), 1, wrench, tau);
     if (friction && has_friction(c))
         for (int i = 0; i < 6; ++i)
             tau[i] += friction_force(c, m->speed[i]);
@@ -419,7 +424,7 @@ static int condition_at(const motion *m, double scale, double *condition)
         *condition = quick;
         return 0;
     }
-    return condition_of(J, condition);
+    return condition_of(RO6(J), condition);
 }
 
 void hexa_batch_legs(const double *c, size_t n, const double *pose, const double *rate,
@@ -589,20 +594,20 @@ static void mass_matrix(const double *c, const motion *m, int legs, double M[6][
             mS[i][j] = mass * S[i][j];
             mEt[i][j] = mass * Et[i][j];
         }
-    mul3(nS, m->E, X);
-    mul3(mEt, S, Y);
+    mul3(RO3(nS), RO3(m->E), X);
+    mul3(RO3(mEt), RO3(S), Y);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
             M[i][3 + j] = X[i][j];
             M[3 + i][j] = Y[i][j];
         }
     double mSS[3][3], inner[3][3], left[3][3], block[3][3];
-    mul3(mS, S, mSS);
+    mul3(RO3(mS), RO3(S), mSS);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
             inner[i][j] = I[i][j] - mSS[i][j];
-    mul3(Et, inner, left);
-    mul3(left, m->E, block);
+    mul3(RO3(Et), RO3(inner), left);
+    mul3(RO3(left), RO3(m->E), block);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
             M[3 + i][3 + j] = block[i][j];
@@ -639,16 +644,16 @@ static void mass_matrix(const double *c, const motion *m, int legs, double M[6][
             nF[i][j] = -F[i][j];
     for (int i = 0; i < 3; ++i)
         P[i][i] = total;
-    mul3(nF, m->E, X);
-    mul3(Et, F, Y);
+    mul3(RO3(nF), RO3(m->E), X);
+    mul3(RO3(Et), RO3(F), Y);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
             P[i][3 + j] = X[i][j];
             P[3 + i][j] = Y[i][j];
             inner[i][j] = (i == j ? spread : 0.0) - second[i][j];
         }
-    mul3(Et, inner, left);
-    mul3(left, m->E, block);
+    mul3(RO3(Et), RO3(inner), left);
+    mul3(RO3(left), RO3(m->E), block);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
             P[3 + i][3 + j] = block[i][j];
@@ -681,7 +686,7 @@ static int accelerations_of(const double *c, const double pose[6], const double 
         rhs[a] = sum - bias[a];
     }
     mass_matrix(c, &m, legs, M);
-    return solve6(M, 0, rhs, qdd);
+    return solve6(RO6(M), 0, rhs, qdd);
 }
 
 size_t hexa_batch_pose_accelerations(const double *c, size_t n, const double *pose,
@@ -705,7 +710,7 @@ static int servo_forces(const double *c, const double *servo, const double pose[
     kinematics(c, pose, NULL, NULL, &at_rest);
     jacobian_rows(&at_rest, 0, J);
     generalized_forces(c, &at_rest, servo[2] != 0.0, Q);
-    const int singular = solve6(J, 1, Q, gravity);
+    const int singular = solve6(RO6(J), 1, Q, gravity);
     kinematics(c, ref_pose, ref_rate, NULL, &wanted);
     for (int i = 0; i < 6; ++i) {
         double leg_rate = 0.0;
@@ -809,7 +814,7 @@ static int newton(const double *c, const double lengths[6], double pose[6], doub
         double J[6][6], step[6];
         rate_matrix(&m);
         jacobian_rows(&m, 0, J);
-        if (solve6(J, 0, error, step))
+        if (solve6(RO6(J), 0, error, step))
             return 1;
         double largest = 0.0;
         int step_nan = 0;

@@ -1,8 +1,8 @@
 /* The batch core in compiled code: loops over N samples of the numpy core's functions, one
-   call per batch (hexamodel._batch binds them; the numpy functions are the reference).
+   call per batch (hexamodel._compiled.batch binds them; the numpy functions are the reference).
 
    Every function reads the platform's constants (the layout HB_* below, packed by
-   hexamodel._batch.platform_constants) and contiguous arrays of N samples (poses, rates,
+   hexamodel._compiled.batch.platform_constants) and contiguous arrays of N samples (poses, rates,
    accelerations, forces (N, 6); Jacobians (N, 6, 6)), and writes arrays of the same form.
    The arithmetic follows the numpy core's term for term (the same products and sums in the
    same order), so the two agree to rounding. Where numpy's result for a sample depends on

@@ -6,7 +6,7 @@ path where the library builds, else numpy; True: the compiled path or :class:`Ke
 False: numpy) and hands its validated, broadcast arrays to the functions here, which loop over
 the batch in C (``step/csrc/hexa_batch.c``: one call per batch, the same arithmetic as numpy's
 in the same order). The library is compiled on first use into the per-user cache
-(:mod:`hexamodel._native`); ``import hexamodel`` compiles nothing. Where it cannot be built
+(:mod:`hexamodel._compiled.build`); ``import hexamodel`` compiles nothing. Where it cannot be built
 (no C compiler), numpy runs, with one :class:`CompiledCoreWarning` per process.
 ``HEXAMODEL_NO_NATIVE=1`` turns every compiled path off; ``HEXAMODEL_NO_NATIVE_CORE=1`` only
 the batch core's (the single-sample step and :class:`~hexamodel.cueing.MotionCueing` keep
@@ -27,7 +27,7 @@ import weakref
 
 import numpy as np
 
-from hexamodel._native import KernelError, native_disabled, shared_library_path
+from hexamodel._compiled.build import KernelError, native_disabled, shared_library_path
 
 #: Set to 1 to run the batch core in numpy (the single-sample step keeps its compiled path).
 NO_NATIVE_CORE_ENV = "HEXAMODEL_NO_NATIVE_CORE"

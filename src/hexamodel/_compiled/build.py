@@ -1,9 +1,9 @@
 """Building and caching the C step library, for every layer that calls it.
 
 The library is every C file of ``hexamodel/step/csrc/`` compiled into one plain shared
-object (no Python C API): the single-sample step (:mod:`hexamodel.step.native` binds it) and
-the batch entry points of the core (:mod:`hexamodel._batch`). This module holds what both
-need: the compiler, the flags, the per-user cache. It imports nothing of the core, so the
+object (no Python C API): the single-sample step (:mod:`hexamodel.step.native` binds it)
+and the batch entry points of the core (:mod:`hexamodel._compiled.batch`). This module holds
+what both need: the compiler, the flags, the per-user cache. It imports nothing of the core, so the
 lowest layers (kinematics, dynamics) may use it; it compiles nothing until called.
 """
 
@@ -25,7 +25,7 @@ if TYPE_CHECKING:
     from collections.abc import Sequence
 
 #: The C step library's folder (package data): every ``*.c`` there goes into the library.
-SOURCE_DIR = Path(__file__).with_name("step") / "csrc"
+SOURCE_DIR = Path(__file__).resolve().parent.parent / "step" / "csrc"
 #: Set to 1 to keep every compiled path from compiling or loading anything.
 NO_NATIVE_ENV = "HEXAMODEL_NO_NATIVE"
 #: Compiler flags: optimised and position independent, with IEEE arithmetic enforced after
