@@ -24,6 +24,7 @@ from fmu_support import require_compiler
 
 from hexamodel import Platform, dynamics, kinematics, simulate
 from hexamodel._compiled import batch as _batch
+from hexamodel.analysis.workspace import leg_clearances, reachability
 from hexamodel.cueing.perception import perceive
 from hexamodel.dynamics.control import PDGravity
 from hexamodel.kinematics.platform_motion import leg_accelerations
@@ -175,6 +176,31 @@ def test_simulate_agrees_and_a_non_finite_pose_fails_as_in_numpy():
             kinematics.condition_number(platform, pose, compiled=compiled)
 
 
+def test_the_workspace_checks_agree_with_numpy():
+    """Leg clearances (closest points inside and at the ends of the leg axes) and the
+    reachability verdicts, where the stroke, the joint angles and the interference each
+    decide for some poses."""
+    platform = platforms()["products of inertia, joint limits"]
+    pose = states(platform)[0]
+    want = leg_clearances(platform, pose, compiled=False)
+    assert np.sum(want < 0.9 * np.nanmedian(want)) > 100   # not only the base joints' gap
+    assert_agrees(leg_clearances(platform, pose)[:, None], want[:, None])
+    wide = dataclasses.replace(
+        platform.replace(**{"actuator.min_length": 0.5, "actuator.max_length": 4.0}),
+        joint_limits=dataclasses.replace(platform.joint_limits, base_max_angle=1.3,
+                                         platform_max_angle=1.4))
+    verdicts = {}
+    for interference in (True, False):
+        got = reachability(wide, pose, interference)
+        want = reachability(wide, pose, interference, compiled=False)
+        for g, w in zip(got, want, strict=True):
+            np.testing.assert_array_equal(g, w)
+        verdicts[interference] = want
+    stroke, joints = verdicts[False]
+    _, clear = verdicts[True]
+    assert 0 < np.sum(~stroke) and 0 < np.sum(stroke & ~joints) and 0 < np.sum(joints & ~clear)
+
+
 def test_perception_filters_agree_with_numpy():
     rng = np.random.default_rng(2)
     force = rng.normal(0, 1, (3000, 3)) + [0.0, 0.0, -9.80665]
@@ -205,7 +231,11 @@ def test_the_servo_step_is_pd_gravity_with_rk4():
     servo = PDGravity(platform, reference, stiffness=2e6, damping=6e4)
     for method, name in ((0, "rk4"), (1, "semi_implicit_euler")):
         q, qd, tau = pose.copy(), rate.copy(), np.empty((n, 6))
-        _batch.servo_step(_batch.library(True), platform, reference_pose, reference_rate,
+        wanted = kinematics.platform_motion(platform, reference_pose, reference_rate,
+                                            np.zeros_like(reference_rate))   # numpy
+        lengths = np.ascontiguousarray(wanted.legs.lengths)
+        speeds = np.ascontiguousarray(wanted.leg_velocities)
+        _batch.servo_step(_batch.library(True), platform, lengths, speeds,
                           (2e6, 6e4, True), True, True, dt, method, q, qd, tau)
         want_q, want_qd = dynamics.step(platform, servo, 0.0, pose, rate, dt, method=name,
                                         compiled=False)

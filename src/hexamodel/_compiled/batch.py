@@ -65,14 +65,28 @@ _SIGNATURES = (
      + [_DOUBLE, ctypes.c_int] + [_POINTER] * 3),
     ("hexa_batch_filter", None, [_POINTER] * 4 + [_DOUBLE, _POINTER, _SIZE, _POINTER,
                                                   _POINTER]),
+    ("hexa_batch_clearance", None, [_POINTER, _SIZE, _POINTER, ctypes.c_int, _POINTER,
+                                    _POINTER]),
+    ("hexa_batch_reachability", None, [_POINTER, _SIZE, _POINTER, _POINTER, ctypes.c_int]
+     + [_POINTER] * 3),
 )
 
 _lock = threading.Lock()
 _loaded: dict[str, ctypes.CDLL | None] = {}
+_by_environment: dict[tuple, ctypes.CDLL | None] = {}
 _warned = False
 
 
 def _load() -> ctypes.CDLL | None:
+    # Finding the build hashes the sources (about a millisecond): once per process for each
+    # environment that chooses the compiler and the cache.
+    environment = tuple(os.environ.get(name) for name in ("CC", "PATH", "XDG_CACHE_HOME"))
+    if environment not in _by_environment:
+        _by_environment[environment] = _find()
+    return _by_environment[environment]
+
+
+def _find() -> ctypes.CDLL | None:
     path = shared_library_path()
     if path is None:
         return None
@@ -223,18 +237,16 @@ def inverse_dynamics(lib, platform, pose, rate, acceleration, legs: bool,
     return out.reshape(shape + (6,))
 
 
-def simulate(lib, platform, pose, rate, acceleration, scale: float) -> list[np.ndarray]:
-    """Lengths, speeds, accelerations, forces (T, 6), condition (T,), joint angles and
-    cosines (T, 6) of a trajectory; :class:`Refused` as inverse_dynamics and condition."""
+def simulate(lib, platform, pose, rate, acceleration, scale: float,
+             outs: list[np.ndarray]) -> None:
+    """Into ``outs`` (C-contiguous, T rows each): lengths, speeds, accelerations, forces
+    (T, 6), condition (T,), joint angles and cosines (T, 6) of a trajectory's (T, 6) poses
+    and derivatives; :class:`Refused` as inverse_dynamics and condition."""
     _, (pose, rate, acceleration) = _flat(pose, rate, acceleration)
-    n = pose.shape[0]
-    outs = [np.empty((n, 6)) for _ in range(4)] + [np.empty(n)] + [
-        np.empty((n, 6)) for _ in range(4)]
-    if lib.hexa_batch_simulate(platform_constants(platform).ctypes.data, n, pose.ctypes.data,
-                               rate.ctypes.data, acceleration.ctypes.data, float(scale),
-                               *map(_address, outs)):
+    if lib.hexa_batch_simulate(platform_constants(platform).ctypes.data, pose.shape[0],
+                               pose.ctypes.data, rate.ctypes.data, acceleration.ctypes.data,
+                               float(scale), *map(_address, outs)):
         raise Refused
-    return outs
 
 
 def pose_accelerations(lib, platform, pose, rate, forces, legs: bool,
@@ -271,19 +283,51 @@ def forward_kinematics(lib, platform, lengths, guess, tolerance: float, max_iter
     return pose, converged.astype(bool), iterations.astype(int), residual
 
 
-def servo_step(lib, platform, reference_pose: np.ndarray, reference_rate: np.ndarray,
+def servo_step(lib, platform, reference_lengths: np.ndarray, reference_speeds: np.ndarray,
                servo: tuple[float, float, bool], legs: bool, friction: bool, dt: float,
                method: int, pose: np.ndarray, rate: np.ndarray, forces: np.ndarray) -> None:
     """One step of N runs under the leg servo, in place on C-contiguous (N, 6) ``pose``,
-    ``rate`` and ``forces`` (the servo's forces at the start); references (3, N, 6), contiguous.
-    :class:`Refused` for an exactly singular matrix."""
+    ``rate`` and ``forces`` (the servo's forces at the start); the reference's leg lengths and
+    speeds at t, t + dt/2, t + dt: (3, N, 6), C-contiguous (:func:`legs` of the reference's
+    poses and rates). :class:`Refused` for an exactly singular matrix."""
     gains = np.array([servo[0], servo[1], 1.0 if servo[2] else 0.0])
     if lib.hexa_batch_servo_step(platform_constants(platform).ctypes.data, pose.shape[0],
-                                 reference_pose.ctypes.data, reference_rate.ctypes.data,
+                                 reference_lengths.ctypes.data, reference_speeds.ctypes.data,
                                  gains.ctypes.data, int(legs), int(friction), float(dt),
                                  int(method), pose.ctypes.data, rate.ctypes.data,
                                  forces.ctypes.data):
         raise Refused
+
+
+def _pairs(pairs) -> np.ndarray:
+    return np.ascontiguousarray(pairs, dtype=np.intc).reshape(-1, 2)
+
+
+def clearance(lib, platform, pose: np.ndarray, pairs) -> np.ndarray:
+    """The smallest distance between the axes of the leg ``pairs`` (k, 2) at each of the
+    (N, 6) poses: (N,) [m]."""
+    pose = np.ascontiguousarray(pose, dtype=float).reshape(-1, 6)
+    pairs = _pairs(pairs)
+    out = np.empty(pose.shape[0])
+    lib.hexa_batch_clearance(platform_constants(platform).ctypes.data, pose.shape[0],
+                             pose.ctypes.data, pairs.shape[0], pairs.ctypes.data,
+                             out.ctypes.data)
+    return out
+
+
+def reachability(lib, platform, pose: np.ndarray, limits, pairs) -> tuple[np.ndarray,
+                                                                         np.ndarray]:
+    """Within stroke and reachable, (N,) bool each, of (N, 6) poses; ``limits``: low, high,
+    the joints' cosine limits (base, platform), joints and interference checked (0/1),
+    diameter (``hexa_batch_reachability``)."""
+    pose = np.ascontiguousarray(pose, dtype=float).reshape(-1, 6)
+    pairs = _pairs(pairs)
+    limits = np.ascontiguousarray(limits, dtype=float)
+    stroke, reachable = (np.empty(pose.shape[0], dtype=np.uint8) for _ in range(2))
+    lib.hexa_batch_reachability(platform_constants(platform).ctypes.data, pose.shape[0],
+                                pose.ctypes.data, limits.ctypes.data, pairs.shape[0],
+                                pairs.ctypes.data, stroke.ctypes.data, reachable.ctypes.data)
+    return stroke.view(bool), reachable.view(bool)
 
 
 def second_order_filter(lib, phi, gamma0, gamma1, output, direct: float, state,

@@ -31,7 +31,7 @@ NO_NATIVE_ENV = "HEXAMODEL_NO_NATIVE"
 #: Compiler flags: optimised and position independent, with IEEE arithmetic enforced after
 #: whatever ``$CC`` carries: no fast-math (the limit check relies on NaN comparing false) and
 #: no fused multiply-adds (results as the Python step's and numpy's, on any machine).
-CFLAGS = ("-O2", "-std=c99", "-fPIC", "-shared", "-fno-fast-math", "-ffp-contract=off")
+CFLAGS = ("-O3", "-std=c99", "-fPIC", "-shared", "-fno-fast-math", "-ffp-contract=off")
 
 
 class KernelError(OSError):

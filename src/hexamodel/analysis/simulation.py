@@ -195,22 +195,25 @@ def simulate(
         False: numpy (the reference).
     """
     lib = _batch.library(compiled)
-    parts = []
-    for begin in range(0, len(trajectory), BLOCK):
+    count = len(trajectory)
+    outs = [np.empty((count, 6)) for _ in range(4)] + [np.empty(count)] + [
+        np.empty((count, 6)) for _ in range(4)]
+    for begin in range(0, count, BLOCK):
         block = slice(begin, begin + BLOCK)
         pose = trajectory.pose[block]
         velocity, acceleration = trajectory.velocity[block], trajectory.acceleration[block]
         try:
             if lib is None:
                 raise _batch.Refused
-            parts.append(_batch.simulate(lib, platform, pose, velocity, acceleration,
-                                         platform.geometry.platform_scale))
+            _batch.simulate(lib, platform, pose, velocity, acceleration,
+                            platform.geometry.platform_scale, [out[block] for out in outs])
         except _batch.Refused:   # numpy, or a sample numpy treats its own way (singular)
-            parts.append(_simulated_block(platform, pose, velocity, acceleration))
+            for out, part in zip(outs, _simulated_block(platform, pose, velocity,
+                                                        acceleration), strict=True):
+                out[block] = part
         if progress is not None:
-            progress(min(1.0, (begin + BLOCK) / len(trajectory)))
-    lengths, velocities, accelerations, forces, condition, *angles = (
-        np.concatenate(arrays) for arrays in zip(*parts, strict=True))
+            progress(min(1.0, (begin + BLOCK) / count))
+    lengths, velocities, accelerations, forces, condition, *angles = outs
     return SimulationResult.from_legs(platform, trajectory, lengths, velocities, accelerations,
                                       forces, condition, singularity_threshold,
                                       joint_angles=JointAngles(*angles))

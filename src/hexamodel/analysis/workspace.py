@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hexamodel._compiled import batch as _batch
 from hexamodel.constants import AXES
 from hexamodel.kinematics.conditioning import condition_number
 from hexamodel.kinematics.legs import joint_angles_of, leg_geometry
@@ -39,13 +40,17 @@ def _separate_pairs(platform: Platform) -> np.ndarray:
     return LEG_PAIRS[~shared]
 
 
-def leg_clearances(platform: Platform, poses: np.ndarray) -> np.ndarray:
+def leg_clearances(platform: Platform, poses: np.ndarray, *,
+                   compiled: bool | None = None) -> np.ndarray:
     """Smallest distance between the axes of any two legs that share no joint.
 
     Parameters
     ----------
     poses : array_like, shape (N, 6)
         Absolute poses.
+    compiled : bool, optional
+        None (default): the compiled batch core where it builds, else numpy; True: compiled
+        or :class:`~hexamodel.step.native.KernelError`; False: numpy (the reference).
 
     Returns
     -------
@@ -56,6 +61,9 @@ def leg_clearances(platform: Platform, poses: np.ndarray) -> np.ndarray:
     pairs = _separate_pairs(platform)
     if pairs.size == 0:
         return np.full(poses.shape[0], np.inf)
+    lib = _batch.library(compiled)
+    if lib is not None:
+        return _batch.clearance(lib, platform, poses, pairs)
     legs = leg_geometry(platform, poses)
     tops = (poses[:, None, :3] + legs.arms).reshape(-1, 3)
     bases = np.broadcast_to(platform.base_joints, legs.arms.shape).reshape(-1, 3)
@@ -64,7 +72,8 @@ def leg_clearances(platform: Platform, poses: np.ndarray) -> np.ndarray:
 
 
 def reachability(platform: Platform, poses: np.ndarray, interference: bool = True,
-                 progress: Progress | None = None) -> tuple[np.ndarray, np.ndarray]:
+                 progress: Progress | None = None, *,
+                 compiled: bool | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Stroke, joint-angle and interference checks of a batch of poses, in chunks.
 
     Parameters
@@ -75,6 +84,8 @@ def reachability(platform: Platform, poses: np.ndarray, interference: bool = Tru
         Also require every leg pair to clear by ``actuator.diameter``.
     progress : callable, optional
         Called with the fraction done, 0 to 1, after each chunk.
+    compiled : bool, optional
+        As in :func:`leg_clearances` (the compiled path checks each pose in one pass).
 
     Returns
     -------
@@ -90,8 +101,18 @@ def reachability(platform: Platform, poses: np.ndarray, interference: bool = Tru
     diameter = max(platform.actuator.diameter, 1e-9)
     limits = platform.joint_limits
     base_cosine, top_cosine = limits.cosine_limits()
+    lib = _batch.library(compiled)
+    checks = (low, high, base_cosine, top_cosine, float(limits.limited), float(interference),
+              diameter)
+    pairs = _separate_pairs(platform)
     for begin in range(0, flat.shape[0], _CHUNK):
         chunk = flat[begin:begin + _CHUNK]
+        if lib is not None:
+            stroke[begin:begin + chunk.shape[0]], reachable[begin:begin + chunk.shape[0]] = (
+                _batch.reachability(lib, platform, chunk, checks, pairs))
+            if progress is not None:
+                progress(min(1.0, (begin + chunk.shape[0]) / flat.shape[0]))
+            continue
         legs = leg_geometry(platform, chunk)
         lengths = legs.lengths
         ok = np.all((lengths >= low) & (lengths <= high), axis=-1)

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import html
 import json
+from collections.abc import Iterator
 from pathlib import Path
 
 from hexamodel.cli import common
@@ -18,7 +20,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         description="Run the ten OMCT tests at the twelve frequencies 0.1 ... 15.849 rad/s "
         "through the washout of --config (and, in the platform chain, the legs' servo and "
         "the platform's dynamics) and print gain and phase per test. The input amplitudes "
-        "are this project's own (the ICAO table was not available; see docs/omct.md).",
+        "are this project's own (the ICAO table was not available; see docs/omct.md). The "
+        "runs are shared among the workers of a local Dask cluster (--workers, default 2; "
+        "--workers 1: in this process, without Dask) or of a running one (--scheduler).",
     )
     add_config_argument(parser)
     parser.add_argument("--chain", choices=("commanded", "platform"), default="platform",
@@ -91,8 +95,28 @@ stroke). Input {html.escape(title.split(' | ')[-1])}. Fidelity regions:
     path.write_text(text, encoding="utf-8")
 
 
-def run(args: argparse.Namespace) -> int:
+@contextlib.contextmanager
+def runs_where(args: argparse.Namespace) -> Iterator[tuple[object | None, int]]:
+    """``(mapper, workers)`` for :func:`hexamodel.cueing.omct.run_omct`: this process for
+    ``--workers 1`` (no Dask), else a Dask cluster (``--scheduler`` or a local one of
+    ``--workers`` processes), closed on exit. A missing Dask is one line naming its extra."""
+    common.check_workers(args)
+    if args.scheduler is None and args.workers == 1:
+        yield None, 1
+        return
+    try:
+        import distributed  # noqa: F401
+    except ModuleNotFoundError:
+        raise ValueError("--workers N > 1 and --scheduler need Dask, which is not installed: "
+                         "pip install 'hexamodel[dask]' (or --workers 1: in this process)"
+                         ) from None
     from hexamodel.analysis.cluster import client_mapper
+
+    with common.open_cluster(args) as client:
+        yield client_mapper(client), len(client.scheduler_info()["workers"]) or args.workers
+
+
+def run(args: argparse.Namespace) -> int:
     from hexamodel.cli.progress import ProgressBar
     from hexamodel.cueing import omct
     from hexamodel.model.washout_parameters import WashoutParameters
@@ -104,10 +128,8 @@ def run(args: argparse.Namespace) -> int:
         if not args.derive_amplitudes.parent.is_dir():
             raise ValueError(f"--derive-amplitudes: no such directory: "
                              f"{args.derive_amplitudes.parent}")
-        common.check_workers(args)
-        with common.open_cluster(args) as client, ProgressBar("amplitudes") as bar:
-            table = omct.derive_amplitudes(platform, parameters, progress=bar,
-                                           mapper=client_mapper(client))
+        with runs_where(args) as (mapper, _), ProgressBar("amplitudes") as bar:
+            table = omct.derive_amplitudes(platform, parameters, progress=bar, mapper=mapper)
         omct.write_amplitudes(args.derive_amplitudes, table,
                               f"Computed for {args.config or 'Platform.default()'} and its "
                               f"washout.")
@@ -125,13 +147,10 @@ def run(args: argparse.Namespace) -> int:
     if frequencies is not None and not all(0 <= k < len(omct.FREQUENCIES)
                                            for k in frequencies):
         raise ValueError(f"--frequencies: indices 0 to 11, got {list(frequencies)}")
-    common.check_workers(args)
-    with common.open_cluster(args) as client, \
+    with runs_where(args) as (mapper, workers), \
             ProgressBar(f"omct ({args.chain}, {args.algorithm})") as bar:
-        workers = len(client.scheduler_info()["workers"]) or args.workers
         result = omct.run_omct(platform, parameters, amplitudes, options, workers=workers,
-                               progress=bar, frequencies=frequencies,
-                               mapper=client_mapper(client))
+                               progress=bar, frequencies=frequencies, mapper=mapper)
     data = result.to_dict()
     if args.json:
         print(json.dumps(data))

@@ -675,6 +675,9 @@ def _run_lanes(platform: Platform, parameters: WashoutParameters, options: OmctO
                       damping=options.servo_damping, legs=options.legs)
     gains = (options.servo_stiffness, options.servo_damping, options.legs)
     lib = _batch.library(options.compiled)
+    if lib is not None:   # the reference's leg lengths and speeds at every stage, at once
+        reference_lengths, reference_speeds = _batch.legs(
+            lib, platform, reference_pose, reference_rate, speeds=True)
     q, qd = np.empty((batch, 6)), np.empty((batch, 6))
     poses, rates, taus = (np.empty((length, batch, 6)) for _ in range(3))
     every = max(1, length // 100)
@@ -687,8 +690,8 @@ def _run_lanes(platform: Platform, parameters: WashoutParameters, options: OmctO
         poses[n], rates[n] = q, qd
         if lib is not None and n + 1 < length:
             try:   # the servo's forces and one RK4 step of the whole batch in one C call
-                _batch.servo_step(lib, platform, reference_pose[2 * n:2 * n + 3],
-                                  reference_rate[2 * n:2 * n + 3], gains, options.legs,
+                _batch.servo_step(lib, platform, reference_lengths[2 * n:2 * n + 3],
+                                  reference_speeds[2 * n:2 * n + 3], gains, options.legs,
                                   options.friction, h, 0, q, qd, taus[n])
             except _batch.Refused:   # an exactly singular matrix: numpy's step from here
                 q[:], qd[:] = poses[n], rates[n]

@@ -13,6 +13,7 @@
    double (*)[3] to const double (*)[3] silently). */
 #define RO3(a) ((const double(*)[3])(a))
 #define RO6(a) ((const double(*)[6])(a))
+#define RO7(a) ((const double(*)[7])(a))
 
 int hexa_batch_constants(void) { return HB_CONSTANTS; }
 
@@ -46,7 +47,7 @@ static void matvec3_t(const double m[3][3], const double v[3], double y[3])
 typedef struct {
     double cp, sp, cy, sy; /* cos and sin of pitch and yaw */
     double R[3][3], E[3][3];
-    double arm[6][3], length[6], u[6][3];
+    double arm[6][3], length[6], u[6][3], moment[6][3]; /* moment: arm x u */
     double v[3], a[3], omega[3], alpha[3];
     double jv[6][3], ja[6][3], speed[6], acceleration[6];
 } motion;
@@ -116,17 +117,16 @@ static void geometry(const double *c, const double pose[6], motion *m)
         m->length[i] = sqrt(leg[0] * leg[0] + leg[1] * leg[1] + leg[2] * leg[2]);
         for (int r = 0; r < 3; ++r)
             m->u[i][r] = leg[r] / m->length[i];
+        cross(m->arm[i], m->u[i], m->moment[i]);
     }
 }
 
-/* kinematics.platform_motion.platform_motion; rate, acceleration NULL for zero. */
-static void kinematics(const double *c, const double pose[6], const double *rate,
-                       const double *acceleration, motion *m)
+/* The rate-dependent part of kinematics.platform_motion.platform_motion, on the geometry and
+   rate matrix in m; rate, acceleration NULL for zero. */
+static void rates_of(const double *rate, const double *acceleration, motion *m)
 {
     static const double zero[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     const double *qd = rate ? rate : zero, *qdd = acceleration ? acceleration : zero;
-    geometry(c, pose, m);
-    rate_matrix(m);
     const double cp = m->cp, cy = m->cy, sp = m->sp, sy = m->sy;
     const double dp = qd[4], dy = qd[5];
     const double dE[3][3] = {
@@ -158,12 +158,33 @@ static void kinematics(const double *c, const double pose[6], const double *rate
     }
 }
 
+/* kinematics.platform_motion.platform_motion; rate, acceleration NULL for zero. */
+static void kinematics(const double *c, const double pose[6], const double *rate,
+                       const double *acceleration, motion *m)
+{
+    geometry(c, pose, m);
+    rate_matrix(m);
+    rates_of(rate, acceleration, m);
+}
+
+/* The motion of m's geometry at rest (every rate and acceleration zero). */
+static void at_rest(motion *m)
+{
+    memset(m->v, 0, sizeof m->v);
+    memset(m->a, 0, sizeof m->a);
+    memset(m->omega, 0, sizeof m->omega);
+    memset(m->alpha, 0, sizeof m->alpha);
+    memset(m->jv, 0, sizeof m->jv);
+    memset(m->ja, 0, sizeof m->ja);
+    memset(m->speed, 0, sizeof m->speed);
+    memset(m->acceleration, 0, sizeof m->acceleration);
+}
+
 /* Rows [u_i, (R a_i) x u_i] (twist) or [u_i, ((R a_i) x u_i) E] (pose). */
 static void jacobian_rows(const motion *m, int twist, double J[6][6])
 {
     for (int i = 0; i < 6; ++i) {
-        double moment[3];
-        cross(m->arm[i], m->u[i], moment);
+        const double *moment = m->moment[i];
         for (int r = 0; r < 3; ++r)
             J[i][r] = m->u[i][r];
         if (twist)
@@ -176,17 +197,30 @@ static void jacobian_rows(const motion *m, int twist, double J[6][6])
     }
 }
 
-/* Solve A x = b (transposed: A^T x = b) by LU with partial pivoting (the first largest
-   pivot, as LAPACK). Returns 1 where a pivot is exactly zero (x is then NaN), else 0. */
-static int solve6(const double A[6][6], int transposed, const double b[6], double x[6])
+/* The transpose of jacobian_rows, J^T (columns: the legs), into the first six columns of an
+   augmented system a (see solve6). */
+static void jacobian_columns(const motion *m, int twist, double a[6][7])
 {
-    double a[6][6], y[6];
-    int perm[6];
     for (int i = 0; i < 6; ++i) {
-        perm[i] = i;
-        for (int j = 0; j < 6; ++j)
-            a[i][j] = transposed ? A[j][i] : A[i][j];
+        const double *moment = m->moment[i];
+        for (int r = 0; r < 3; ++r)
+            a[r][i] = m->u[i][r];
+        if (twist)
+            for (int r = 0; r < 3; ++r)
+                a[3 + r][i] = moment[r];
+        else
+            for (int r = 0; r < 3; ++r)
+                a[3 + r][i] = moment[0] * m->E[0][r] + moment[1] * m->E[1][r] +
+                              moment[2] * m->E[2][r];
     }
+}
+
+/* Solve the augmented system a = [A | b] (6 x 7, overwritten) for x by Gaussian elimination
+   with partial pivoting (the first largest pivot, as LAPACK's getrf; multipliers by the
+   pivot's reciprocal, as its getf2). Returns 1 where a pivot is exactly zero (x is then NaN:
+   numpy's solve refuses such a matrix), else 0. */
+static int solve6(double a[6][7], double x[6])
+{
     for (int k = 0; k < 6; ++k) {
         int p = k;
         double largest = fabs(a[k][k]);
@@ -195,35 +229,26 @@ static int solve6(const double A[6][6], int transposed, const double b[6], doubl
                 largest = fabs(a[i][k]);
                 p = i;
             }
-        if (a[p][k] == 0.0) {
+        if (largest == 0.0) {
             for (int i = 0; i < 6; ++i)
                 x[i] = NAN;
             return 1;
         }
-        if (p != k) {
-            double row[6];
-            memcpy(row, a[k], sizeof row);
-            memcpy(a[k], a[p], sizeof row);
-            memcpy(a[p], row, sizeof row);
-            const int swap = perm[k];
-            perm[k] = perm[p];
-            perm[p] = swap;
-        }
+        if (p != k)
+            for (int j = k; j < 7; ++j) {
+                const double t = a[k][j];
+                a[k][j] = a[p][j];
+                a[p][j] = t;
+            }
+        const double inverse = 1.0 / a[k][k];
         for (int i = k + 1; i < 6; ++i) {
-            const double factor = a[i][k] / a[k][k];
-            a[i][k] = factor;
-            for (int j = k + 1; j < 6; ++j)
+            const double factor = a[i][k] * inverse;
+            for (int j = k + 1; j < 7; ++j)
                 a[i][j] -= factor * a[k][j];
         }
     }
-    for (int i = 0; i < 6; ++i) {
-        double sum = b[perm[i]];
-        for (int j = 0; j < i; ++j)
-            sum -= a[i][j] * y[j];
-        y[i] = sum;
-    }
     for (int i = 5; i >= 0; --i) {
-        double sum = y[i];
+        double sum = a[i][6];
         for (int j = i + 1; j < 6; ++j)
             sum -= a[i][j] * x[j];
         x[i] = sum / a[i][i];
@@ -282,16 +307,17 @@ static void leg_wrench(const double *c, const motion *m, double wrench[6])
     const double inertia = I1 + I2;
     double force[3] = {0.0, 0.0, 0.0}, moment[3] = {0.0, 0.0, 0.0};
     for (int i = 0; i < 6; ++i) {
-        const double l = m->length[i], l_dot = m->speed[i], l_ddot = m->acceleration[i];
+        const double per_l = 1.0 / m->length[i], l_dot = m->speed[i];
+        const double l_ddot = m->acceleration[i];
         double u_dot[3], u_ddot[3], cylinder[3], piston[3], transverse[3], f[3], arm_f[3];
         for (int k = 0; k < 3; ++k)
-            u_dot[k] = (m->jv[i][k] - l_dot * m->u[i][k]) / l;
+            u_dot[k] = (m->jv[i][k] - l_dot * m->u[i][k]) * per_l;
         for (int k = 0; k < 3; ++k)
-            u_ddot[k] = (m->ja[i][k] - l_ddot * m->u[i][k] - 2.0 * l_dot * u_dot[k]) / l;
+            u_ddot[k] = (m->ja[i][k] - l_ddot * m->u[i][k] - 2.0 * l_dot * u_dot[k]) * per_l;
         for (int k = 0; k < 3; ++k) {
             cylinder[k] = m1 * (e1 * u_ddot[k] - gravity[k]);
             piston[k] = m2 * (m->ja[i][k] - e2 * u_ddot[k] - gravity[k]);
-            transverse[k] = (e1 * cylinder[k] - e2 * piston[k] + inertia * u_ddot[k]) / l;
+            transverse[k] = (e1 * cylinder[k] - e2 * piston[k] + inertia * u_ddot[k]) * per_l;
         }
         const double along = dot3(m->u[i], transverse);
         for (int k = 0; k < 3; ++k)
@@ -323,7 +349,7 @@ static double friction_force(const double *c, double speed)
 static int forces_of(const double *c, const motion *m, int legs, int friction,
                      double tau[6])
 {
-    double wrench[6], J[6][6];
+    double wrench[6], a[6][7];
     payload_wrench(c, m, wrench);
     if (legs && c[HB_MASSLESS] == 0.0) {
         double extra[6];
@@ -331,8 +357,10 @@ static int forces_of(const double *c, const motion *m, int legs, int friction,
         for (int k = 0; k < 6; ++k)
             wrench[k] += extra[k];
     }
-    jacobian_rows(m, 1, J);
-    const int singular = solve6(RO6(J), 1, wrench, tau);
+    jacobian_columns(m, 1, a);
+    for (int r = 0; r < 6; ++r)
+        a[r][6] = wrench[r];
+    const int singular = solve6(a, tau);
     if (friction && has_friction(c))
         for (int i = 0; i < 6; ++i)
             tau[i] += friction_force(c, m->speed[i]);
@@ -438,8 +466,8 @@ void hexa_batch_legs(const double *c, size_t n, const double *pose, const double
                 lengths_of(c, pose + 6 * s, &m, lengths + 6 * s);
             continue;
         }
-            kinematics(c, pose + 6 * s, rate ? rate + 6 * s : NULL,
-                       acceleration ? acceleration + 6 * s : NULL, &m);
+        kinematics(c, pose + 6 * s, rate ? rate + 6 * s : NULL,
+                   acceleration ? acceleration + 6 * s : NULL, &m);
         for (int i = 0; i < 6; ++i) {
             if (lengths)
                 lengths[6 * s + i] = m.length[i];
@@ -573,8 +601,10 @@ static void transpose3(const double A[3][3], double T[3][3])
             T[i][j] = A[j][i];
 }
 
-/* dynamics.payload.payload_mass_matrix, plus (legs) dynamics.legs._leg_mass_matrix. */
-static void mass_matrix(const double *c, const motion *m, int legs, double M[6][6])
+/* dynamics.payload.payload_mass_matrix, plus (legs) dynamics.legs._leg_mass_matrix, into the
+   first six columns of M; Jt: the pose Jacobian's transpose (jacobian_columns). */
+static void mass_matrix(const double *c, const motion *m, const double Jt[6][7], int legs,
+                        double M[6][7])
 {
     const double mass = c[HB_MASS];
     double r[3], S[3][3], Et[3][3], I[3][3], X[3][3], Y[3][3];
@@ -657,36 +687,33 @@ static void mass_matrix(const double *c, const motion *m, int legs, double M[6][
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
             P[3 + i][3 + j] = block[i][j];
-    double J[6][6];
-    jacobian_rows(m, 0, J);
     for (int a = 0; a < 6; ++a)
         for (int b = 0; b < 6; ++b) {
             double sum = 0.0;
             for (int i = 0; i < 6; ++i)
-                sum += J[i][a] * (m2 - k[i]) * J[i][b];
+                sum += Jt[a][i] * (m2 - k[i]) * Jt[b][i];
             M[a][b] += P[a][b] + sum;
         }
 }
 
-/* dynamics.forward.pose_accelerations for one sample; returns 1 if M is exactly singular. */
-static int accelerations_of(const double *c, const double pose[6], const double rate[6],
+/* dynamics.forward.pose_accelerations for one sample at m's kinematics (its rates set) under
+   the actuator forces tau; Jt: the pose Jacobian's transpose. Returns 1 if the mass matrix is
+   exactly singular. */
+static int accelerations_at(const double *c, const motion *m, const double Jt[6][7],
                             const double tau[6], int legs, int friction, double qdd[6])
 {
-    motion m;
-    double bias[6], net[6], rhs[6], J[6][6], M[6][6];
-    kinematics(c, pose, rate, NULL, &m);
-    generalized_forces(c, &m, legs, bias);
+    double bias[6], net[6], a[6][7];
+    generalized_forces(c, m, legs, bias);
     for (int i = 0; i < 6; ++i)
-        net[i] = friction ? tau[i] - friction_force(c, m.speed[i]) : tau[i];
-    jacobian_rows(&m, 0, J);
-    for (int a = 0; a < 6; ++a) {
+        net[i] = friction ? tau[i] - friction_force(c, m->speed[i]) : tau[i];
+    mass_matrix(c, m, Jt, legs, a);
+    for (int r = 0; r < 6; ++r) {
         double sum = 0.0;
         for (int j = 0; j < 6; ++j)
-            sum += J[j][a] * net[j];
-        rhs[a] = sum - bias[a];
+            sum += Jt[r][j] * net[j];
+        a[r][6] = sum - bias[r];
     }
-    mass_matrix(c, &m, legs, M);
-    return solve6(RO6(M), 0, rhs, qdd);
+    return solve6(a, qdd);
 }
 
 size_t hexa_batch_pose_accelerations(const double *c, size_t n, const double *pose,
@@ -694,36 +721,50 @@ size_t hexa_batch_pose_accelerations(const double *c, size_t n, const double *po
                                      int friction, double *pose_acceleration)
 {
     size_t singular = 0;
-    for (size_t s = 0; s < n; ++s)
-        singular += (size_t)accelerations_of(c, pose + 6 * s, rate + 6 * s, forces + 6 * s,
-                                             legs, friction, pose_acceleration + 6 * s);
-    return singular;
-}
-
-/* dynamics.control.PDGravity for one sample; returns 1 if J is exactly singular. */
-static int servo_forces(const double *c, const double *servo, const double pose[6],
-                        const double rate[6], const double ref_pose[6],
-                        const double ref_rate[6], double tau[6])
-{
-    motion at_rest, wanted;
-    double J[6][6], Q[6], gravity[6];
-    kinematics(c, pose, NULL, NULL, &at_rest);
-    jacobian_rows(&at_rest, 0, J);
-    generalized_forces(c, &at_rest, servo[2] != 0.0, Q);
-    const int singular = solve6(RO6(J), 1, Q, gravity);
-    kinematics(c, ref_pose, ref_rate, NULL, &wanted);
-    for (int i = 0; i < 6; ++i) {
-        double leg_rate = 0.0;
-        for (int j = 0; j < 6; ++j)
-            leg_rate += J[i][j] * rate[j];
-        tau[i] = gravity[i] + servo[0] * (wanted.length[i] - at_rest.length[i]) +
-                 servo[1] * (wanted.speed[i] - leg_rate);
+    motion m;
+    double Jt[6][7];
+    for (size_t s = 0; s < n; ++s) {
+        kinematics(c, pose + 6 * s, rate + 6 * s, NULL, &m);
+        jacobian_columns(&m, 0, Jt);
+        singular += (size_t)accelerations_at(c, &m, RO7(Jt), forces + 6 * s, legs, friction,
+                                             pose_acceleration + 6 * s);
     }
     return singular;
 }
 
-size_t hexa_batch_servo_step(const double *c, size_t n, const double *reference_pose,
-                             const double *reference_rate, const double *servo, int legs,
+/* One stage of the servo loop at the state (q, qd): the servo's forces tau
+   (dynamics.control.PDGravity: the static forces at rest, plus stiffness and damping on the
+   leg lengths and speeds towards the reference's) and the plant's q'' under them. The
+   geometry at q serves both. Returns 1 if a matrix was exactly singular. */
+static int servo_stage(const double *c, const double *servo, int legs, int friction,
+                       const double q[6], const double qd[6], const double reference_length[6],
+                       const double reference_speed[6], double tau[6], double qdd[6])
+{
+    motion m;
+    double Jt[6][7], a[6][7], Q[6], gravity[6];
+    geometry(c, q, &m);
+    rate_matrix(&m);
+    jacobian_columns(&m, 0, Jt);
+    at_rest(&m);
+    generalized_forces(c, &m, servo[2] != 0.0, Q);
+    memcpy(a, Jt, sizeof a);
+    for (int r = 0; r < 6; ++r)
+        a[r][6] = Q[r];
+    int singular = solve6(a, gravity);
+    for (int i = 0; i < 6; ++i) {
+        double leg_rate = 0.0;
+        for (int j = 0; j < 6; ++j)
+            leg_rate += Jt[j][i] * qd[j];
+        tau[i] = gravity[i] + servo[0] * (reference_length[i] - m.length[i]) +
+                 servo[1] * (reference_speed[i] - leg_rate);
+    }
+    rates_of(qd, NULL, &m);
+    singular |= accelerations_at(c, &m, RO7(Jt), tau, legs, friction, qdd);
+    return singular;
+}
+
+size_t hexa_batch_servo_step(const double *c, size_t n, const double *reference_lengths,
+                             const double *reference_speeds, const double *servo, int legs,
                              int friction, double dt, int method, double *pose, double *rate,
                              double *forces)
 {
@@ -731,14 +772,13 @@ size_t hexa_batch_servo_step(const double *c, size_t n, const double *reference_
     const double half = 0.5 * dt, sixth = dt / 6.0;
     for (size_t s = 0; s < n; ++s) {
         double *q = pose + 6 * s, *qd = rate + 6 * s, *tau = forces + 6 * s;
-        const double *rp[3], *rr[3];
+        const double *length[3], *speed[3];
         for (int k = 0; k < 3; ++k) {
-            rp[k] = reference_pose + 6 * (k * n + s);
-            rr[k] = reference_rate + 6 * (k * n + s);
+            length[k] = reference_lengths + 6 * (k * n + s);
+            speed[k] = reference_speeds + 6 * (k * n + s);
         }
-        int bad = servo_forces(c, servo, q, qd, rp[0], rr[0], tau);
         double k1v[6], k2q[6], k2v[6], k3q[6], k3v[6], k4q[6], k4v[6], x[6], xd[6], t[6];
-        bad |= accelerations_of(c, q, qd, tau, legs, friction, k1v);
+        int bad = servo_stage(c, servo, legs, friction, q, qd, length[0], speed[0], tau, k1v);
         if (method == 1) {
             for (int i = 0; i < 6; ++i) {
                 qd[i] = qd[i] + dt * k1v[i];
@@ -752,22 +792,19 @@ size_t hexa_batch_servo_step(const double *c, size_t n, const double *reference_
             xd[i] = qd[i] + half * k1v[i];
         }
         memcpy(k2q, xd, sizeof k2q);
-        bad |= servo_forces(c, servo, x, xd, rp[1], rr[1], t);
-        bad |= accelerations_of(c, x, xd, t, legs, friction, k2v);
+        bad |= servo_stage(c, servo, legs, friction, x, xd, length[1], speed[1], t, k2v);
         for (int i = 0; i < 6; ++i) {
             x[i] = q[i] + half * k2q[i];
             xd[i] = qd[i] + half * k2v[i];
         }
         memcpy(k3q, xd, sizeof k3q);
-        bad |= servo_forces(c, servo, x, xd, rp[1], rr[1], t);
-        bad |= accelerations_of(c, x, xd, t, legs, friction, k3v);
+        bad |= servo_stage(c, servo, legs, friction, x, xd, length[1], speed[1], t, k3v);
         for (int i = 0; i < 6; ++i) {
             x[i] = q[i] + dt * k3q[i];
             xd[i] = qd[i] + dt * k3v[i];
         }
         memcpy(k4q, xd, sizeof k4q);
-        bad |= servo_forces(c, servo, x, xd, rp[2], rr[2], t);
-        bad |= accelerations_of(c, x, xd, t, legs, friction, k4v);
+        bad |= servo_stage(c, servo, legs, friction, x, xd, length[2], speed[2], t, k4v);
         for (int i = 0; i < 6; ++i) {
             const double q_new = q[i] + sixth * (qd[i] + 2.0 * k2q[i] + 2.0 * k3q[i] + k4q[i]);
             const double v_new =
@@ -811,19 +848,27 @@ static int newton(const double *c, const double lengths[6], double pose[6], doub
         }
         if (!isfinite(res) || iteration == max_iterations)
             return 0;
-        double J[6][6], step[6];
+        double a[6][7], step[6];
         rate_matrix(&m);
-        jacobian_rows(&m, 0, J);
-        if (solve6(RO6(J), 0, error, step))
+        for (int i = 0; i < 6; ++i) {
+            const double *moment = m.moment[i];
+            for (int r = 0; r < 3; ++r) {
+                a[i][r] = m.u[i][r];
+                a[i][3 + r] = moment[0] * m.E[0][r] + moment[1] * m.E[1][r] +
+                              moment[2] * m.E[2][r];
+            }
+            a[i][6] = error[i];
+        }
+        if (solve6(a, step))
             return 1;
         double largest = 0.0;
         int step_nan = 0;
         for (int i = 3; i < 6; ++i) {
-            const double a = fabs(step[i]);
-            if (isnan(a))
+            const double size = fabs(step[i]);
+            if (isnan(size))
                 step_nan = 1;
-            else if (a > largest)
-                largest = a;
+            else if (size > largest)
+                largest = size;
         }
         double scale;
         if (step_nan)
@@ -881,6 +926,95 @@ size_t hexa_batch_forward_kinematics(const double *c, size_t n, const double *le
             for (int i = 0; i < 6; ++i)
                 pose[6 * s + i] = NAN;
     return singular;
+}
+
+/* model.geometry.segment_distances for one pair: the distance between the closest points of
+   the segments p1-q1 and p2-q2 (the same clamping, in the same order). */
+static double segment_distance(const double p1[3], const double q1[3], const double p2[3],
+                               const double q2[3])
+{
+    double d1[3], d2[3], r[3];
+    for (int k = 0; k < 3; ++k) {
+        d1[k] = q1[k] - p1[k];
+        d2[k] = q2[k] - p2[k];
+        r[k] = p1[k] - p2[k];
+    }
+    const double a = dot3(d1, d1), e = dot3(d2, d2), f = dot3(d2, r), c = dot3(d1, r);
+    const double b = dot3(d1, d2), denom = a * e - b * b;
+    double s = 0.0; /* parallel lines take s = 0 */
+    if (denom > 1e-12 * a * e) {
+        s = (b * f - c * e) / denom;
+        s = s < 0.0 ? 0.0 : (s > 1.0 ? 1.0 : s); /* as np.clip: NaN stays NaN */
+    }
+    const double t = (b * s + f) / e;
+    const double t_clamped = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+    if (t != t_clamped) {
+        s = (t_clamped * b - c) / a;
+        s = s < 0.0 ? 0.0 : (s > 1.0 ? 1.0 : s);
+    }
+    double gap = 0.0;
+    for (int k = 0; k < 3; ++k) {
+        const double between = (p1[k] + s * d1[k]) - (p2[k] + t_clamped * d2[k]);
+        gap += between * between;
+    }
+    return sqrt(gap);
+}
+
+/* analysis.workspace.leg_clearances at one geometry: the smallest distance between the axes
+   of the leg pairs given (NaN if any is NaN, as numpy's min). */
+static double clearance_of(const double *c, const double pose[6], const motion *m, int pairs,
+                           const int *pair)
+{
+    double top[6][3], smallest = INFINITY;
+    for (int i = 0; i < 6; ++i)
+        for (int k = 0; k < 3; ++k)
+            top[i][k] = pose[k] + m->arm[i][k];
+    for (int j = 0; j < pairs; ++j) {
+        const int i1 = pair[2 * j], i2 = pair[2 * j + 1];
+        const double gap = segment_distance(c + HB_BASE + 3 * i1, top[i1],
+                                            c + HB_BASE + 3 * i2, top[i2]);
+        if (isnan(gap))
+            return NAN;
+        smallest = gap < smallest ? gap : smallest;
+    }
+    return smallest;
+}
+
+void hexa_batch_clearance(const double *c, size_t n, const double *pose, int pairs,
+                          const int *pair, double *clearance)
+{
+    motion m;
+    for (size_t s = 0; s < n; ++s) {
+        geometry(c, pose + 6 * s, &m);
+        clearance[s] = clearance_of(c, pose + 6 * s, &m, pairs, pair);
+    }
+}
+
+void hexa_batch_reachability(const double *c, size_t n, const double *pose,
+                             const double *limits, int pairs, const int *pair,
+                             unsigned char *within_stroke, unsigned char *reachable)
+{
+    const double low = limits[0], high = limits[1], base_cosine = limits[2];
+    const double top_cosine = limits[3], diameter = limits[6];
+    const int joints = limits[4] != 0.0, interference = limits[5] != 0.0;
+    motion m;
+    for (size_t s = 0; s < n; ++s) {
+        const double *q = pose + 6 * s;
+        geometry(c, q, &m);
+        int ok = 1;
+        for (int i = 0; i < 6; ++i)
+            ok &= m.length[i] >= low && m.length[i] <= high;
+        within_stroke[s] = (unsigned char)ok;
+        if (ok && joints) {
+            double base[6], top[6], base_cos[6], top_cos[6];
+            angles_of(c, &m, base, top, base_cos, top_cos);
+            for (int i = 0; i < 6; ++i)
+                ok &= base_cos[i] >= base_cosine && top_cos[i] >= top_cosine;
+        }
+        if (ok && interference)
+            ok = clearance_of(c, q, &m, pairs, pair) >= diameter;
+        reachable[s] = (unsigned char)ok;
+    }
 }
 
 void hexa_batch_filter(const double *phi, const double *gamma0, const double *gamma1,

@@ -82,14 +82,31 @@ size_t hexa_batch_forward_kinematics(const double *c, size_t n, const double *le
                                      long *iterations, double *residual);
 
 /* One fixed step of the platform under the leg servo (hexamodel.dynamics.control.PDGravity)
-   for N runs: RK4 (method 0) or semi-implicit Euler (1). reference_pose, reference_rate
-   (3, N, 6): the servo's reference at t, t + dt/2, t + dt (Euler reads only the first);
-   servo = stiffness, damping, gravity compensation with the legs (0/1); legs, friction: the
-   plant. pose, rate (N, 6) in and out; forces (N, 6): the servo's forces at the start state.
-   Returns the samples that met an exactly singular matrix. */
-size_t hexa_batch_servo_step(const double *c, size_t n, const double *reference_pose,
-                             const double *reference_rate, const double *servo, int legs, int friction, double dt,
-                             int method, double *pose, double *rate, double *forces);
+   for N runs: RK4 (method 0) or semi-implicit Euler (1). reference_lengths, reference_speeds
+   (3, N, 6): the leg lengths and speeds of the servo's reference at t, t + dt/2, t + dt
+   (Euler reads only the first); servo = stiffness, damping, gravity compensation with the
+   legs (0/1); legs, friction: the plant. pose, rate (N, 6) in and out; forces (N, 6): the
+   servo's forces at the start state. Returns the samples that met an exactly singular
+   matrix. */
+size_t hexa_batch_servo_step(const double *c, size_t n, const double *reference_lengths,
+                             const double *reference_speeds, const double *servo, int legs,
+                             int friction, double dt, int method, double *pose, double *rate,
+                             double *forces);
+
+/* The smallest distance [m] between the axes of the leg pairs (pair: 2 * pairs leg indices),
+   as segments from the base joints to the platform joints, at each pose; NaN where a distance
+   is NaN (hexamodel.analysis.workspace.leg_clearances). */
+void hexa_batch_clearance(const double *c, size_t n, const double *pose, int pairs,
+                          const int *pair, double *clearance);
+
+/* hexamodel.analysis.workspace.reachability: per pose, every leg within [low, high]
+   (within_stroke), and also (reachable) every joint within its angle limit where joints is
+   set and, where interference is set, every leg pair at least diameter apart. limits: low,
+   high [m], the base and platform joints' cosine limits, joints (0/1), interference (0/1),
+   diameter [m]. */
+void hexa_batch_reachability(const double *c, size_t n, const double *pose,
+                             const double *limits, int pairs, const int *pair,
+                             unsigned char *within_stroke, unsigned char *reachable);
 
 /* The perception filters' loop: one second-order channel (x' = A x + B u, y = C x + D u,
    discretised by a first-order hold: phi (2x2), gamma0, gamma1 (2)) over n samples of three
