@@ -6,6 +6,7 @@ import argparse
 import contextlib
 import csv
 import html
+import importlib.util
 import json
 from collections.abc import Iterator
 from pathlib import Path
@@ -104,12 +105,9 @@ def runs_where(args: argparse.Namespace) -> Iterator[tuple[object | None, int]]:
     if args.scheduler is None and args.workers == 1:
         yield None, 1
         return
-    try:
-        import distributed  # noqa: F401
-    except ModuleNotFoundError:
+    if importlib.util.find_spec("distributed") is None:
         raise ValueError("--workers N > 1 and --scheduler need Dask, which is not installed: "
-                         "pip install 'hexamodel[dask]' (or --workers 1: in this process)"
-                         ) from None
+                         "pip install 'hexamodel[dask]' (or --workers 1: in this process)")
     from hexamodel.analysis.cluster import client_mapper
 
     with common.open_cluster(args) as client:
