@@ -50,6 +50,7 @@ typedef struct {
     double arm[6][3], length[6], u[6][3], moment[6][3]; /* moment: arm x u */
     double v[3], a[3], omega[3], alpha[3];
     double jv[6][3], ja[6][3], speed[6], acceleration[6];
+    double I[3][3]; /* the payload's inertia about its centre of mass, base axes (dynamics) */
 } motion;
 
 /* kinematics.rotation.rotation_matrices (keeps the cosines and sines of pitch and yaw) */
@@ -167,17 +168,14 @@ static void kinematics(const double *c, const double pose[6], const double *rate
     rates_of(rate, acceleration, m);
 }
 
-/* The motion of m's geometry at rest (every rate and acceleration zero). */
-static void at_rest(motion *m)
+static void world_inertia(const double *c, const double R[3][3], double I[3][3]);
+
+/* kinematics, and the payload's inertia at the pose: what the dynamics read. */
+static void dynamics_of(const double *c, const double pose[6], const double *rate,
+                        const double *acceleration, motion *m)
 {
-    memset(m->v, 0, sizeof m->v);
-    memset(m->a, 0, sizeof m->a);
-    memset(m->omega, 0, sizeof m->omega);
-    memset(m->alpha, 0, sizeof m->alpha);
-    memset(m->jv, 0, sizeof m->jv);
-    memset(m->ja, 0, sizeof m->ja);
-    memset(m->speed, 0, sizeof m->speed);
-    memset(m->acceleration, 0, sizeof m->acceleration);
+    kinematics(c, pose, rate, acceleration, m);
+    world_inertia(c, RO3(m->R), m->I);
 }
 
 /* Rows [u_i, (R a_i) x u_i] (twist) or [u_i, ((R a_i) x u_i) E] (pose). */
@@ -234,8 +232,10 @@ static int solve6(double a[6][7], double x[6])
                 x[i] = NAN;
             return 1;
         }
+        /* Whole rows (fixed lengths, so the compiler unrolls them): the columns left of k
+           are never read again, whatever they hold. */
         if (p != k)
-            for (int j = k; j < 7; ++j) {
+            for (int j = 0; j < 7; ++j) {
                 const double t = a[k][j];
                 a[k][j] = a[p][j];
                 a[p][j] = t;
@@ -243,7 +243,7 @@ static int solve6(double a[6][7], double x[6])
         const double inverse = 1.0 / a[k][k];
         for (int i = k + 1; i < 6; ++i) {
             const double factor = a[i][k] * inverse;
-            for (int j = k + 1; j < 7; ++j)
+            for (int j = 0; j < 7; ++j)
                 a[i][j] -= factor * a[k][j];
         }
     }
@@ -279,7 +279,7 @@ static void world_inertia(const double *c, const double R[3][3], double I[3][3])
 /* dynamics.payload.payload_wrench: [F; r x F + N] about o, base frame. */
 static void payload_wrench(const double *c, const motion *m, double wrench[6])
 {
-    double r[3], ar[3], wr[3], wwr[3], force[3], I[3][3], Ia[3], Iw[3], wIw[3], rF[3];
+    double r[3], ar[3], wr[3], wwr[3], force[3], Ia[3], Iw[3], wIw[3], rF[3];
     matvec3(m->R, c + HB_COM, r);
     cross(m->alpha, r, ar);
     cross(m->omega, r, wr);
@@ -287,9 +287,8 @@ static void payload_wrench(const double *c, const motion *m, double wrench[6])
     const double gravity[3] = {0.0, 0.0, -c[HB_GRAVITY]};
     for (int k = 0; k < 3; ++k)
         force[k] = c[HB_MASS] * (m->a[k] + ar[k] + wwr[k] - gravity[k]);
-    world_inertia(c, m->R, I);
-    matvec3(RO3(I), m->alpha, Ia);
-    matvec3(RO3(I), m->omega, Iw);
+    matvec3(m->I, m->alpha, Ia);
+    matvec3(m->I, m->omega, Iw);
     cross(m->omega, Iw, wIw);
     cross(r, force, rF);
     for (int k = 0; k < 3; ++k) {
@@ -522,7 +521,7 @@ size_t hexa_batch_inverse_dynamics(const double *c, size_t n, const double *pose
     motion m;
     size_t singular = 0;
     for (size_t s = 0; s < n; ++s) {
-        kinematics(c, pose + 6 * s, rate + 6 * s, acceleration + 6 * s, &m);
+        dynamics_of(c, pose + 6 * s, rate + 6 * s, acceleration + 6 * s, &m);
         singular += (size_t)forces_of(c, &m, legs, friction, forces + 6 * s);
     }
     return singular;
@@ -537,7 +536,7 @@ size_t hexa_batch_simulate(const double *c, size_t n, const double *pose, const 
     motion m;
     size_t refused = 0;
     for (size_t s = 0; s < n; ++s) {
-        kinematics(c, pose + 6 * s, rate + 6 * s, acceleration + 6 * s, &m);
+        dynamics_of(c, pose + 6 * s, rate + 6 * s, acceleration + 6 * s, &m);
         for (int i = 0; i < 6; ++i) {
             lengths[6 * s + i] = m.length[i];
             speeds[6 * s + i] = m.speed[i];
@@ -570,6 +569,46 @@ static void generalized_forces(const double *c, const motion *m, int legs, doubl
             Q[k] += extra[k];
             Q[3 + k] += angular[k];
         }
+    }
+}
+
+/* generalized_forces of m's geometry at rest (every rate and acceleration zero: the weights
+   alone, the same values the general form gives there). */
+static void rest_forces(const double *c, const motion *m, int legs, double Q[6])
+{
+    const double g = c[HB_GRAVITY];
+    double r[3], force[3] = {0.0, 0.0, c[HB_MASS] * g}, moment[3];
+    matvec3(m->R, c + HB_COM, r);
+    cross(r, force, moment);
+    for (int k = 0; k < 3; ++k)
+        Q[k] = force[k];
+    matvec3_t(m->E, moment, Q + 3);
+    if (!legs || c[HB_MASSLESS] != 0.0)
+        return;
+    const double m1 = c[HB_LEGS], e1 = c[HB_LEGS + 1], m2 = c[HB_LEGS + 3];
+    const double e2 = c[HB_LEGS + 4];
+    /* u'' = 0: the cylinder's and the piston's forces are their weights */
+    const double cylinder = m1 * g, piston = m2 * g;
+    const double lever = e1 * cylinder - e2 * piston;
+    double total[3] = {0.0, 0.0, 0.0}, turning[3] = {0.0, 0.0, 0.0}, angular[3];
+    for (int i = 0; i < 6; ++i) {
+        const double *u = m->u[i];
+        const double transverse = lever * (1.0 / m->length[i]); /* along z */
+        const double along = u[2] * transverse;
+        double f[3], arm_f[3];
+        f[0] = -(u[0] * along);
+        f[1] = -(u[1] * along);
+        f[2] = piston + (transverse - u[2] * along);
+        cross(m->arm[i], f, arm_f);
+        for (int k = 0; k < 3; ++k) {
+            total[k] += f[k];
+            turning[k] += arm_f[k];
+        }
+    }
+    matvec3_t(m->E, turning, angular);
+    for (int k = 0; k < 3; ++k) {
+        Q[k] += total[k];
+        Q[3 + k] += angular[k];
     }
 }
 
@@ -607,11 +646,11 @@ static void mass_matrix(const double *c, const motion *m, const double Jt[6][7],
                         double M[6][7])
 {
     const double mass = c[HB_MASS];
-    double r[3], S[3][3], Et[3][3], I[3][3], X[3][3], Y[3][3];
+    double r[3], S[3][3], Et[3][3], X[3][3], Y[3][3];
+    const double(*I)[3] = m->I;
     matvec3(m->R, c + HB_COM, r);
     skew(r, S);
     transpose3(m->E, Et);
-    world_inertia(c, m->R, I);
     for (int i = 0; i < 6; ++i)
         for (int j = 0; j < 6; ++j)
             M[i][j] = 0.0;
@@ -687,13 +726,20 @@ static void mass_matrix(const double *c, const motion *m, const double Jt[6][7],
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
             P[3 + i][3 + j] = block[i][j];
+    /* J^T diag(m_2 - k) J, summed over the legs in order, a row of J at a time */
+    double J[6][6], JWJ[6][6] = {{0.0}};
+    for (int i = 0; i < 6; ++i)
+        for (int b = 0; b < 6; ++b)
+            J[i][b] = Jt[b][i];
     for (int a = 0; a < 6; ++a)
-        for (int b = 0; b < 6; ++b) {
-            double sum = 0.0;
-            for (int i = 0; i < 6; ++i)
-                sum += Jt[a][i] * (m2 - k[i]) * Jt[b][i];
-            M[a][b] += P[a][b] + sum;
+        for (int i = 0; i < 6; ++i) {
+            const double row_weight = Jt[a][i] * (m2 - k[i]);
+            for (int b = 0; b < 6; ++b)
+                JWJ[a][b] += row_weight * J[i][b];
         }
+    for (int a = 0; a < 6; ++a)
+        for (int b = 0; b < 6; ++b)
+            M[a][b] += P[a][b] + JWJ[a][b];
 }
 
 /* dynamics.forward.pose_accelerations for one sample at m's kinematics (its rates set) under
@@ -724,7 +770,7 @@ size_t hexa_batch_pose_accelerations(const double *c, size_t n, const double *po
     motion m;
     double Jt[6][7];
     for (size_t s = 0; s < n; ++s) {
-        kinematics(c, pose + 6 * s, rate + 6 * s, NULL, &m);
+        dynamics_of(c, pose + 6 * s, rate + 6 * s, NULL, &m);
         jacobian_columns(&m, 0, Jt);
         singular += (size_t)accelerations_at(c, &m, RO7(Jt), forces + 6 * s, legs, friction,
                                              pose_acceleration + 6 * s);
@@ -744,9 +790,9 @@ static int servo_stage(const double *c, const double *servo, int legs, int frict
     double Jt[6][7], a[6][7], Q[6], gravity[6];
     geometry(c, q, &m);
     rate_matrix(&m);
+    world_inertia(c, RO3(m.R), m.I);
     jacobian_columns(&m, 0, Jt);
-    at_rest(&m);
-    generalized_forces(c, &m, servo[2] != 0.0, Q);
+    rest_forces(c, &m, servo[2] != 0.0, Q);
     memcpy(a, Jt, sizeof a);
     for (int r = 0; r < 6; ++r)
         a[r][6] = Q[r];
