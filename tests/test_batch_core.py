@@ -24,6 +24,7 @@ from fmu_support import require_compiler
 
 from hexamodel import Platform, dynamics, kinematics, simulate
 from hexamodel._compiled import batch as _batch
+from hexamodel.analysis import simulation
 from hexamodel.analysis.workspace import leg_clearances, reachability
 from hexamodel.cueing.perception import perceive
 from hexamodel.dynamics.control import PDGravity
@@ -157,10 +158,16 @@ def test_forward_kinematics_iterates_as_numpy(name):
         assert np.all(~(got.residual[~ok] <= options.get("tolerance", 1e-11)))
 
 
-def test_simulate_agrees_and_a_non_finite_pose_fails_as_in_numpy():
+def test_simulate_agrees_and_a_non_finite_pose_fails_as_in_numpy(monkeypatch):
     platform = platforms()["products of inertia, joint limits"]
     trajectory = manoeuvre("hover_sequence", platform, sample_rate=50.0)
     got, want = simulate(platform, trajectory), simulate(platform, trajectory, compiled=False)
+    monkeypatch.setattr(simulation, "THREADED", 64)      # the two halves on two threads
+    seen = []
+    halves = simulate(platform, trajectory, progress=seen.append)
+    assert len(trajectory) > 64 and seen == [pytest.approx(0.5, abs=0.01), 1.0]
+    for field in ("lengths", "velocities", "forces", "condition", "platform_joint_angles"):
+        np.testing.assert_array_equal(getattr(halves, field), getattr(got, field))
     for field in ("lengths", "velocities", "accelerations"):
         assert_agrees(getattr(got, field), getattr(want, field))
     for field in ("base_joint_angles", "platform_joint_angles"):   # from unit vectors: to

@@ -10,6 +10,9 @@
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -288,9 +291,6 @@ def test_options_refuse_bad_input():
 
 
 def test_command_line_json_and_report(tmp_path):
-    import os
-    import subprocess
-    import sys
     from pathlib import Path
 
     pytest.importorskip("matplotlib")
@@ -310,6 +310,33 @@ def test_command_line_json_and_report(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "hexamodel", "omct", "--scale", "0"], env=env,
                          capture_output=True, text=True, timeout=60)
     assert bad.returncode == 2 and "--scale" in bad.stderr
+
+
+WITHOUT_DASK = """
+import sys
+sys.modules["distributed"] = sys.modules["dask"] = None   # as if Dask were not installed
+from hexamodel.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def test_the_command_runs_here_with_one_worker_and_names_the_dask_extra_it_needs():
+    """``--workers 1`` runs in this process, without Dask; more workers (the default) or a
+    scheduler without Dask: one line naming the extra, exit status 2, nothing run."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    command = [sys.executable, "-c", WITHOUT_DASK, "omct", "--chain", "commanded",
+               "--frequencies", "11", "--json"]
+    here = subprocess.run([*command, "--workers", "1"], env=env, capture_output=True,
+                          text=True, timeout=300)
+    assert here.returncode == 0, here.stderr
+    gain = np.array([t["gain"] for t in json.loads(here.stdout)["tests"]], dtype=float)
+    assert np.all(np.isfinite(gain[:, 11])) and np.all(np.isnan(gain[:, :11]))
+    for extra in ([], ["--scheduler", "tcp://127.0.0.1:1"]):
+        refused = subprocess.run([*command, *extra], env=env, capture_output=True, text=True,
+                                 timeout=300)
+        assert refused.returncode == 2 and refused.stdout == ""
+        assert refused.stderr.strip().count("\n") == 0, refused.stderr
+        assert "pip install 'hexamodel[dask]'" in refused.stderr
 
 
 def test_batches_on_a_dask_cluster_are_the_serial_batches_and_compiled_is_numpy():

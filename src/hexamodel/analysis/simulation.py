@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import concurrent.futures
+import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from os import PathLike
@@ -166,8 +168,11 @@ class SimulationResult:
         return plot_simulation(self, path)
 
 
-#: Samples simulated per block (bounds the memory of the batched Jacobians).
+#: Samples simulated per block by numpy (bounds the memory of the batched Jacobians).
 BLOCK = 50_000
+#: From this many samples, the compiled path shares a trajectory between two threads (each
+#: half one library call, which releases the GIL) where the machine has more than one core.
+THREADED = 32_768
 
 
 def simulate(
@@ -188,18 +193,20 @@ def simulate(
     singularity_threshold : float
         Condition number above which a sample counts as singular.
     progress : callable, optional
-        Called with the fraction done (0 to 1) after each block of :data:`BLOCK` samples.
+        Called with the fraction done (0 to 1) after each block of :data:`BLOCK` samples (on
+        two threads: after each half).
     compiled : bool, optional
         None (default): the compiled batch core where it builds (every quantity of a sample in
-        one pass), else numpy; True: compiled or :class:`~hexamodel.step.native.KernelError`;
+        one pass; from :data:`THREADED` samples on, the two halves of the trajectory on two
+        threads), else numpy; True: compiled or :class:`~hexamodel.step.native.KernelError`;
         False: numpy (the reference).
     """
     lib = _batch.library(compiled)
     count = len(trajectory)
     outs = [np.empty((count, 6)) for _ in range(4)] + [np.empty(count)] + [
         np.empty((count, 6)) for _ in range(4)]
-    for begin in range(0, count, BLOCK):
-        block = slice(begin, begin + BLOCK)
+
+    def run(block: slice) -> int:
         pose = trajectory.pose[block]
         velocity, acceleration = trajectory.velocity[block], trajectory.acceleration[block]
         try:
@@ -208,11 +215,27 @@ def simulate(
             _batch.simulate(lib, platform, pose, velocity, acceleration,
                             platform.geometry.platform_scale, [out[block] for out in outs])
         except _batch.Refused:   # numpy, or a sample numpy treats its own way (singular)
-            for out, part in zip(outs, _simulated_block(platform, pose, velocity,
-                                                        acceleration), strict=True):
-                out[block] = part
-        if progress is not None:
-            progress(min(1.0, (begin + BLOCK) / count))
+            for begin in range(0, len(pose), BLOCK):
+                part = slice(begin, begin + BLOCK)
+                rows = slice(block.start + begin, block.start + min(begin + BLOCK, len(pose)))
+                for out, values in zip(outs, _simulated_block(
+                        platform, pose[part], velocity[part], acceleration[part]), strict=True):
+                    out[rows] = values
+        return len(pose)
+
+    threads = 2 if lib is not None and count >= THREADED and (os.cpu_count() or 1) > 1 else 1
+    size = -(-count // threads) if threads > 1 else BLOCK
+    blocks = [slice(begin, min(begin + size, count)) for begin in range(0, count, size)]
+    done = 0
+    pool = concurrent.futures.ThreadPoolExecutor(threads) if threads > 1 else None
+    try:
+        for finished in (pool.map(run, blocks) if pool is not None else map(run, blocks)):
+            done += finished
+            if progress is not None:
+                progress(done / count)
+    finally:
+        if pool is not None:
+            pool.shutdown()
     lengths, velocities, accelerations, forces, condition, *angles = outs
     return SimulationResult.from_legs(platform, trajectory, lengths, velocities, accelerations,
                                       forces, condition, singularity_threshold,
