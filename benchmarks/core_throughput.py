@@ -11,15 +11,18 @@ arrays). Every rate is the best of a few repeats, the numpy and compiled paths a
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
 from timing import best_time
 
 from hexamodel import Platform, simulate
+from hexamodel.analysis import simulation
 from hexamodel._compiled.build import CFLAGS, find_compiler
 from hexamodel.trajectories import multisine
 
@@ -90,15 +93,38 @@ def main(n: int = 100_000) -> None:
         print(f"| {name} | {best[True]:,.0f} | {best[False]:,.0f} | "
               f"{best[True] / best[False]:.1f}× | {share} |")
 
-    # 60 s at 1 kHz of six-axis multisine (as benchmarks/workspace_and_trajectories.py)
+    # 60 s at 1 kHz of six-axis multisine (as benchmarks/workspace_and_trajectories.py): the
+    # compiled path as simulate runs it (two threads from simulation.THREADED samples on), on
+    # one thread, and numpy; wall and CPU time, each the best of a few.
     trajectory = multisine(platform.neutral_pose, [0.05, 0.05, 0.04, 0.03, 0.03, 0.05],
                            60.0, 1000.0)
-    times = {c: best_time(lambda c=c: simulate(platform, trajectory, compiled=c), 3)
-             for c in (True, False)}
+    threaded = simulation.THREADED
+    runs = {"compiled": (None, threaded), "compiled, one thread": (None, len(trajectory) + 1),
+            "numpy": (False, threaded)}
+    times = {}
+    for name, (compiled, threshold) in runs.items():
+        simulation.THREADED = threshold
+        times[name] = _wall_and_cpu(lambda c=compiled: simulate(platform, trajectory,
+                                                                compiled=c), 5 if compiled
+                                    is None else 2)
+    simulation.THREADED = threaded
     print()
-    print(f"simulate, {len(trajectory)} samples ({trajectory.duration:g} s at 1 kHz): compiled "
-          f"{times[True] * 1e3:.0f} ms, numpy {times[False] * 1e3:.0f} ms "
-          f"({times[False] / times[True]:.1f}×)")
+    print(f"simulate, {len(trajectory)} samples ({trajectory.duration:g} s at 1 kHz), "
+          f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}:")
+    for name, (wall, cpu) in times.items():
+        print(f"- {name}: {wall * 1e3:.0f} ms wall, {cpu * 1e3:.0f} ms CPU "
+              f"(numpy / this: {times['numpy'][0] / wall:.1f}× wall)")
+
+
+def _wall_and_cpu(function, repeats: int) -> tuple[float, float]:
+    """Best wall time and best CPU time (this process, all threads) of ``repeats`` calls."""
+    wall = cpu = float("inf")
+    for _ in range(repeats):
+        start, start_cpu = time.perf_counter(), time.process_time()
+        function()
+        wall = min(wall, time.perf_counter() - start)
+        cpu = min(cpu, time.process_time() - start_cpu)
+    return wall, cpu
 
 
 if __name__ == "__main__":

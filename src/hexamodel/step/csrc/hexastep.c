@@ -23,6 +23,7 @@
    pose is not near-singular, else 0. */
 
 #include "hexastep.h"
+#include "hexa_eigen.h"
 
 #include <math.h>
 
@@ -32,104 +33,15 @@ int hexastep_constants(void) { return HEXASTEP_CONSTANTS; }
 
 int hexastep_layout(void) { return HEXA_LAYOUT; }
 
-/* The condition number of the 6x6 matrix with these rows: the square root of the ratio of
-   the extreme eigenvalues of its Gram matrix G = rows rows^T (as StepModel does with LAPACK;
-   relative error about eps * condition^2). G is reduced to tridiagonal form by Householder
-   reflections, whose eigenvalues implicit QR steps with Wilkinson shifts then find. */
+/* The condition number of the 6x6 matrix with these rows (hexa_eigen.h). */
 double hexastep_condition_of_rows(const double rows[6][6])
 {
-    double g[6][6];
-    for (int i = 0; i < 6; ++i)
-        for (int j = i; j < 6; ++j) {
-            double sum = 0.0;
-            for (int k = 0; k < 6; ++k)
-                sum += rows[i][k] * rows[j][k];
-            g[i][j] = g[j][i] = sum;
-        }
-    double d[6], e[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    /* Householder: column k below the subdiagonal reflected onto e[k] = alpha. */
-    for (int k = 0; k < 4; ++k) {
-        double v[6], norm = 0.0;
-        for (int i = k + 1; i < 6; ++i) {
-            v[i] = g[i][k];
-            norm += v[i] * v[i];
-        }
-        norm = sqrt(norm);
-        const double alpha = v[k + 1] > 0.0 ? -norm : norm;
-        v[k + 1] -= alpha;
-        double vv = 0.0;
-        for (int i = k + 1; i < 6; ++i)
-            vv += v[i] * v[i];
-        e[k] = alpha;
-        if (vv == 0.0) {
-            e[k] = g[k + 1][k];
-            continue;
-        }
-        /* A <- H A H on the trailing block, H = I - 2 v v^T / (v^T v):
-           p = 2 A v / vv, q = p - (v^T p / vv) v, A <- A - v q^T - q v^T. */
-        double p[6], vp = 0.0;
-        for (int i = k + 1; i < 6; ++i) {
-            double sum = 0.0;
-            for (int j = k + 1; j < 6; ++j)
-                sum += g[i][j] * v[j];
-            p[i] = 2.0 * sum / vv;
-            vp += v[i] * p[i];
-        }
-        const double factor = vp / vv;
-        for (int i = k + 1; i < 6; ++i)
-            p[i] -= factor * v[i];
-        for (int i = k + 1; i < 6; ++i)
-            for (int j = k + 1; j < 6; ++j)
-                g[i][j] -= v[i] * p[j] + p[i] * v[j];
-    }
-    e[4] = g[5][4];
-    for (int i = 0; i < 6; ++i)
-        d[i] = g[i][i];
-
-    int hi = 5;
-    for (int iteration = 0; hi > 0; ++iteration) {
-        if (iteration > 200 || d[hi] != d[hi])
-            return NAN;
-        for (int i = 0; i < hi; ++i)
-            if (fabs(e[i]) <= 2.220446049250313e-16 * (fabs(d[i]) + fabs(d[i + 1])))
-                e[i] = 0.0;
-        if (e[hi - 1] == 0.0) {
-            --hi;
-            continue;
-        }
-        int lo = hi - 1;
-        while (lo > 0 && e[lo - 1] != 0.0)
-            --lo;
-        /* Wilkinson shift: the eigenvalue of the trailing 2x2 nearer its last entry. */
-        const double delta = 0.5 * (d[hi - 1] - d[hi]), off = e[hi - 1];
-        const double root = sqrt(delta * delta + off * off);
-        const double mu = d[hi] - off * off / (delta + (delta >= 0.0 ? root : -root));
-        double x = d[lo] - mu, z = e[lo];
-        for (int k = lo; k < hi; ++k) {
-            /* The rotation of rows and columns k, k+1 that zeroes z below x. */
-            const double r = sqrt(x * x + z * z);
-            const double c = r > 0.0 ? x / r : 1.0, s = r > 0.0 ? z / r : 0.0;
-            if (k > lo)
-                e[k - 1] = r;
-            const double a = d[k], b = e[k], cc = d[k + 1];
-            d[k] = c * c * a + 2.0 * c * s * b + s * s * cc;
-            d[k + 1] = s * s * a - 2.0 * c * s * b + c * c * cc;
-            e[k] = c * s * (cc - a) + (c * c - s * s) * b;
-            if (k < hi - 1) {
-                z = s * e[k + 1]; /* the bulge at (k + 2, k) */
-                e[k + 1] *= c;
-                x = e[k];
-            }
-        }
-    }
-    double largest = d[0], smallest = d[0];
-    for (int i = 1; i < 6; ++i) {
-        if (d[i] > largest)
-            largest = d[i];
-        if (d[i] < smallest)
-            smallest = d[i];
-    }
-    return smallest > 0.0 ? sqrt(largest / smallest) : INFINITY;
+    hexa_eigen run;
+    hexa_gram_tridiagonal(rows, run.d, run.e);
+    hexa_eigen_start(&run);
+    while (hexa_eigen_advance(&run))
+        ;
+    return hexa_eigen_condition(&run);
 }
 
 /* Solve sum_i x_i rows[i] = rhs (the transpose of `rows` times x) by Gaussian elimination
