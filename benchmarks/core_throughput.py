@@ -22,8 +22,8 @@ import numpy as np
 from timing import best_time
 
 from hexamodel import Platform, simulate
-from hexamodel.analysis import simulation
 from hexamodel._compiled.build import CFLAGS, find_compiler
+from hexamodel.analysis import simulation
 from hexamodel.trajectories import multisine
 
 HERE = Path(__file__).resolve().parent

@@ -51,3 +51,35 @@ def best_rates(make_evaluator: Callable[[Any], Callable[[Any], object]], X: Any,
             client.close()
             cluster.close()
     return best
+
+
+def compiled_and_numpy_rates(evaluate: Callable[[Any], object], X: Any,
+                             repeats: int) -> dict[str, float]:
+    """Rows of ``X`` evaluated per second by ``evaluate(x)`` row by row in this process (what
+    one worker does), with the compiled batch core and with numpy
+    (``HEXAMODEL_NO_NATIVE_CORE=1``: the core's ``compiled=False``), alternating ``repeats``
+    times after a warm-up row each; the best rate of each."""
+    import os
+
+    variable = "HEXAMODEL_NO_NATIVE_CORE"
+    before = os.environ.get(variable)
+    modes = {"compiled": None, "numpy": "1"}
+
+    def use(value: str | None) -> None:
+        if value is None:
+            os.environ.pop(variable, None)
+        else:
+            os.environ[variable] = value
+
+    best = dict.fromkeys(modes, 0.0)
+    try:
+        for value in modes.values():
+            use(value)
+            evaluate(X[0])   # warm up: the library, the caches
+        for _ in range(repeats):
+            for mode, value in modes.items():
+                use(value)
+                best[mode] = max(best[mode], rate(lambda rows: [evaluate(x) for x in rows], X))
+    finally:
+        use(before)
+    return best

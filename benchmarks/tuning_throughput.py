@@ -1,4 +1,5 @@
-"""Washout parameter sets evaluated per second by the tuning's Dask evaluator, 1 and 2 workers.
+"""Washout parameter sets evaluated per second: per worker with the compiled core and with
+numpy, and by the tuning's Dask evaluator on 1 and 2 workers.
 
     PYTHONPATH=src python benchmarks/tuning_throughput.py [--sets 16] [--repeats 4]
 
@@ -6,7 +7,11 @@ One set is the default free parameters drawn at random (seeded) inside their bou
 perceived, scored and its legs simulated over two 60 s AH-1S flights (variants 1 and 2 from
 110 s, 6,000 samples each at 100 Hz): one task on a LocalCluster of worker processes with one
 thread each. Both clusters run in the same process, on the same sets, their batches
-alternating; the best rate of each, their ratio and the load average are printed.
+alternating; the best rate of each, their ratio and the load average are printed. Per worker,
+first: the sets evaluated one after the other in this process with the compiled batch core
+and with numpy (``HEXAMODEL_NO_NATIVE_CORE=1``, the core's ``compiled=False``; the compiled
+washout cueing runs in both), alternating; the best rate of each and their ratio (the
+target: 3x).
 """
 
 from __future__ import annotations
@@ -16,7 +21,7 @@ import os
 import tempfile
 
 import numpy as np
-from timing import best_rates
+from timing import best_rates, compiled_and_numpy_rates
 
 from hexamodel import Platform, WashoutParameters
 from hexamodel.analysis import tuning
@@ -40,6 +45,10 @@ def main() -> None:
     print(f"{args.sets} parameter sets, each over {len(flights)} flights ({samples} "
           f"samples); {args.repeats} alternating repeats, best of each; load average "
           f"{os.getloadavg()[0]:.1f} at the start")
+    per_worker = compiled_and_numpy_rates(problem.evaluate, X, args.repeats)
+    for mode, value in per_worker.items():
+        print(f"one worker, {mode} core: {value:.2f} sets/s")
+    print(f"ratio compiled / numpy: {per_worker['compiled'] / per_worker['numpy']:.1f}")
     best = best_rates(lambda client: tuning.DaskEvaluator(client, problem), X, args.repeats)
     for n, value in best.items():
         print(f"{n} worker(s): {value:.2f} sets/s")
