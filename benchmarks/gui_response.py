@@ -5,7 +5,9 @@ Run with ``python benchmarks/gui_response.py``: on the display there is, or unde
 ``WAYLAND_DISPLAY``) and ``QT_QPA_PLATFORM`` unset, it chooses Qt's offscreen platform itself
 and says so (the 3D view is then off, so frames cost less than on a screen). An edit is timed
 from the new value to the repainted window: the core's batch simulation, the ``setData`` of
-every curve and the repaint of the plots. The target (issue 6) is 0.2 s per edit.
+every curve and the repaint of the plots. The target is 50 ms per edit (issue 21; 0.2 s in
+issue 6). Each edit is made twice, with the compiled batch core and with the numpy core
+(``HEXAMODEL_NO_NATIVE_CORE=1``), alternating, so that both see the same load.
 """
 
 from __future__ import annotations
@@ -55,15 +57,25 @@ def main() -> None:
         repaint(app, window)
     samples = len(session.trajectory)
 
-    core, edits = [], []
+    core = {"compiled": [], "numpy": []}
+    edits = {"compiled": [], "numpy": []}
     for mass in np.linspace(1200.0, 1800.0, 12):
-        start = time.perf_counter()
-        simulate(session.platform.replace(**{"payload.mass": float(mass)}), session.trajectory)
-        core.append(time.perf_counter() - start)
-        start = time.perf_counter()
-        window.parameters.leaf("payload.mass").setValue(float(mass))
-        repaint(app, window)
-        edits.append(time.perf_counter() - start)
+        for mode in core:
+            if mode == "numpy":
+                os.environ["HEXAMODEL_NO_NATIVE_CORE"] = "1"
+            else:
+                os.environ.pop("HEXAMODEL_NO_NATIVE_CORE", None)
+            start = time.perf_counter()
+            simulate(session.platform.replace(**{"payload.mass": float(mass) + 0.25}),
+                     session.trajectory)
+            core[mode].append(time.perf_counter() - start)
+            start = time.perf_counter()
+            # a new value every time (the numpy edit half a kilogram on), so each recomputes
+            value = float(mass) + (0.5 if mode == "numpy" else 0.0)
+            window.parameters.leaf("payload.mass").setValue(value)
+            repaint(app, window)
+            edits[mode].append(time.perf_counter() - start)
+    os.environ.pop("HEXAMODEL_NO_NATIVE_CORE", None)
 
     frames = []
     for index in np.linspace(0, samples - 1, 60).astype(int):
@@ -75,9 +87,12 @@ def main() -> None:
     print(f"trajectory: {samples} samples ({DURATION:g} s at {RATE:g} Hz), "
           f"Qt platform {app.platformName()}, 3D view: "
           f"{'on' if window.view.gl is not None else 'off'}")
+    print(f"load average {os.getloadavg()[0]:.1f}")
     print(f"{'step':<44} {'median [ms]':>12} {'max [ms]':>10}")
-    for label, times in (("core simulate() alone", core),
-                         ("parameter edit -> window repainted", edits),
+    for label, times in (("core simulate() alone", core["compiled"]),
+                         ("core simulate() alone, numpy core", core["numpy"]),
+                         ("parameter edit -> window repainted", edits["compiled"]),
+                         ("the same, numpy core", edits["numpy"]),
                          ("playback frame (move time, repaint)", frames)):
         print(f"{label:<44} {1e3 * statistics.median(times):>12.1f} {1e3 * max(times):>10.1f}")
     window.close()
