@@ -1,7 +1,11 @@
 /* The batch core in compiled code (see hexa_batch.h): the numpy core's kinematics and
    dynamics (hexamodel.kinematics, hexamodel.dynamics), one sample at a time inside a loop over
    the batch. Each helper names the numpy function it follows; the products and sums are
-   written in numpy's order so that the results agree to rounding. */
+   mostly written in numpy's order, and where they are not (a reciprocal multiplied instead of
+   a division, LU solves of our own for LAPACK's), the results still agree to rounding, which
+   is what tests/test_batch_core.py holds them to. What a state's geometry gives (rotation,
+   arms, lengths, directions, moment arms) is computed once and shared by every quantity of
+   that state. */
 
 #include "hexa_batch.h"
 #include "hexa_eigen.h"
