@@ -62,7 +62,11 @@ def test_angles_equal_an_independent_computation_from_the_joints():
         np.testing.assert_allclose(np.degrees(angles.base[k]), base, atol=1e-6)
         np.testing.assert_allclose(np.degrees(angles.platform[k]), top, atol=1e-6)
     np.testing.assert_allclose(angles.base_cosine, np.cos(angles.base), atol=1e-12)
-    assert np.all(joint_angles(DEFAULT, DEFAULT.neutral_pose).base == 0.0)
+    # The default mounting axes are the neutral legs' directions: no angle there. numpy's
+    # directions are those axes bit for bit; the compiled core's leg lengths may round the
+    # other way in the last bit, which leaves an angle of about 1e-17 rad.
+    assert np.all(joint_angles(DEFAULT, DEFAULT.neutral_pose, compiled=False).base == 0.0)
+    assert np.all(joint_angles(DEFAULT, DEFAULT.neutral_pose).base <= 1e-15)
 
 
 def test_given_mounting_axes_are_used_and_normalised():
