@@ -10,6 +10,9 @@
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -288,9 +291,6 @@ def test_options_refuse_bad_input():
 
 
 def test_command_line_json_and_report(tmp_path):
-    import os
-    import subprocess
-    import sys
     from pathlib import Path
 
     pytest.importorskip("matplotlib")
@@ -310,3 +310,57 @@ def test_command_line_json_and_report(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "hexamodel", "omct", "--scale", "0"], env=env,
                          capture_output=True, text=True, timeout=60)
     assert bad.returncode == 2 and "--scale" in bad.stderr
+
+
+WITHOUT_DASK = """
+import sys
+sys.modules["distributed"] = sys.modules["dask"] = None   # as if Dask were not installed
+from hexamodel.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def test_the_command_runs_here_with_one_worker_and_names_the_dask_extra_it_needs():
+    """``--workers 1`` runs in this process, without Dask; more workers (the default) or a
+    scheduler without Dask: one line naming the extra, exit status 2, nothing run."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    command = [sys.executable, "-c", WITHOUT_DASK, "omct", "--chain", "commanded",
+               "--frequencies", "11", "--json"]
+    here = subprocess.run([*command, "--workers", "1"], env=env, capture_output=True,
+                          text=True, timeout=300)
+    assert here.returncode == 0, here.stderr
+    gain = np.array([t["gain"] for t in json.loads(here.stdout)["tests"]], dtype=float)
+    assert np.all(np.isfinite(gain[:, 11])) and np.all(np.isnan(gain[:, :11]))
+    for extra in ([], ["--scheduler", "tcp://127.0.0.1:1"]):
+        refused = subprocess.run([*command, *extra], env=env, capture_output=True, text=True,
+                                 timeout=300)
+        assert refused.returncode == 2 and refused.stdout == ""
+        assert refused.stderr.strip().count("\n") == 0, refused.stderr
+        assert "pip install 'hexamodel[dask]'" in refused.stderr
+
+
+def test_batches_on_a_dask_cluster_are_the_serial_batches_and_compiled_is_numpy():
+    """The platform chain's two batches on a local Dask cluster (the helpers of design and
+    tuning) give the numbers of the same batches run here; the compiled servo and RK4 steps
+    give numpy's to rounding."""
+    pytest.importorskip("distributed")
+    from hexamodel.analysis.cluster import client_mapper, open_client
+
+    options = omct.OmctOptions(chain="platform", measure_time=1.0, settle_time=0.0,
+                               fade_time=1.0)
+    run = {"tests": (1, 4), "frequencies": (9, 10, 11), "workers": 2}
+    here = omct.run_omct(PLATFORM, PARAMETERS, _small(), options, **run)
+    with open_client(workers=2) as client:
+        seen = []
+        there = omct.run_omct(PLATFORM, PARAMETERS, _small(), options, progress=seen.append,
+                              mapper=client_mapper(client), **run)
+    np.testing.assert_array_equal(there.gain, here.gain)
+    np.testing.assert_array_equal(there.phase_deg, here.phase_deg)
+    assert there.limits == here.limits and seen[0] == 0.0 and seen[-1] == 1.0
+    numpy = omct.run_omct(PLATFORM, PARAMETERS, _small(), omct.OmctOptions(
+        chain="platform", measure_time=1.0, settle_time=0.0, fade_time=1.0, compiled=False),
+        **run)
+    finite = np.isfinite(here.gain)
+    assert finite.sum() == 6
+    np.testing.assert_allclose(here.gain[finite], numpy.gain[finite], rtol=1e-10)
+    np.testing.assert_allclose(here.phase_deg[finite], numpy.phase_deg[finite], atol=1e-8)
