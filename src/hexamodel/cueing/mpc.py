@@ -2,61 +2,61 @@
 
 :class:`MpcCueing` has the interface of :class:`~hexamodel.cueing.pipeline.MotionCueing`
 (``step``, ``run``, ``reset``) and returns an :class:`MpcResult`, a
-:class:`~hexamodel.cueing.pipeline.CueingResult` with three more fields (``fallback``,
-``solve_time``, ``iterations``). CasADi (``pip install "hexamodel[mpc]"``) is imported here
-and only here, when an :class:`MpcCueing` is built.
+:class:`~hexamodel.cueing.pipeline.CueingResult` with more fields (``fallback``,
+``solve_time``, ``iterations``, ``blend``). CasADi (``pip install "hexamodel[mpc]"``) is
+imported only when an :class:`MpcCueing` is built (by :mod:`hexamodel.cueing.mpc_problem`).
 
-**Model.** The platform's pose relative to neutral ``q = [x, y, z, roll, pitch, yaw]`` is a
-double integrator, its Euler-angle acceleration ``a = q''`` the control, held over each
-interval (exact discretisation). Its outputs are the cues of
-:func:`hexamodel.cueing.cues.pilot_cues` written as a CasADi expression: the specific force at
-the pilot's head, ``R^T (a_o + alpha x (R r) + omega x (omega x (R r)) + (0, 0, g))``, and the
-angular rate ``R^T omega`` (``omega = E q'``, ``alpha = E q'' + E' q'``), in aircraft body
-axes. Gravity enters through the cab's attitude, so tilt coordination is not a separate
-channel: the optimiser tilts the cab when that is the cheapest way to give a sustained force.
+**Model.** The pose relative to neutral ``q = [x, y, z, roll, pitch, yaw]`` is a double
+integrator whose Euler-angle acceleration ``u = q''`` is the control, held over each interval;
+its outputs are the cues of :func:`hexamodel.cueing.cues.pilot_cues` (specific force and
+angular rate at the pilot's head, aircraft body axes): gravity enters through the cab's
+attitude, so tilt coordination is not a channel of its own.
 
-**Reference.** The aircraft's motion scaled as the classical washout scales it: the specific
-force beyond gravity times ``washout.gain_{x,y,z}`` (``f_ref = K (f + g e_z) - g e_z``, body
-axes) and the body rates times ``washout.gain_{roll,pitch,yaw}``, held constant over the
-horizon (the future of a piloted flight is unknown). A ``reference`` hook maps these before
-they are tracked (for a perception model: see :class:`MpcCueing`).
+**Horizon.** ``N = horizon`` intervals on a grid fixed in time: the intervals are
+``round(step / dt)`` samples long and the first runs from now to the next grid point, so the
+plan of one sample, shifted, is a plan of the next one (see the terminal condition).
 
-**Optimal control problem** (one per sample, multiple shooting): ``N = horizon`` intervals,
-the first of the sampling step ``dt`` (its end is the next sample's state), the others of
-``MpcParameters.step``; minimise, over the intervals, the time-weighted squared cue errors and
-washout terms (position, velocity, attitude, acceleration, the change of acceleration from the
-previous sample) subject to, at every node after the first,
+**Reference.** The aircraft's motion scaled by the MPC's own gains (``scale_force``,
+``scale_rate``; 1 = as flown), predicted over the horizon (``prediction``, see
+:mod:`hexamodel.cueing.mpc_reference`): held, decaying toward rest, or the known future.
 
-- every leg ``l_i = |p + R a_i - b_i|`` within ``[min_length + m, max_length - m]``,
-  ``m = washout.stroke_margin + MpcParameters.backoff``;
-- every leg speed ``|dl_i/dq q'|`` within ``actuator.max_velocity * (1 - speed_backoff)``;
-- the combined tilt ``acos(cos roll cos pitch)`` within ``MpcParameters.tilt_limit``;
-- at the horizon's end the platform at rest, ``q'_N = 0`` (so the shifted plan stays
-  feasible: the platform can always stop inside its stroke), plus a terminal pose cost.
+**Cost.** Over the horizon, the squared error of the cue (``tracking="physical"``) or of the
+*perceived* cue (``"perceived"``: the otolith and canal models of
+:mod:`hexamodel.cueing.perception` in the prediction model, started from the pilot's current
+perception of the cues and of the aircraft), plus the washout terms (pose, velocity,
+acceleration, the change of acceleration from the last sample) and a terminal pose cost.
 
-**Solver.** fatrop (shipped in the casadi wheel), an interior-point method whose linear
-algebra is a Riccati recursion over the stages, with the problem's stage structure detected
-from the NLP; warm started from the previous solution, capped at ``max_iterations``.
-``"ipopt"`` is offered for comparison.
+**Constraints** at every node after the current one: leg lengths inside the stroke less
+``washout.stroke_margin + backoff``, leg speeds within ``max_velocity (1 - speed_backoff)``,
+the combined tilt within its limit, the accelerations within ``max_acceleration`` and
+``max_angular_acceleration``; and the **terminal condition**: from the last node the platform
+can stop along a straight line in pose space under the constant-deceleration law
+``u = -2 v / (h + braking_time)`` — the points of that braking segment (halfway and at the
+stopping point ``q + v braking_time / 2``) satisfy the node constraints and the deceleration
+is within the acceleration limits. That law keeps the stopping point where it is and shrinks
+the velocity by ``(T_b - h) / (T_b + h)`` per interval, so it maps the terminal set into
+itself: appended to a feasible plan, it is a feasible plan for the next grid point
+(recursive feasibility, see ``docs/mpc.md``).
 
-**Watchdog.** The classical washout (:class:`~hexamodel.cueing.pipeline.MotionCueing`) runs
-alongside on the same samples. A sample whose solve fails, hits the iteration cap without
-converging (unless ``accept_capped``), or takes longer than ``MpcParameters.budget`` takes the
-classical command instead and is flagged in ``fallback``; the next solve starts from the state
-that command leaves. The budget is checked when the solve returns (the iteration cap bounds
-its length), so it is a deadline on using the answer, not an interrupt. The MPC's own command
-also passes the safety layer (:func:`~hexamodel.cueing.safety.limit_command`); with its
-constraints tightened by the backoffs it does not act on a converged solution.
+**Solver.** Real-time iteration (:mod:`hexamodel.cueing.mpc_problem`): one dense QP per
+sample, the problem linearised about the shifted plan of the last sample, Gauss-Newton
+Hessian, warm started; a maintained QP solver through CasADi's conic interface.
+
+**Watchdog.** The classical washout runs alongside. A sample whose QP fails or takes longer
+than ``budget`` keeps following the previous, feasible plan (for up to ``fallback_hold`` s),
+and then blends into the classical command over ``fallback_blend`` s, so that a fallback
+never jumps; such samples are flagged in ``fallback``. The next successful solve starts from
+the state the command left, so the return is continuous too. With ``budget=0`` no solve is
+attempted and the result is :class:`MotionCueing`'s exactly. The command always passes the
+safety layer (:func:`~hexamodel.cueing.safety.limit_command`).
 """
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
-import hashlib
 import math
 import os
-import subprocess
-import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -67,95 +67,131 @@ import numpy as np
 
 from hexamodel import _validate
 from hexamodel.cueing.cues import pilot_cues
+from hexamodel.cueing.mpc_qp import QP_SOLVERS
+from hexamodel.cueing.mpc_reference import PREDICTIONS, PerceptionState, predict
 from hexamodel.cueing.pipeline import CueingResult, MotionCueing
 from hexamodel.cueing.safety import limit_command
 from hexamodel.cueing.washout import WashoutOutput
 from hexamodel.model.washout_parameters import WashoutParameters
 
 if TYPE_CHECKING:
+    from hexamodel.cueing.perception import PerceptionParameters
     from hexamodel.model.platform import Platform
 
-_SOLVERS = ("fatrop", "ipopt")
-_NX, _NU, _NY = 12, 6, 6  # state [q, q'], control q'', output [f, omega]
+#: QP solvers :class:`MpcParameters` accepts (:mod:`hexamodel.cueing.mpc_qp`).
+SOLVERS = QP_SOLVERS
+#: What the cost tracks.
+TRACKINGS = ("physical", "perceived")
+_AXES3 = ("weight_force", "weight_rate", "weight_position", "weight_velocity",
+          "weight_attitude", "weight_angular_velocity", "weight_acceleration",
+          "weight_angular_acceleration", "scale_force", "scale_rate")
+_POSITIVE3 = ("max_acceleration", "max_angular_acceleration")
 
 
-def _weights(name: str, value: Any) -> tuple[float, float, float]:
-    """Three non-negative weights from a number or a sequence of three."""
-    values = np.broadcast_to(np.asarray(value, dtype=object), (3,)) if np.ndim(value) == 0 \
-        else list(value)
+def _three(name: str, value: Any, check: Callable[[str, Any], float]) -> tuple[float, ...]:
+    """Three numbers from a number or a sequence of three, each checked."""
+    values = [value] * 3 if np.ndim(value) == 0 else list(value)
     if len(values) != 3:
         raise ValueError(f"mpc.{name} must be a number or three numbers, got {value!r}")
-    return tuple(_validate.non_negative(f"mpc.{name}", v) for v in values)
+    return tuple(check(f"mpc.{name}", v) for v in values)
+
+
+def _choice(name: str, value: Any, choices: tuple[str, ...]) -> str:
+    if value not in choices:
+        raise ValueError(f"mpc.{name} must be one of {choices}, got {value!r}")
+    return value
 
 
 @dataclass(frozen=True)
 class MpcParameters:
-    """Horizon, weights, solver and watchdog of :class:`MpcCueing`.
+    """Horizon, reference, weights, limits, solver and watchdog of :class:`MpcCueing`.
 
     Weights are per axis (a number applies to all three), on quantities integrated over the
-    horizon, so they do not depend on its sampling; each is relative to the specific force's
-    (1 per (m/s²)² s).
+    horizon, so they do not depend on its sampling. Every field is a number, a tuple of
+    three numbers, a string or a flag, so a search can vary them by name
+    (``mpc.weight_force``).
 
     Parameters
     ----------
     horizon : int
         Intervals ``N`` of the horizon, >= 2.
     step : float
-        Length of the intervals after the first [s], > 0 (the first is the sampling step);
-        the horizon spans ``dt + (N - 1) step``.
-    weight_force : float or 3 floats
-        Specific-force error x, y, z (aircraft body axes) [1/(m/s²)² s].
-    weight_rate : float or 3 floats
-        Angular-rate error p, q, r [1/(rad/s)² s].
-    weight_position : float or 3 floats
-        Position x, y, z away from neutral (the washout that brings it back) [1/m² s].
-    weight_velocity : float or 3 floats
-        Linear velocity [1/(m/s)² s].
-    weight_attitude : float or 3 floats
-        Roll, pitch, yaw away from neutral [1/rad² s]; roll and pitch near 0 leave the
-        cab free to tilt for a sustained force.
-    weight_angular_velocity : float or 3 floats
-        Euler-angle rates [1/(rad/s)² s].
-    weight_acceleration : float or 3 floats
-        Linear acceleration (a regularisation) [1/(m/s²)² s].
-    weight_angular_acceleration : float or 3 floats
-        Euler-angle acceleration [1/(rad/s²)² s].
+        Length of the intervals [s], > 0, rounded to whole samples (at least one); the first
+        interval runs from now to the next point of that grid.
+    prediction : {"hold", "decay", "preview"}
+        How the reference is predicted over the horizon: held at today's value, decaying
+        toward rest (what a piloted flight allows), or the flight's known future (``run``
+        has it; ``step`` takes ``preview=``).
+    prediction_time_force, prediction_time_rate : float
+        ``"decay"``'s time constants for the specific force and the angular rate [s], > 0.
+    tracking : {"physical", "perceived"}
+        Track the cue itself, or the cue as the otoliths and canals perceive it.
+    physical_share : float
+        ``"perceived"``: the share, in [0, 1], of the cost that tracks the physical cue (the
+        rest tracks the perceived one). Some is needed: the otoliths are a low-pass, and a
+        cost on the perceived cue alone lets the plan chatter between its intervals.
+    scale_force, scale_rate : float or 3 floats
+        The reference: the aircraft's specific force beyond gravity and its body rates times
+        these [1], >= 0.
+    weight_force, weight_rate : float or 3 floats
+        Error of the (perceived) specific force x, y, z [1/(m/s²)² s] and angular rate
+        p, q, r [1/(rad/s)² s], aircraft body axes.
+    weight_position, weight_velocity : float or 3 floats
+        Position away from neutral [1/m² s] and linear velocity [1/(m/s)² s].
+    weight_attitude, weight_angular_velocity : float or 3 floats
+        Roll, pitch, yaw away from neutral [1/rad² s]; their rates [1/(rad/s)² s].
+    weight_acceleration, weight_angular_acceleration : float or 3 floats
+        The control [1/(m/s²)² s], [1/(rad/s²)² s].
     weight_jerk : float
-        Change of the whole acceleration from the previous sample's, per sample
-        [1/(m/s² or rad/s²)²].
+        Change of the acceleration from the previous sample's [1/(m/s² or rad/s²)²].
     weight_terminal : float
-        Terminal cost on the pose at the horizon's end, times ``weight_position`` and
-        ``weight_attitude`` [s].
+        Terminal pose cost, times ``weight_position`` and ``weight_attitude`` [s].
+    max_acceleration, max_angular_acceleration : float or 3 floats
+        Bounds of the commanded acceleration [m/s²] and Euler-angle acceleration [rad/s²],
+        > 0; the braking law's deceleration stays within them.
+    braking_time : float
+        ``T_b`` of the terminal condition [s], at least one interval: the platform must be
+        able to stop from the horizon's end along ``q + v T_b / 2``.
     tilt_limit : float, optional
         Largest combined tilt ``acos(cos roll cos pitch)`` [rad], in (0, pi/2); default
         ``washout.tilt_limit``.
     backoff : float
         Extra distance [m], >= 0, kept from the stroke ends beyond ``washout.stroke_margin``,
-        so that the solver's tolerance never reaches the safety layer's margin.
+        so that the linearisation's error never reaches the safety layer's margin.
     speed_backoff : float
         Fraction of ``actuator.max_velocity`` kept in reserve, in [0, 1).
-    solver : str
-        ``"fatrop"`` (default) or ``"ipopt"``.
+    solver : {"daqp", "proxqp", "piqp"}
+        The QP solver (:mod:`hexamodel.cueing.mpc_qp`).
     max_iterations : int
-        Iteration cap per solve, >= 1.
+        The QP solver's iteration cap, >= 1 (a capped solve fails: its sample falls back).
     tolerance : float
-        The solver's convergence tolerance, > 0.
+        The QP solver's tolerance, > 0.
     budget : float, optional
-        Wall time a solve may take [s], >= 0, or ``None`` for no limit (deterministic, for
-        tests and offline studies); a slower solve falls back to the classical washout.
-    accept_capped : bool
-        Use the last iterate of a solve stopped by ``max_iterations`` if it is feasible
-        (otherwise such a sample falls back).
+        Wall time [s], >= 0, the linearisation and QP of one sample may take, or ``None`` for
+        no limit (deterministic, for tests and offline studies); a slower sample follows the
+        previous plan (see ``fallback_hold``).
+    fallback_hold : float
+        How long [s], >= 0, a failed or late sample keeps following the previous plan before
+        the command blends into the classical washout's.
+    fallback_blend : float
+        Duration [s], >= 0, of that blend (0: switch at once).
     compiled : bool
-        Generate C code for the problem's functions (CasADi's code generator) and compile it
-        with ``gcc -O2`` into a shared library, cached on disk by a hash of the code (see
-        :class:`MpcCueing`'s ``cache_dir``): the first construction for a platform and these
-        parameters takes about a minute, later ones a fraction of a second, and the solves
-        are several times faster than CasADi's virtual machine (the default, for tests).
+        Generate C code for the stage linearisations (CasADi's code generator) and compile it
+        with ``gcc -O2`` into a shared library cached on disk by a hash of the code (see
+        :class:`MpcCueing`'s ``cache_dir``): seconds the first time for a platform and these
+        parameters, then instant, and several times faster than CasADi's virtual machine
+        (the default, for tests).
     """
 
     horizon: int = 12
     step: float = 0.15
+    prediction: str = "decay"
+    prediction_time_force: float = 1.0
+    prediction_time_rate: float = 1.0
+    tracking: str = "perceived"
+    physical_share: float = 0.2
+    scale_force: float | tuple[float, float, float] = 1.0
+    scale_rate: float | tuple[float, float, float] = 1.0
     weight_force: float | tuple[float, float, float] = 1.0
     weight_rate: float | tuple[float, float, float] = 20.0
     weight_position: float | tuple[float, float, float] = 0.2
@@ -166,55 +202,62 @@ class MpcParameters:
     weight_angular_acceleration: float | tuple[float, float, float] = 1e-3
     weight_jerk: float = 1e-4
     weight_terminal: float = 1.0
+    max_acceleration: float | tuple[float, float, float] = 10.0
+    max_angular_acceleration: float | tuple[float, float, float] = 30.0
+    braking_time: float = 0.5
     tilt_limit: float | None = None
     backoff: float = 1e-3
     speed_backoff: float = 0.01
-    solver: str = "fatrop"
-    max_iterations: int = 30
-    tolerance: float = 1e-6
+    solver: str = "daqp"
+    max_iterations: int = 200
+    tolerance: float = 1e-8
     budget: float | None = 0.009
-    accept_capped: bool = True
+    fallback_hold: float = 0.2
+    fallback_blend: float = 0.1
     compiled: bool = False
 
     def __post_init__(self) -> None:
-        if isinstance(self.horizon, bool) or not isinstance(self.horizon, int | np.integer) \
-                or self.horizon < 2:
-            raise ValueError(f"mpc.horizon must be an integer >= 2, got {self.horizon!r}")
-        object.__setattr__(self, "horizon", int(self.horizon))
-        object.__setattr__(self, "step", _validate.positive("mpc.step", self.step))
-        for field in dataclasses.fields(self):
-            if field.name.startswith("weight_") and field.name not in ("weight_jerk",
-                                                                       "weight_terminal"):
-                object.__setattr__(self, field.name,
-                                   _weights(field.name, getattr(self, field.name)))
-        for name in ("weight_jerk", "weight_terminal", "backoff"):
+        for name in ("horizon", "max_iterations"):
+            value, least = getattr(self, name), 2 if name == "horizon" else 1
+            if isinstance(value, bool) or not isinstance(value, int | np.integer) \
+                    or value < least:
+                raise ValueError(f"mpc.{name} must be an integer >= {least}, got {value!r}")
+            object.__setattr__(self, name, int(value))
+        for name in ("step", "prediction_time_force", "prediction_time_rate", "braking_time",
+                     "tolerance"):
+            object.__setattr__(self, name, _validate.positive(f"mpc.{name}",
+                                                              getattr(self, name)))
+        for name in _AXES3:
+            object.__setattr__(self, name, _three(name, getattr(self, name),
+                                                  _validate.non_negative))
+        for name in _POSITIVE3:
+            object.__setattr__(self, name, _three(name, getattr(self, name),
+                                                  _validate.positive))
+        for name in ("weight_jerk", "weight_terminal", "backoff", "fallback_hold",
+                     "fallback_blend"):
             object.__setattr__(self, name,
                                _validate.non_negative(f"mpc.{name}", getattr(self, name)))
+        _choice("prediction", self.prediction, PREDICTIONS)
+        _choice("tracking", self.tracking, TRACKINGS)
+        _choice("solver", self.solver, SOLVERS)
         if self.tilt_limit is not None:
             limit = _validate.positive("mpc.tilt_limit", self.tilt_limit)
             if limit >= math.pi / 2:
                 raise ValueError(f"mpc.tilt_limit must be below pi/2 rad, got {limit}")
             object.__setattr__(self, "tilt_limit", limit)
+        share = _validate.non_negative("mpc.physical_share", self.physical_share)
+        if share > 1.0:
+            raise ValueError(f"mpc.physical_share must be at most 1, got {share}")
+        object.__setattr__(self, "physical_share", share)
         backoff = _validate.non_negative("mpc.speed_backoff", self.speed_backoff)
         if backoff >= 1.0:
             raise ValueError(f"mpc.speed_backoff must be below 1, got {backoff}")
         object.__setattr__(self, "speed_backoff", backoff)
-        if self.solver not in _SOLVERS:
-            raise ValueError(f"mpc.solver must be one of {_SOLVERS}, got {self.solver!r}")
-        if isinstance(self.max_iterations, bool) or \
-                not isinstance(self.max_iterations, int | np.integer) or self.max_iterations < 1:
-            raise ValueError(
-                f"mpc.max_iterations must be an integer >= 1, got {self.max_iterations!r}")
-        object.__setattr__(self, "max_iterations", int(self.max_iterations))
-        object.__setattr__(self, "tolerance", _validate.positive("mpc.tolerance",
-                                                                 self.tolerance))
         if self.budget is not None:
             object.__setattr__(self, "budget", _validate.non_negative("mpc.budget",
                                                                       self.budget))
-        for name in ("accept_capped", "compiled"):
-            if not isinstance(getattr(self, name), bool):
-                raise ValueError(f"mpc.{name} must be True or False, "
-                                 f"got {getattr(self, name)!r}")
+        if not isinstance(self.compiled, bool):
+            raise ValueError(f"mpc.compiled must be True or False, got {self.compiled!r}")
 
 
 @dataclass(frozen=True)
@@ -224,93 +267,20 @@ class MpcResult(CueingResult):
     Attributes
     ----------
     fallback : (T,) bool
-        Samples whose command is the classical washout's (the solve failed or ran over its
-        budget); ``demand`` is then the classical washout's too.
+        Samples whose command is not a fresh solution (the QP failed or ran over its budget,
+        or no solve was attempted): the previous plan, the blend, or the classical washout.
     solve_time : (T,)
-        Wall time of each solve [s] (0 where no solve was attempted, budget 0).
+        Wall time of each sample's linearisation and QP [s] (0 where none was attempted).
     iterations : (T,) int
-        The solver's iterations for each sample.
+        The QP solver's iterations.
+    blend : (T,)
+        The classical washout's share of the command, 0 (the MPC's) to 1 (the classical's).
     """
 
     fallback: np.ndarray
     solve_time: np.ndarray
     iterations: np.ndarray
-
-
-# -- the CasADi model ----------------------------------------------------------------------
-
-def _rotation(ca: Any, angles: Any) -> tuple[Any, Any, Any]:
-    """``R``, ``E`` and ``dE/dt`` builders of :mod:`hexamodel.kinematics.rotation` in CasADi."""
-    r, p, y = angles[0], angles[1], angles[2]
-    cr, sr, cp, sp, cy, sy = ca.cos(r), ca.sin(r), ca.cos(p), ca.sin(p), ca.cos(y), ca.sin(y)
-    R = ca.vertcat(
-        ca.horzcat(cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
-        ca.horzcat(sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),
-        ca.horzcat(-sp, cp * sr, cp * cr))
-    E = ca.vertcat(ca.horzcat(cy * cp, -sy, 0), ca.horzcat(sy * cp, cy, 0),
-                   ca.horzcat(-sp, 0, 1))
-    return R, E, (cp, cy, sp, sy)
-
-
-def _model(ca: Any, platform: Platform, station: np.ndarray) -> tuple[Any, Any, Any]:
-    """CasADi functions ``cues(x, u) -> y`` (body axes), ``legs(x) -> [l, l']``."""
-    x = ca.SX.sym("x", _NX)
-    u = ca.SX.sym("u", _NU)
-    neutral = platform.neutral_pose
-    q, v = x[:6], x[6:]
-    angles = q[3:] + neutral[3:]
-    R, E, (cp, cy, sp, sy) = _rotation(ca, angles)
-    rates = v[3:]
-    dp, dy = rates[1], rates[2]
-    dE = ca.vertcat(
-        ca.horzcat(-sy * cp * dy - cy * sp * dp, -cy * dy, 0),
-        ca.horzcat(cy * cp * dy - sy * sp * dp, -sy * dy, 0),
-        ca.horzcat(-cp * dp, 0, 0))
-    omega = E @ rates
-    alpha = E @ u[3:] + dE @ rates
-    arm = R @ ca.DM(station)
-    head = u[:3] + ca.cross(alpha, arm) + ca.cross(omega, ca.cross(omega, arm))
-    force = R.T @ (head + ca.DM([0.0, 0.0, platform.gravity]))
-    flip = ca.DM([1.0, -1.0, -1.0])
-    y = ca.vertcat(flip * force, flip * (R.T @ omega))
-    cues = ca.Function("cues", [x, u], [y])
-    position = q[:3] + neutral[:3]
-    lengths = ca.vertcat(*[
-        ca.norm_2(position + R @ ca.DM(a) - ca.DM(b))
-        for a, b in zip(platform.platform_joints, platform.base_joints, strict=True)])
-    speeds = ca.jtimes(lengths, q, v)
-    legs = ca.Function("legs", [x], [ca.vertcat(lengths, speeds)])
-    tilt = ca.Function("tilt", [x], [ca.cos(angles[0]) * ca.cos(angles[1])])
-    return cues, legs, tilt
-
-
-def _compile(ca: Any, solver: Any, cache_dir: Path) -> str:
-    """The shared library of ``solver``'s functions: generated, compiled once, cached.
-
-    The file is named by a hash of the generated code, so a change of platform, parameter or
-    CasADi version makes a new one; it is written under a temporary name and renamed, so
-    processes building the same library at once do not see a partial file.
-    """
-    with tempfile.TemporaryDirectory() as scratch:
-        generator = ca.CodeGenerator("mpc_nlp.c", {"with_header": False})
-        generator.add(solver.oracle())  # "nlp": the library's entry CasADi looks up
-        for name in solver.get_function():
-            generator.add(solver.get_function(name))
-        source = Path(generator.generate(scratch + os.sep))
-        flags = ["-O2", "-fPIC", "-shared"]
-        digest = hashlib.sha256(source.read_bytes() + " ".join(flags).encode()).hexdigest()
-        library = cache_dir / f"mpc_{digest[:24]}.so"
-        if not library.is_file():
-            cache_dir.mkdir(parents=True, exist_ok=True)
-            partial = library.with_suffix(f".{os.getpid()}.tmp")
-            compiler = os.environ.get("CC", "gcc")
-            done = subprocess.run([compiler, *flags, str(source), "-o", str(partial), "-lm"],
-                                  capture_output=True, text=True)
-            if done.returncode != 0:
-                raise RuntimeError(f"compiling the MPC's functions with {compiler} failed:\n"
-                                   f"{done.stderr[-2000:]}")
-            os.replace(partial, library)
-    return str(library)
+    blend: np.ndarray
 
 
 class MpcCueing:
@@ -320,19 +290,20 @@ class MpcCueing:
     ----------
     platform : Platform
     parameters : WashoutParameters, optional
-        The gains that scale the reference, the pilot's station, the stroke margin, the
-        tilt limit (unless ``mpc.tilt_limit``), and the classical fallback's filters.
+        The pilot's station, the stroke margin, the tilt limit (unless ``mpc.tilt_limit``)
+        and the classical fallback's filters.
     dt : float
         Sampling step [s], > 0; :meth:`step` may change it between samples.
     mpc : MpcParameters, optional
     reference : callable, optional
-        The hook for a perception model: ``reference(force, rate) -> (force, rate)``, each
-        (3,) in aircraft body axes (the scaled aircraft motion, then what the MPC tracks),
-        called once per sample; stateful models keep their own state (and are reset by
-        :meth:`reset` if they have a ``reset`` method). Default: the scaled motion itself.
+        ``reference(force, rate) -> (force, rate)``, each (3,) in aircraft body axes, applied
+        to today's scaled motion before it is predicted (``"hold"`` and ``"decay"`` only);
+        stateful hooks are reset by :meth:`reset` if they have a ``reset`` method.
     cache_dir : path, optional
         Where ``mpc.compiled`` keeps its libraries; default ``$HEXAMODEL_CACHE`` or
         ``~/.cache/hexamodel``, subfolder ``mpc``.
+    perception : PerceptionParameters, optional
+        The perception model of ``tracking="perceived"``.
 
     Raises
     ------
@@ -344,17 +315,19 @@ class MpcCueing:
                  dt: float = 0.01, mpc: MpcParameters | None = None,
                  reference: Callable[[np.ndarray, np.ndarray],
                                      tuple[np.ndarray, np.ndarray]] | None = None,
-                 cache_dir: str | os.PathLike | None = None) -> None:
-        try:
-            import casadi as ca
-        except ImportError as error:  # pragma: no cover - depends on the environment
-            raise ImportError('MpcCueing needs CasADi: pip install "hexamodel[mpc]"') from error
+                 cache_dir: str | os.PathLike | None = None,
+                 perception: PerceptionParameters | None = None) -> None:
+        from hexamodel.cueing import mpc_problem
+
+        ca = mpc_problem.import_casadi()
         self.platform = platform
         self.classical = MotionCueing(platform, parameters, dt=dt)
         self.parameters = self.classical.parameters
         self.mpc = MpcParameters() if mpc is None else mpc
         if not isinstance(self.mpc, MpcParameters):
             raise ValueError("mpc must be an MpcParameters")
+        if reference is not None and self.mpc.prediction == "preview":
+            raise ValueError('reference=: only with mpc.prediction "hold" or "decay"')
         self.reference = reference
         if cache_dir is None:
             cache_dir = Path(os.environ.get("HEXAMODEL_CACHE",
@@ -362,105 +335,99 @@ class MpcCueing:
         self.cache_dir = Path(cache_dir)
         self.dt = _validate.positive("dt", dt)
         self._margin = self.classical._margin
-        p = self.parameters
-        self._force_gain = np.array([p.gain_x, p.gain_y, p.gain_z])
-        self._rate_gain = np.array([p.gain_roll, p.gain_pitch, p.gain_yaw])
-        self._rest = np.array([0.0, 0.0, -platform.gravity])
+        m = self.mpc
+        self._rest = np.array([0.0, 0.0, -platform.gravity, 0.0, 0.0, 0.0])
+        self._scale = np.array(m.scale_force + m.scale_rate)
+        self._decay = np.array([m.prediction_time_force] * 3 + [m.prediction_time_rate] * 3)
+        self._u_max = np.array(m.max_acceleration + m.max_angular_acceleration)
+        self._cue_perception = PerceptionState(dt, perception)
+        self._aircraft_perception = PerceptionState(dt, perception)
         self._build(ca)
         self.reset()
 
     # -- construction -----------------------------------------------------------------------
 
     def _build(self, ca: Any) -> None:
+        from hexamodel.cueing import mpc_problem as problem
+        from hexamodel.cueing.mpc_qp import qp_solver
+
         m, p, platform = self.mpc, self.parameters, self.platform
-        cues, legs, tilt = _model(ca, platform, np.asarray(p.pilot_station, dtype=float))
-        N = m.horizon
-        Sym = ca.MX if m.compiled else ca.SX
-        x_init = Sym.sym("x_init", _NX)
-        y_ref = Sym.sym("y_ref", _NY)
-        u_prev = Sym.sym("u_prev", _NU)
-        h0 = Sym.sym("h0")
-        W_y = ca.DM(np.concatenate([m.weight_force, m.weight_rate]))
-        W_x = ca.DM(np.concatenate([m.weight_position, m.weight_attitude, m.weight_velocity,
-                                    m.weight_angular_velocity]))
-        W_u = ca.DM(np.concatenate([m.weight_acceleration, m.weight_angular_acceleration]))
-        W_N = m.weight_terminal * ca.DM(np.concatenate([m.weight_position,
-                                                        m.weight_attitude]))
         actuator = platform.actuator
         margin = p.stroke_margin + m.backoff
-        low, high = actuator.min_length + margin, actuator.max_length - margin
-        speed = actuator.max_velocity * (1.0 - m.speed_backoff)
-        cos_tilt = math.cos(p.tilt_limit if m.tilt_limit is None else m.tilt_limit)
-        self._bounds = (low, high, speed, cos_tilt)
-        leg_low = np.concatenate([np.full(6, low), np.full(6, -speed), [cos_tilt]])
-        leg_high = np.concatenate([np.full(6, high), np.full(6, speed), [np.inf]])
+        self._bounds = problem.Bounds(
+            actuator.min_length + margin, actuator.max_length - margin,
+            actuator.max_velocity * (1.0 - m.speed_backoff),
+            math.cos(p.tilt_limit if m.tilt_limit is None else m.tilt_limit))
+        function = problem.linearisation(ca, platform, np.asarray(p.pilot_station, float),
+                                         m.horizon, m.braking_time)
+        self._linearise = (problem.CompiledEvaluator(ca, function, m.horizon, self.cache_dir)
+                           if m.compiled else problem.Evaluator(function, m.horizon))
+        N = m.horizon
+        self._rows = problem.NODE_ROWS * N + problem.TERMINAL_ROWS + problem.NU
+        self._qp = qp_solver(m.solver, problem.NU * N, self._rows, m.max_iterations,
+                             m.tolerance)
+        self._weights = problem.Weights(
+            np.array(m.weight_force + m.weight_rate),
+            np.array(m.weight_position + m.weight_attitude + m.weight_velocity
+                     + m.weight_angular_velocity),
+            np.array(m.weight_acceleration + m.weight_angular_acceleration),
+            m.weight_terminal * np.array(m.weight_position + m.weight_attitude),
+            m.weight_jerk)
+        node_low, node_high = self._bounds.node()
+        points = N + len(problem.BRAKING_POINTS)
+        self._low, self._high = np.tile(node_low, points), np.tile(node_high, points)
+        self._u_bound = np.tile(self._u_max, N)
+        self._perception_model = None
+        if m.tracking == "perceived":
+            state = self._cue_perception
+            self._perception_model = (state._A, state._B, state._C, state._D)
+        self._condensings: dict[tuple[int, float], Any] = {}
+        self._problem = problem
 
-        X = [Sym.sym(f"X{k}", _NX) for k in range(N + 1)]
-        U = [Sym.sym(f"U{k}", _NU) for k in range(N)]
-        w, g, lbg, ubg, equality = [], [], [], [], []
-        cost = 0
-        for k in range(N):
-            h = h0 if k == 0 else m.step
-            w += [X[k], U[k]]
-            q, v = X[k][:6], X[k][6:]
-            nxt = ca.vertcat(q + h * v + 0.5 * h * h * U[k], v + h * U[k])
-            g.append(X[k + 1] - nxt)
-            lbg.append(np.zeros(_NX))
-            ubg.append(np.zeros(_NX))
-            equality += [True] * _NX
-            if k == 0:
-                g.append(X[0] - x_init)
-                lbg.append(np.zeros(_NX))
-                ubg.append(np.zeros(_NX))
-                equality += [True] * _NX
-            else:
-                g.append(ca.vertcat(legs(X[k]), tilt(X[k])))
-                lbg.append(leg_low)
-                ubg.append(leg_high)
-                equality += [False] * leg_low.size
-            error = cues(X[k], U[k]) - y_ref
-            cost += h * (ca.sum1(W_y * error ** 2) + ca.sum1(W_x * X[k] ** 2)
-                         + ca.sum1(W_u * U[k] ** 2))
-        cost += m.weight_jerk * ca.sumsqr(U[0] - u_prev)
-        w.append(X[N])
-        g.append(ca.vertcat(legs(X[N]), tilt(X[N]), X[N][6:]))
-        lbg.append(np.concatenate([leg_low, np.zeros(6)]))
-        ubg.append(np.concatenate([leg_high, np.zeros(6)]))
-        equality += [False] * leg_low.size + [True] * 6
-        cost += ca.sum1(W_N * X[N][:6] ** 2)
+    def _grid(self) -> int:
+        """Samples per interval of the horizon."""
+        return max(1, int(round(self.mpc.step / self.dt)))
 
-        nlp = {"x": ca.vertcat(*w), "f": cost, "g": ca.vertcat(*g),
-               "p": ca.vertcat(x_init, y_ref, u_prev, h0)}
-        options: dict[str, Any] = {"print_time": False, "error_on_fail": False}
-        if m.solver == "fatrop":
-            options.update(structure_detection="auto", equality=equality,
-                           fatrop={"print_level": 0, "max_iter": m.max_iterations,
-                                   "tol": m.tolerance, "mu_init": 1e-1})
-        else:
-            options.update(ipopt={"print_level": 0, "max_iter": m.max_iterations,
-                                  "tol": m.tolerance, "sb": "yes",
-                                  "warm_start_init_point": "yes"})
-        # SX expanded for the virtual machine; kept as calls of the stage functions (MX) for
-        # the compiler, whose generated code then holds each stage's derivatives once.
-        solver = ca.nlpsol("mpc", m.solver, nlp, dict(options, expand=not m.compiled))
-        if m.compiled:
-            solver = ca.nlpsol("mpc", m.solver, _compile(ca, solver, self.cache_dir), options)
-        self._solver = solver
-        self._lbg = np.concatenate(lbg)
-        self._ubg = np.concatenate(ubg)
-        self._n_w = int(nlp["x"].numel())
-        self._stride = _NX + _NU
+    @property
+    def _end_speed(self) -> np.ndarray:
+        """(6,): the largest velocity at the horizon's end from which the braking law's
+        deceleration ``2 v / (h + T_b)`` is within the acceleration bounds."""
+        return self._u_max * 0.5 * (self._grid() * self.dt + self.mpc.braking_time)
+
+    def _condensing(self, phase: int):
+        samples = self._grid()
+        key = (phase, self.dt)
+        found = self._condensings.get(key)
+        if found is None:
+            h = samples * self.dt
+            if self.mpc.braking_time < h * (1.0 - 1e-9):
+                raise ValueError(f"mpc.braking_time = {self.mpc.braking_time} s must be at "
+                                 f"least one interval of the horizon ({h:g} s)")
+            if len(self._condensings) > 4 * samples + 8:
+                self._condensings.clear()
+            found = self._problem.Condensing((samples - phase) * self.dt, h, self.mpc.horizon,
+                                             self._weights, self._perception_model,
+                                             self.mpc.physical_share)
+            self._condensings[key] = found
+        return found
 
     # -- running ----------------------------------------------------------------------------
 
     def reset(self) -> None:
-        """Back to rest at neutral (the fallback washout and the warm start too)."""
+        """Back to rest at neutral (the fallback washout, the plan and the perception too)."""
         self.classical.reset()
-        self._state = np.zeros(_NX)
-        self._u_prev = np.zeros(_NU)
-        self._guess = np.zeros(self._n_w)
-        self._lam_g = np.zeros(self._lbg.size)
-        self._lam_x = np.zeros(self._n_w)
+        N = self.mpc.horizon
+        self._state = np.zeros(12)
+        self._u_prev = np.zeros(6)
+        self._phase = 0
+        self._plan = np.zeros((N, 6))     # the plan (or the guess): controls over the horizon
+        self._end_velocity = np.zeros(6)  # the plan's velocity at its last node
+        self._plan_valid = False
+        self._qp.reset()
+        self._failing = 0.0               # time since the last fresh solution [s]
+        self._blend = 0.0
+        self._cue_perception.reset()
+        self._aircraft_perception.reset()
         if self.reference is not None and hasattr(self.reference, "reset"):
             self.reference.reset()
 
@@ -481,118 +448,265 @@ class MpcCueing:
         -------
         (T,) bool
         """
-        low, high, top, cos_tilt = self._bounds
+        b = self._bounds
         pose = np.atleast_2d(result.pose)
         absolute = self.platform.absolute_pose(pose)
         lengths = self.platform.inverse_kinematics(absolute)
         speeds = self.platform.leg_velocities(absolute, np.atleast_2d(result.velocity))
         angles = absolute[:, 3:]
         combined = np.arccos(np.clip(np.cos(angles[:, 0]) * np.cos(angles[:, 1]), -1.0, 1.0))
-        return (np.any((lengths <= low + length) | (lengths >= high - length), axis=-1)
-                | np.any(np.abs(speeds) >= top * (1.0 - speed), axis=-1)
-                | (combined >= math.acos(cos_tilt) - tilt))
+        return (np.any((lengths <= b.low + length) | (lengths >= b.high - length), axis=-1)
+                | np.any(np.abs(speeds) >= b.speed * (1.0 - speed), axis=-1)
+                | (combined >= math.acos(b.cos_tilt) - tilt))
 
     def scaled_reference(self, specific_force: np.ndarray,
                          angular_rate: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The aircraft's motion scaled by the washout gains, aircraft body axes.
+        """The aircraft's motion scaled by ``mpc.scale_force`` and ``mpc.scale_rate``.
 
         Parameters
         ----------
         specific_force, angular_rate : array_like, shape (..., 3)
-            ``f = a - g`` [m/s²] and ``p, q, r`` [rad/s].
+            ``f = a - g`` [m/s²] and ``p, q, r`` [rad/s], aircraft body axes.
 
         Returns
         -------
         force, rate : numpy.ndarray, shape (..., 3)
             ``K_f (f - f_rest) + f_rest`` with ``f_rest = (0, 0, -g)``, and ``K_w [p, q, r]``.
         """
-        force = np.asarray(specific_force, dtype=float)
-        rate = np.asarray(angular_rate, dtype=float)
-        return self._force_gain * (force - self._rest) + self._rest, self._rate_gain * rate
+        stacked = np.concatenate([np.asarray(specific_force, dtype=float),
+                                  np.asarray(angular_rate, dtype=float)], axis=-1)
+        scaled = self._rest + self._scale * (stacked - self._rest)
+        return scaled[..., :3], scaled[..., 3:]
 
-    def _solve(self, y_ref: np.ndarray, dt: float) -> tuple[np.ndarray | None, float, int]:
-        budget = self.mpc.budget
-        if budget == 0.0:
-            return None, 0.0, 0
-        guess = self._guess.copy()
-        guess[:_NX] = self._state
-        params = np.concatenate([self._state, y_ref, self._u_prev, [dt]])
+    def perceived(self) -> tuple[np.ndarray, np.ndarray]:
+        """The pilot's perception at the last sample, ``(cue, aircraft)``, each (6,)
+        ``[f_x, f_y, f_z, p, q, r]`` (force as deviation from rest): what
+        :func:`~hexamodel.cueing.perception.perceive` gives for the cues and for the scaled
+        aircraft motion so far (zeros before the first sample)."""
+        cue, aircraft = self._cue_perception, self._aircraft_perception
+        return (cue.output(cue.state, np.zeros(6) if cue._input is None else cue._input),
+                aircraft.output(aircraft.state,
+                                np.zeros(6) if aircraft._input is None else aircraft._input))
+
+    def _reference_now(self, force: np.ndarray, rate: np.ndarray) -> np.ndarray:
+        ref_force, ref_rate = self.scaled_reference(force, rate)
+        if self.reference is not None:
+            ref_force, ref_rate = self.reference(ref_force, ref_rate)
+        return np.concatenate([ref_force, ref_rate])
+
+    def _qp_data(self, condensing, reference: np.ndarray):
+        """The QP ``min 1/2 U'HU + g'U, lba <= A U <= uba`` at this sample."""
+        c, N = condensing, self.mpc.horizon
+        x0, plan = self._state, self._plan
+        flat = plan.reshape(-1)
+        nodes = (c.Phi_n2 @ x0 + c.G_n2 @ flat).reshape(N, 12)
+        mids = (c.Phi_m2 @ x0 + c.G_m2 @ flat).reshape(N, 12)
+        y, Yx, Yu, con, Cx, ter, Tx = self._linearise(mids, plan, nodes)
+        J = Yx @ c.G_m                                          # (N, 6, 6N)
+        index = np.arange(N)
+        J.reshape(N, 6, N, 6)[index, :, index, :] += Yu
+        J = J.reshape(6 * N, 6 * N)
+        error = (y - reference).reshape(-1)
+        z0 = (self._cue_perception.coasted() - self._aircraft_perception.coasted()).reshape(-1)
+        QJ = c.Q @ J
+        H = c.H_fixed + J.T @ QJ
+        g = J.T @ (c.P_z @ z0 + c.Q @ error - QJ @ flat) + c.K_x @ x0 + c.K_u @ self._u_prev
+        A = np.empty((self._rows, 6 * N))
+        nodes_rows = 13 * N
+        A[:nodes_rows] = (Cx @ c.G_n).reshape(nodes_rows, 6 * N)
+        A[nodes_rows:-6] = Tx @ c.G_n[-1]
+        A[-6:] = c.G_n[-1][6:]
+        shift = A[:-6] @ flat - np.concatenate([con.reshape(-1), ter])
+        free = (c.Phi_n[-1] @ x0)[6:]
+        lba = np.concatenate([self._low + shift, -self._end_speed - free])
+        uba = np.concatenate([self._high + shift, self._end_speed - free])
+        return H, g, A, lba, uba
+
+    def _solve(self, condensing, reference: np.ndarray):
+        """``(U (N, 6) or None, seconds, iterations)``."""
         start = time.perf_counter()
-        solution = self._solver(x0=guess, p=params, lbg=self._lbg, ubg=self._ubg,
-                                lam_g0=self._lam_g, lam_x0=self._lam_x)
+        H, g, A, lba, uba = self._qp_data(condensing, reference)
+        U, iterations = self._qp.solve(H, g, A, lba, uba, -self._u_bound, self._u_bound)
         elapsed = time.perf_counter() - start
-        stats = self._solver.stats()
-        iterations = int(stats.get("iter_count", 0))
-        w = np.asarray(solution["x"]).reshape(-1)
-        ok = bool(stats.get("success", False))
-        if not ok and self.mpc.accept_capped and iterations >= self.mpc.max_iterations:
-            g = np.asarray(solution["g"]).reshape(-1)
-            ok = bool(np.all(g >= self._lbg - 1e-6) and np.all(g <= self._ubg + 1e-6))
-        if not ok or not np.all(np.isfinite(w)) or (budget is not None and elapsed > budget):
+        budget = self.mpc.budget
+        if U is None or not np.all(np.isfinite(U)) or (budget is not None
+                                                        and elapsed > budget):
             return None, elapsed, iterations
-        self._guess = w
-        self._lam_g = np.asarray(solution["lam_g"]).reshape(-1)
-        self._lam_x = np.asarray(solution["lam_x"]).reshape(-1)
-        return w, elapsed, iterations
+        return U.reshape(self.mpc.horizon, 6), elapsed, iterations
 
     def step(self, specific_force: np.ndarray, angular_rate: np.ndarray,
-             dt: float | None = None) -> MpcResult:
-        """One sample: inputs of shape (3,) (aircraft body axes, SI), a result of shapes
-        (6,), (), (3,) (see :class:`MpcResult`)."""
-        if dt is not None:
+             dt: float | None = None, preview: np.ndarray | None = None) -> MpcResult:
+        """One sample.
+
+        Parameters
+        ----------
+        specific_force, angular_rate : (3,)
+            Aircraft body axes, SI.
+        dt : float, optional
+            Time since the previous sample (default: the current step, which it replaces).
+        preview : (M, 6), optional
+            ``prediction="preview"``: the aircraft's motion ``[f, omega]`` (unscaled) at the
+            next ``M`` samples.
+
+        Returns
+        -------
+        MpcResult
+            Shapes (6,), (), (3,).
+        """
+        if dt is not None and dt != self.dt:
             self.dt = _validate.positive("dt", dt)
+            self._cue_perception.set_step(self.dt)
+            self._aircraft_perception.set_step(self.dt)
         force = np.asarray(specific_force, dtype=float)
         rate = np.asarray(angular_rate, dtype=float)
         if force.shape != (3,) or rate.shape != (3,):
             raise ValueError("specific_force and angular_rate must have shape (3,)")
         classical = self.classical.step(force, rate, self.dt)
-        ref_force, ref_rate = self.scaled_reference(force, rate)
-        if self.reference is not None:
-            ref_force, ref_rate = self.reference(ref_force, ref_rate)
-        y_ref = np.concatenate([ref_force, ref_rate])
-        w, elapsed, iterations = self._solve(y_ref, self.dt)
-        if w is None:
-            pose, velocity, acceleration = (classical.pose, classical.velocity,
-                                            classical.acceleration)
-            result = classical
+        now = self._reference_now(force, rate)
+        if self.mpc.budget == 0.0:
+            return self._finish(classical, None, classical, now, 0.0, 0, 1.0, True)
+        condensing = self._condensing(self._phase)
+        future = None
+        if self.mpc.prediction == "preview":
+            if preview is None:
+                raise ValueError('mpc.prediction "preview": step() needs preview=')
+            future = self._rest + self._scale * (np.asarray(preview, float).reshape(-1, 6)
+                                                  - self._rest)
+        reference = predict(self.mpc.prediction, now, self._rest, condensing.tau,
+                            self._decay, self.dt, future)
+        plan, elapsed, iterations = self._solve(condensing, reference)
+        if plan is not None:
+            self._plan = plan
+            self._end_velocity = (condensing.Phi_n[-1] @ self._state
+                                  + condensing.G_n[-1] @ plan.reshape(-1))[6:]
+            self._plan_valid = True
+            self._failing, self._blend = 0.0, 0.0
+            return self._finish(classical, plan[0], None, now, elapsed, iterations, 0.0, False)
+        # No fresh solution: the previous plan, then a blend into the classical command.
+        self._failing += self.dt
+        if not self._plan_valid:
+            self._blend = 1.0
+        elif self._failing > self.mpc.fallback_hold + 1e-12:
+            blend = self.mpc.fallback_blend
+            self._blend = 1.0 if blend == 0.0 else min(1.0, self._blend + self.dt / blend)
+        if self._blend >= 1.0:
+            self._plan_valid = False
+            return self._finish(classical, None, classical, now, elapsed, iterations, 1.0,
+                                True)
+        return self._finish(classical, self._plan[0], classical, now, elapsed, iterations,
+                            self._blend, True)
+
+    def _finish(self, classical: CueingResult, control: np.ndarray | None,
+                other: CueingResult | None, now: np.ndarray, elapsed: float, iterations: int,
+                blend: float, fallback: bool) -> MpcResult:
+        """The command of this sample: the MPC's plan (``control`` from the current state),
+        the classical ``other``, or their blend; then the safety layer, the cues, the state,
+        the perception and the plan's shift."""
+        if control is None:
+            result = other
         else:
             pose, velocity = self._state[:6].copy(), self._state[6:].copy()
-            acceleration = w[_NX:self._stride].copy()
+            acceleration = np.asarray(control, dtype=float).copy()
             demand = WashoutOutput(pose, velocity, acceleration)
-            command = limit_command(self.platform, pose, velocity, acceleration,
-                                    self._margin, validate=False)
-            pose, velocity, acceleration = command.pose, command.velocity, command.acceleration
-            cue_force, cue_rate = pilot_cues(self.platform, pose, velocity, acceleration,
-                                             self.parameters.pilot_station)
-            result = CueingResult(demand, pose, velocity, acceleration, command.scale,
-                                  command.limited, cue_force, cue_rate)
+            if blend > 0.0:
+                pose = (1.0 - blend) * pose + blend * other.pose
+                velocity = (1.0 - blend) * velocity + blend * other.velocity
+                acceleration = (1.0 - blend) * acceleration + blend * other.acceleration
+            result = self._command(demand, pose, velocity, acceleration)
         h = self.dt
+        pose, velocity, acceleration = result.pose, result.velocity, result.acceleration
         self._state = np.concatenate([pose + h * velocity + 0.5 * h * h * acceleration,
                                       velocity + h * acceleration])
         self._u_prev = np.asarray(acceleration, dtype=float).copy()
+        cue = np.concatenate([result.cue_specific_force, result.cue_angular_rate])
+        self._cue_perception.update(cue - self._rest)
+        self._aircraft_perception.update(now - self._rest)
+        self._advance()
         return MpcResult(**{f.name: getattr(result, f.name)
                             for f in dataclasses.fields(CueingResult)},
-                         fallback=np.asarray(w is None), solve_time=np.asarray(elapsed),
-                         iterations=np.asarray(iterations))
+                         fallback=np.asarray(fallback), solve_time=np.asarray(elapsed),
+                         iterations=np.asarray(iterations), blend=np.asarray(blend))
 
-    def run(self, specific_force: np.ndarray, angular_rate: np.ndarray) -> MpcResult:
+    def _command(self, demand: WashoutOutput, pose: np.ndarray, velocity: np.ndarray,
+                 acceleration: np.ndarray) -> CueingResult:
+        """The safety layer and the cues of a command: in C where the classical washout runs
+        in C (the same functions, checked against numpy when it was built), else numpy."""
+        compiled = self.classical._compiled
+        if compiled is None:
+            command = limit_command(self.platform, pose, velocity, acceleration,
+                                    self._margin, validate=False)
+            cue_force, cue_rate = pilot_cues(self.platform, command.pose, command.velocity,
+                                             command.acceleration,
+                                             self.parameters.pilot_station)
+            return CueingResult(demand, command.pose, command.velocity,
+                                command.acceleration, command.scale, command.limited,
+                                cue_force, cue_rate)
+        limited, scale = compiled.limit(np.concatenate([pose, velocity, acceleration]))
+        cue = compiled.cues(limited)
+        return CueingResult(demand, limited[:6], limited[6:12], limited[12:],
+                            np.asarray(scale), np.asarray(scale < 1.0), cue[:3], cue[3:])
+
+    def _advance(self) -> None:
+        """One sample on along the grid; at a grid point the plan moves on one interval and
+        the braking law is appended (the shifted plan of the terminal condition)."""
+        self._phase += 1
+        samples = self._grid()
+        if self._phase < samples:
+            return
+        self._phase = 0
+        h, brake = samples * self.dt, self.mpc.braking_time
+        appended = -2.0 * self._end_velocity / (h + brake)
+        self._plan = np.vstack([self._plan[1:], appended[None, :]])
+        self._end_velocity = self._end_velocity * (brake - h) / (brake + h)
+
+    def run(self, specific_force: np.ndarray, angular_rate: np.ndarray,
+            progress: Callable[[int, int], object] | None = None) -> MpcResult:
         """A series: inputs of shape (T, 3), time first, at the step ``dt``; :meth:`step`
-        applied in turn, continuing from the current state. Shapes of :class:`MpcResult`."""
+        applied in turn, continuing from the current state (``"preview"``: each sample
+        previews the rest of the series). ``progress(done, total)`` is called now and then
+        and at the end. Shapes of :class:`MpcResult`."""
         force = np.asarray(specific_force, dtype=float)
         rate = np.asarray(angular_rate, dtype=float)
         if force.ndim != 2 or force.shape[1] != 3 or rate.shape != force.shape:
             raise ValueError(
                 f"specific_force and angular_rate must both have shape (T, 3), got "
                 f"{force.shape} and {rate.shape}")
-        samples = [self.step(force[k], rate[k]) for k in range(force.shape[0])]
+        total = force.shape[0]
+        motion = np.concatenate([force, rate], axis=1)
+        ahead = int(math.ceil(self.mpc.horizon * self._grid() + 1))
+        every = max(1, total // 200)
+        samples = []
+        with _one_blas_thread():
+            for k in range(total):
+                preview = (motion[k + 1:k + 1 + ahead] if self.mpc.prediction == "preview"
+                           else None)
+                samples.append(self.step(force[k], rate[k], preview=preview))
+                if progress is not None and ((k + 1) % every == 0 or k + 1 == total):
+                    progress(k + 1, total)
+        if progress is not None and total == 0:
+            progress(0, 0)
         return _stack(samples)
+
+
+@contextlib.contextmanager
+def _one_blas_thread():
+    """BLAS on one thread while the MPC runs: its matrices are small, and threads that wait
+    on a loaded machine cost more than they give."""
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:  # pragma: no cover - threadpoolctl comes with the mpc extra
+        yield
+        return
+    with threadpool_limits(limits=1, user_api="blas"):
+        yield
 
 
 def _stack(samples: list[MpcResult]) -> MpcResult:
     """Time-first arrays from one-sample results."""
+    if not samples:
+        raise ValueError("run: no samples")
     demand = WashoutOutput(*(np.array([getattr(s.demand, name) for s in samples])
                              for name in ("pose", "velocity", "acceleration")))
     fields = {f.name: np.array([getattr(s, f.name) for s in samples])
               for f in dataclasses.fields(MpcResult) if f.name != "demand"}
     return MpcResult(demand=demand, **fields)
-

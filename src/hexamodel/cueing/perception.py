@@ -254,3 +254,24 @@ def score_cues(aircraft: Perceived, cue: Perceived, dt: float,
                                float(np.count_nonzero(false) * dt))
         normalised.append(rms / max(float(np.sqrt(np.mean(ai**2))), thresholds[i]))
     return CueScore(float(np.mean(normalised)), axes)
+
+
+def state_space(parameters: PerceptionParameters | None = None):
+    """The continuous state-space models ``(A, B, C, D)`` of one axis of each organ.
+
+    The same systems :func:`perceive` discretises (its input is the deviation from rest), for
+    a caller that builds them into a model of its own (the MPC's perceived-cue tracking).
+
+    Parameters
+    ----------
+    parameters : PerceptionParameters, optional
+
+    Returns
+    -------
+    otolith, canal : tuple
+        Each ``(A (2, 2), B (2, 1), C (1, 2), D float)``: specific force [m/s²] in, perceived
+        specific force out (otoliths); angular rate [rad/s] in, perceived rate out (canals).
+    """
+    p = PerceptionParameters() if parameters is None else parameters
+    return tuple(tuple(np.array(m, dtype=float) if i < 3 else float(m)
+                       for i, m in enumerate(system)) for system in _channels(p))

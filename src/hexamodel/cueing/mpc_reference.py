@@ -1,0 +1,145 @@
+"""What the MPC tracks: the aircraft's motion predicted over the horizon, and what is perceived.
+
+numpy only (no CasADi): :mod:`hexamodel.cueing.mpc` calls these once per sample.
+
+**Prediction** (:func:`predict`) of the aircraft's motion, scaled by the MPC's own gains, at
+the times ``tau`` ahead (s):
+
+- ``"hold"``: today's value held, ``r(tau) = r(0)``;
+- ``"decay"``: today's deviation from rest decays exponentially, ``r(tau) = rest + (r(0) -
+  rest) exp(-tau / T)`` (``T`` per kind: specific force, angular rate), what a piloted
+  flight allows: a manoeuvre's force and rate do not last, and the pilot returns toward
+  1 g and level flight;
+- ``"preview"``: the known future of a recorded or replayed flight, linearly interpolated
+  between its samples and held past its end (the upper bound of what prediction can give).
+
+**Perception** (:class:`PerceptionState`): the otolith and canal filters of
+:mod:`hexamodel.cueing.perception`, advanced one sample at a time exactly as
+:func:`~hexamodel.cueing.perception.perceive` advances them (first-order hold at the sampling
+step, steady state for the first sample), so that the MPC knows where the pilot's perception of
+the cues and of the aircraft stands when it plans the next ones.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hexamodel.cueing.discretisation import first_order_hold
+from hexamodel.cueing.perception import PerceptionParameters, state_space
+
+#: Prediction modes of the reference.
+PREDICTIONS = ("hold", "decay", "preview")
+
+
+def predict(mode: str, now: np.ndarray, rest: np.ndarray, tau: np.ndarray,
+            time_constant: np.ndarray, dt: float,
+            preview: np.ndarray | None = None) -> np.ndarray:
+    """The reference at ``tau`` ahead.
+
+    Parameters
+    ----------
+    mode : {"hold", "decay", "preview"}
+    now : (6,)
+        Today's scaled reference ``[f_x, f_y, f_z, p, q, r]``.
+    rest : (6,)
+        Its value at rest ``[0, 0, -g, 0, 0, 0]``.
+    tau : (N,)
+        Times ahead [s], >= 0.
+    time_constant : (6,)
+        ``"decay"``'s time constants [s], > 0.
+    dt : float
+        ``preview``'s sampling step [s].
+    preview : (M, 6), optional
+        ``"preview"``: the scaled reference at the next ``M`` samples (``dt``, ``2 dt``, ...
+        ahead); with ``M = 0`` today's value is held.
+
+    Returns
+    -------
+    (N, 6)
+    """
+    tau = np.asarray(tau, dtype=float)
+    if mode == "hold":
+        return np.tile(now, (tau.size, 1))
+    if mode == "decay":
+        return rest + (now - rest) * np.exp(-tau[:, None] / time_constant)
+    if mode != "preview":
+        raise ValueError(f"prediction must be one of {PREDICTIONS}, got {mode!r}")
+    if preview is None:
+        raise ValueError('prediction "preview" needs the future of the flight (run() has it; '
+                         'step() takes preview=)')
+    samples = np.vstack([now[None, :], np.asarray(preview, dtype=float).reshape(-1, 6)])
+    position = np.clip(tau / dt, 0.0, samples.shape[0] - 1.0)
+    below = np.floor(position).astype(int)
+    above = np.minimum(below + 1, samples.shape[0] - 1)
+    weight = (position - below)[:, None]
+    return (1.0 - weight) * samples[below] + weight * samples[above]
+
+
+class PerceptionState:
+    """Otolith (force axes) and canal (rate axes) filter states, one sample at a time.
+
+    Parameters
+    ----------
+    dt : float
+        Sampling step [s].
+    parameters : PerceptionParameters, optional
+
+    Attributes
+    ----------
+    state : (6, 2)
+        Per axis ``f_x, f_y, f_z, p, q, r`` the two filter states (zero before the first
+        sample).
+    """
+
+    def __init__(self, dt: float, parameters: PerceptionParameters | None = None) -> None:
+        self.systems = state_space(parameters)
+        otolith, canal = self.systems
+        self._A = np.array([otolith[0]] * 3 + [canal[0]] * 3)          # (6, 2, 2)
+        self._B = np.array([otolith[1][:, 0]] * 3 + [canal[1][:, 0]] * 3)  # (6, 2)
+        self._C = np.array([otolith[2][0]] * 3 + [canal[2][0]] * 3)    # (6, 2)
+        self._D = np.array([otolith[3]] * 3 + [canal[3]] * 3)           # (6,)
+        self.dt = None
+        self.set_step(dt)
+        self.reset()
+
+    def set_step(self, dt: float) -> None:
+        """Discretise at ``dt`` (the next :meth:`update` spans ``dt``)."""
+        if dt == self.dt:
+            return
+        self.dt = dt
+        holds = [first_order_hold(A, B[:, None], dt) for A, B in zip(self._A, self._B,
+                                                                     strict=True)]
+        self._Phi = np.array([h[0] for h in holds])
+        self._Gamma0 = np.array([h[1][:, 0] for h in holds])
+        self._Gamma1 = np.array([h[2][:, 0] for h in holds])
+
+    def reset(self) -> None:
+        """Before the first sample."""
+        self.state = np.zeros((6, 2))
+        self._input: np.ndarray | None = None
+
+    def coasted(self) -> np.ndarray:
+        """(6, 2): the state one step on with the input held at the last sample's (zero-order
+        hold; the state itself before the first sample)."""
+        if self._input is None:
+            return self.state.copy()
+        return (np.einsum("aij,aj->ai", self._Phi, self.state)
+                + self._Gamma0 * self._input[:, None])
+
+    def update(self, deviation: np.ndarray) -> np.ndarray:
+        """Advance to the sample whose input (deviation from rest, (6,)) is ``deviation``;
+        returns the perceived signal (6,), :func:`perceive`'s at that sample."""
+        u = np.asarray(deviation, dtype=float)
+        if self._input is None:
+            # steady state for the first input: A x + B u = 0
+            self.state = -np.linalg.solve(self._A, (self._B * u[:, None])[..., None])[..., 0]
+        else:
+            self.state = (np.einsum("aij,aj->ai", self._Phi, self.state)
+                          + self._Gamma0 * self._input[:, None]
+                          + self._Gamma1 * (u - self._input)[:, None])
+        self._input = u.copy()
+        return self.output(self.state, u)
+
+    def output(self, state: np.ndarray, deviation: np.ndarray) -> np.ndarray:
+        """``C x + D u`` per axis, (6,)."""
+        return np.einsum("ai,ai->a", self._C, state) + self._D * deviation
