@@ -363,7 +363,7 @@ class MpcCueing:
         self._linearise = (problem.CompiledEvaluator(ca, function, m.horizon, self.cache_dir)
                            if m.compiled else problem.Evaluator(function, m.horizon))
         N = m.horizon
-        self._rows = problem.NODE_ROWS * N + problem.TERMINAL_ROWS + problem.NU
+        self._rows = problem.NODE_ROWS * (N + 1) + problem.TERMINAL_ROWS + problem.NU
         self._qp = qp_solver(m.solver, problem.NU * N, self._rows, m.max_iterations,
                              m.tolerance)
         self._weights = problem.Weights(
@@ -374,7 +374,7 @@ class MpcCueing:
             m.weight_terminal * np.array(m.weight_position + m.weight_attitude),
             m.weight_jerk)
         node_low, node_high = self._bounds.node()
-        points = N + len(problem.BRAKING_POINTS)
+        points = N + 1 + len(problem.BRAKING_POINTS)
         self._low, self._high = np.tile(node_low, points), np.tile(node_high, points)
         self._u_bound = np.tile(self._u_max, N)
         self._perception_model = None
@@ -407,7 +407,7 @@ class MpcCueing:
                 self._condensings.clear()
             found = self._problem.Condensing((samples - phase) * self.dt, h, self.mpc.horizon,
                                              self._weights, self._perception_model,
-                                             self.mpc.physical_share)
+                                             self.mpc.physical_share, self.dt)
             self._condensings[key] = found
         return found
 
@@ -499,7 +499,7 @@ class MpcCueing:
         c, N = condensing, self.mpc.horizon
         x0, plan = self._state, self._plan
         flat = plan.reshape(-1)
-        nodes = (c.Phi_n2 @ x0 + c.G_n2 @ flat).reshape(N, 12)
+        nodes = (c.Phi_c2 @ x0 + c.G_c2 @ flat).reshape(N + 1, 12)
         mids = (c.Phi_m2 @ x0 + c.G_m2 @ flat).reshape(N, 12)
         y, Yx, Yu, con, Cx, ter, Tx = self._linearise(mids, plan, nodes)
         J = Yx @ c.G_m                                          # (N, 6, 6N)
@@ -512,8 +512,8 @@ class MpcCueing:
         H = c.H_fixed + J.T @ QJ
         g = J.T @ (c.P_z @ z0 + c.Q @ error - QJ @ flat) + c.K_x @ x0 + c.K_u @ self._u_prev
         A = np.empty((self._rows, 6 * N))
-        nodes_rows = 13 * N
-        A[:nodes_rows] = (Cx @ c.G_n).reshape(nodes_rows, 6 * N)
+        nodes_rows = 13 * (N + 1)
+        A[:nodes_rows] = (Cx @ c.G_c).reshape(nodes_rows, 6 * N)
         A[nodes_rows:-6] = Tx @ c.G_n[-1]
         A[-6:] = c.G_n[-1][6:]
         shift = A[:-6] @ flat - np.concatenate([con.reshape(-1), ter])

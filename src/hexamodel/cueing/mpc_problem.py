@@ -39,7 +39,7 @@ if TYPE_CHECKING:
     from hexamodel.model.platform import Platform
 
 NX, NU, NY = 12, 6, 6          # state [q, q'], control q'', cue [f, omega]
-NODE_ROWS = 13                 # per node: 6 leg lengths, 6 leg speeds, the combined tilt
+NODE_ROWS = 13                 # per point: 6 leg lengths, 6 leg speeds, the combined tilt
 #: The braking segment's points checked by the terminal condition (fractions of the way to
 #: the stopping point).
 BRAKING_POINTS = (0.5, 1.0)
@@ -129,10 +129,11 @@ def linearisation(ca: Any, platform: Platform, station: np.ndarray, horizon: int
                   braking_time: float) -> Any:
     """The CasADi function of all stage linearisations, one call per sample.
 
-    ``linearise(XM (12, N), U (6, N), XN (12, N)) -> (y (6, N), Yx (6, 12 N), Yu (6, 6 N),
-    c (13, N), Cx (13, 12 N), t (26, 1), Tx (26, 12))``: the cues at the intervals'
-    midpoints ``XM`` with their Jacobians, the constraints at the nodes ``XN`` (after the
-    current one) with theirs, and the terminal condition at the last node: the constraints at
+    ``linearise(XM (12, N), U (6, N), XN (12, N + 1)) -> (y (6, N), Yx (6, 12 N),
+    Yu (6, 6 N), c (13, N + 1), Cx (13, 12 (N + 1)), t (26, 1), Tx (26, 12))``: the cues at
+    the intervals' midpoints ``XM`` with their Jacobians, the constraints at the points ``XN``
+    (the nodes after the current one, then the next sample's state) with theirs, and the
+    terminal condition at the last node: the constraints at
     the braking segment's points ``q + s v T_b / 2`` (``s`` in :data:`BRAKING_POINTS`)
     moving at ``v``.
     """
@@ -148,9 +149,9 @@ def linearisation(ca: Any, platform: Platform, station: np.ndarray, horizon: int
     terminal = ca.Function("terminal", [x], [t, ca.jacobian(t, x)])
     XM = ca.MX.sym("XM", NX, horizon)
     U = ca.MX.sym("U", NU, horizon)
-    XN = ca.MX.sym("XN", NX, horizon)
+    XN = ca.MX.sym("XN", NX, horizon + 1)
     ys = stage.map(horizon)(XM, U)
-    cs = node.map(horizon)(XN)
+    cs = node.map(horizon + 1)(XN)
     ts = terminal(XN[:, horizon - 1])
     outputs = [ca.densify(v) for v in (*ys, *cs, *ts)]
     return ca.Function("linearise", [XM, U, XN], outputs,
@@ -160,9 +161,9 @@ def linearisation(ca: Any, platform: Platform, station: np.ndarray, horizon: int
 class Evaluator:
     """:func:`linearisation`'s function evaluated on numpy arrays, outputs per stage.
 
-    ``evaluator(XM (N, 12), U (N, 6), XN (N, 12))`` (stage-major rows, i.e. the
+    ``evaluator(XM (N, 12), U (N, 6), XN (N + 1, 12))`` (stage-major rows, i.e. the
     function's column-major inputs) returns ``y (N, 6), Yx (N, 6, 12), Yu (N, 6, 6),
-    c (N, 13), Cx (N, 13, 12), t (26,), Tx (26, 12)``. Evaluated by CasADi's virtual machine
+    c (N + 1, 13), Cx (N + 1, 13, 12), t (26,), Tx (26, 12)``. Evaluated by CasADi's virtual machine
     (this class), or by the compiled C code (:class:`CompiledEvaluator`).
     """
 
@@ -180,8 +181,8 @@ def _per_stage(flat: list, N: int) -> tuple:
     y, Yx, Yu, c, Cx, t, Tx = flat
     T = TERMINAL_ROWS
     return (y.reshape(N, NY), Yx.reshape(N, NX, NY).transpose(0, 2, 1),
-            Yu.reshape(N, NU, NY).transpose(0, 2, 1), c.reshape(N, NODE_ROWS),
-            Cx.reshape(N, NX, NODE_ROWS).transpose(0, 2, 1), t.reshape(T),
+            Yu.reshape(N, NU, NY).transpose(0, 2, 1), c.reshape(N + 1, NODE_ROWS),
+            Cx.reshape(N + 1, NX, NODE_ROWS).transpose(0, 2, 1), t.reshape(T),
             Tx.reshape(NX, T).T)
 
 
@@ -229,7 +230,7 @@ class CompiledEvaluator(Evaluator):
         self._iw = np.zeros(max(n_iw, 1), dtype=np.int64)
         self._w = np.zeros(max(n_w, 1))
         self._inputs = [np.zeros((horizon, NX)), np.zeros((horizon, NU)),
-                        np.zeros((horizon, NX))]
+                        np.zeros((horizon + 1, NX))]
         self._outputs = [np.zeros(function.nnz_out(i)) for i in range(function.n_out())]
         self._arg = (ctypes.c_void_p * max(n_arg, 3))(
             *[a.ctypes.data for a in self._inputs])
@@ -294,6 +295,9 @@ class Condensing:
         Nodes 1..N: ``x_k = Phi_n[k-1] x0 + G_n[k-1] U``.
     Phi_m, G_m : (N, 12, 12), (N, 12, 6 N)
         The intervals' midpoints likewise.
+    Phi_c, G_c : (N + 1, 12, 12), (N + 1, 12, 6 N)
+        The points whose constraints are checked: the nodes 1..N, then the next sample's
+        state (or the middle of the second interval when the next sample is node 1).
     tau : (N,)
         The midpoints' times ahead [s].
     M_z, M_e : (6 N or 12 N, 12), (6 N or 12 N, 6 N)
@@ -311,7 +315,8 @@ class Condensing:
     """
 
     def __init__(self, h0: float, h: float, horizon: int, weights: Weights,
-                 perception: tuple | None = None, physical_share: float = 1.0) -> None:
+                 perception: tuple | None = None, physical_share: float = 1.0,
+                 sample: float | None = None) -> None:
         N = horizon
         n = NU * N
         steps = np.array([h0] + [h] * (N - 1))
@@ -335,6 +340,14 @@ class Condensing:
             G[:, columns] += B
             self.Phi_n[k] = Phi
             self.G_n[k] = G
+        # the points whose constraints are checked: the nodes, then the next sample (or,
+        # when that is the first node, the middle of the second interval)
+        sample = h0 if sample is None else sample
+        check = sample if sample < h0 * (1.0 - 1e-9) else h0 + 0.5 * h
+        Phi_s, G_s = self._state_at(check, steps)
+        self.Phi_c = np.concatenate([self.Phi_n, Phi_s[None]])
+        self.G_c = np.concatenate([self.G_n, G_s[None]])
+        self.Phi_c2, self.G_c2 = self.Phi_c.reshape(-1, NX), self.G_c.reshape(-1, n)
         self.Phi_n2, self.G_n2 = self.Phi_n.reshape(N * NX, NX), self.G_n.reshape(N * NX, n)
         self.Phi_m2, self.G_m2 = self.Phi_m.reshape(N * NX, NX), self.G_m.reshape(N * NX, n)
         track_sqrt = np.sqrt(np.repeat(steps, NY) * np.tile(weights.y, N))
@@ -361,6 +374,20 @@ class Condensing:
         self.H_fixed[np.diag_indices(NU)] += weights.jerk
         self.K_u = np.zeros((n, NU))
         self.K_u[:NU] = -weights.jerk * np.eye(NU)
+
+    @staticmethod
+    def _state_at(t: float, steps: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(Phi, G)`` of the state at ``t`` [s] ahead (within the horizon)."""
+        Phi, G = np.eye(NX), np.zeros((NX, NU * steps.size))
+        for k, hk in enumerate(steps):
+            span = min(hk, t)
+            A, B = _double_integrator(span)
+            Phi, G = A @ Phi, A @ G
+            G[:, NU * k:NU * (k + 1)] += B
+            t -= span
+            if t <= 0.0:
+                break
+        return Phi, G
 
     @staticmethod
     def _error_maps(steps: np.ndarray, perception: tuple):

@@ -5,11 +5,14 @@ warm started from the previous sample's solution, and says whether it converged.
 maintained libraries installed with the ``mpc`` extra and called on numpy arrays directly:
 
 - ``"daqp"``: DAQP, a dual active-set method for dense QPs (Arnström, Bemporad, Axehill),
-  warm started with the previous active set;
+  warm started with the previous active set; the general constraints (legs, tilt, terminal
+  condition) are soft, their squared violation weighted by ``1 / RHO_SOFT``, so that a
+  linearisation error of a fraction of a millimetre never makes the QP infeasible (the
+  acceleration bounds stay hard);
 - ``"proxqp"``: ProxQP of proxsuite (dense backend), a proximal augmented-Lagrangian method,
-  warm started with the previous primal and dual solution;
+  warm started with the previous primal and dual solution (hard constraints);
 - ``"piqp"``: PIQP (dense), a proximal interior-point method (no warm start: interior-point
-  methods do not profit from one).
+  methods do not profit from one; hard constraints).
 """
 
 from __future__ import annotations
@@ -46,20 +49,37 @@ class Daqp(QpSolver):
         self._daqp = _import("daqp", "daqp")
         super().__init__(*args)
 
+    #: DAQP's constraint flags: active, at the lower bound, soft.
+    ACTIVE, LOWER, SOFT = 1, 2, 8
+    #: The inverse weight of a soft constraint's squared violation.
+    RHO_SOFT = 1e-8
+
     def reset(self) -> None:
-        self._sense = np.zeros(self.variables + self.rows, dtype=np.int32)
+        self._soft = np.zeros(self.variables + self.rows, dtype=np.int32)
+        self._soft[self.variables:] = self.SOFT
+        self._sense = self._soft.copy()
 
     def solve(self, H, g, A, lba, uba, lbx, ubx):
         upper = np.concatenate([ubx, uba])
         lower = np.concatenate([lbx, lba])
-        x, _, flag, info = self._daqp.solve(
-            H, g, A, upper, lower, self._sense, primal_tol=self.tolerance,
-            iter_limit=self.max_iterations)
-        if flag < 1:
+        iterations = 0
+        for attempt in range(2):  # warm (the last active set), then cold if that failed
+            x, _, flag, info = self._daqp.solve(
+                H, g, A, upper, lower, self._sense.copy(), primal_tol=self.tolerance,
+                iter_limit=self.max_iterations, rho_soft=self.RHO_SOFT)
+            iterations += int(info.get("iterations", 0))
+            x = np.asarray(x)
+            if flag >= 1 and np.all(np.isfinite(x)):
+                lam = np.asarray(info["lam"])
+                self._sense = self._soft | np.where(
+                    lam > 0.0, self.ACTIVE, np.where(lam < 0.0, self.ACTIVE | self.LOWER, 0)
+                ).astype(np.int32)
+                return x, iterations
+            if np.array_equal(self._sense, self._soft):
+                break
             self.reset()
-            return None, int(info.get("iterations", 0))
-        self._sense = (np.asarray(info["lam"]) != 0.0).astype(np.int32)
-        return np.asarray(x), int(info.get("iterations", 0))
+        self.reset()
+        return None, iterations
 
 
 class Proxqp(QpSolver):
