@@ -1,8 +1,9 @@
-"""Model-predictive motion cueing: constraints, tilt tracking, the fallback watchdog, step = run.
+"""Model-predictive motion cueing: constraints and recursive feasibility, the reference's
+prediction modes, perceived-cue tracking, the no-jump fallback, the watchdog, step = run.
 
-The solves use CasADi's virtual machine (``compiled=False``) and no time budget
-(``budget=None``), so every result here is deterministic; timing is measured by
-``benchmarks/mpc_solve.py``, not tested.
+The stage linearisations are compiled once per test session into a temporary cache (seconds),
+except where the virtual machine's path is the point; no time budget (``budget=None``), so
+every result is deterministic. Timing is measured by ``benchmarks/mpc_realtime.py``.
 """
 
 import dataclasses
@@ -11,39 +12,87 @@ import numpy as np
 import pytest
 
 pytest.importorskip("casadi")
+pytest.importorskip("daqp")
 
 from hexamodel import MotionCueing, WashoutParameters  # noqa: E402
 from hexamodel.cueing.mpc import MpcCueing, MpcParameters, MpcResult  # noqa: E402
+from hexamodel.cueing.mpc_reference import predict  # noqa: E402
+from hexamodel.cueing.perception import perceive  # noqa: E402
 
 G = 9.80665
 REST = np.array([0.0, 0.0, -G])
+REST6 = np.array([0.0, 0.0, -G, 0.0, 0.0, 0.0])
 DT = 0.01
-OFFLINE = MpcParameters(budget=None)
+OFFLINE = MpcParameters(budget=None, compiled=True)
+
+
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory):
+    return tmp_path_factory.mktemp("mpc-cache")
+
+
+def make(platform, cache, washout=None, **changes):
+    return MpcCueing(platform, washout, dt=DT, mpc=dataclasses.replace(OFFLINE, **changes),
+                     cache_dir=cache)
 
 
 def constant_input(n, force=REST, rate=(0.0, 0.0, 0.0)):
     return np.tile(np.asarray(force, float), (n, 1)), np.tile(np.asarray(rate, float), (n, 1))
 
 
-@pytest.fixture(scope="module")
-def cueing(platform):
-    return MpcCueing(platform, dt=DT, mpc=OFFLINE)
-
-
-def test_aggressive_input_keeps_every_leg_inside_its_stroke_and_speed(platform):
+def aggressive_input(n=250):
     # 0.6 g surge, 0.5 g sway, 0.4 g heave and 30-40 deg/s of rotation, held for 1.5 s, then
     # released, all of it to be reproduced: far more than 0.6 m of stroke can give.
-    n = 250
     force, rate = constant_input(n, REST + [6.0, -5.0, 4.0], (0.6, -0.5, 0.7))
     force[150:], rate[150:] = REST, 0.0
-    full = WashoutParameters(**{f"gain_{axis}": 1.0 for axis in
-                                ("x", "y", "z", "roll", "pitch", "yaw")})
-    result = MpcCueing(platform, full, dt=DT, mpc=OFFLINE).run(force, rate)
-    assert not result.fallback.any()
-    assert not result.limited.any()  # the safety layer never had to act
-    absolute = platform.absolute_pose(result.pose)
+    return force, rate
+
+
+FULL = WashoutParameters(**{f"gain_{axis}": 1.0 for axis in
+                            ("x", "y", "z", "roll", "pitch", "yaw")})
+
+
+def constraint_excess(platform, cueing, state, velocity=None):
+    """How far [m, m/s, rad] the core's legs and tilt at ``state`` (..., 12) are beyond the
+    MPC's bounds (<= 0 inside), moving at ``velocity`` (default the state's)."""
+    b = cueing._bounds
+    pose, speed = state[..., :6], state[..., 6:] if velocity is None else velocity
+    absolute = platform.absolute_pose(pose)
     lengths = platform.inverse_kinematics(absolute)
-    speeds = platform.leg_velocities(absolute, result.velocity)
+    speeds = platform.leg_velocities(absolute, speed)
+    tilt = np.arccos(np.clip(np.cos(absolute[..., 3]) * np.cos(absolute[..., 4]), -1, 1))
+    return max(float(np.max(b.low - lengths)), float(np.max(lengths - b.high)),
+               float(np.max(np.abs(speeds) - b.speed)),
+               float(np.max(tilt - np.arccos(b.cos_tilt))))
+
+
+def test_aggressive_input_every_solve_feasible_and_the_shifted_plan_feasible_next(platform,
+                                                                                 cache):
+    force, rate = aggressive_input()
+    cueing = make(platform, cache, FULL)
+    m = cueing.mpc
+    worst_plan, results = -np.inf, []
+    for k in range(force.shape[0]):
+        results.append(cueing.step(force[k], rate[k]))
+        assert not results[-1].fallback, f"sample {k}: no feasible solution"
+        # The shifted plan the next sample starts from satisfies that sample's constraints:
+        # at its nodes, and on the terminal condition's braking segment from its last node.
+        plan = cueing.plan()
+        q, v = plan.state[-1, :6], plan.state[-1, 6:]
+        braking = np.array([np.concatenate([q + s * 0.5 * m.braking_time * v, v])
+                            for s in (0.5, 1.0)])
+        worst_plan = max(worst_plan, constraint_excess(platform, cueing, plan.state[1:]),
+                         constraint_excess(platform, cueing, braking))
+        assert np.all(np.abs(plan.control) <= np.tile(cueing._u_max, (m.horizon, 1)) * 1.000001)
+    # Up to the linearisation's error, which the backoff absorbs before the safety margin.
+    assert worst_plan <= m.backoff
+    pose = np.array([r.pose for r in results])
+    velocity = np.array([r.velocity for r in results])
+    acceleration = np.array([r.acceleration for r in results])
+    assert not any(r.limited for r in results)  # the safety layer never had to act
+    absolute = platform.absolute_pose(pose)
+    lengths = platform.inverse_kinematics(absolute)
+    speeds = platform.leg_velocities(absolute, velocity)
     margin = WashoutParameters().stroke_margin
     assert lengths.min() >= platform.actuator.min_length + margin
     assert lengths.max() <= platform.actuator.max_length - margin
@@ -51,43 +100,172 @@ def test_aggressive_input_keeps_every_leg_inside_its_stroke_and_speed(platform):
     # The constraints were active (else this test would prove nothing).
     room = np.minimum(lengths - platform.actuator.min_length,
                       platform.actuator.max_length - lengths)
-    assert (room.min() < margin + 0.002
-            or np.abs(speeds).max() > 0.95 * platform.actuator.max_velocity)
+    assert room.min() < margin + m.backoff + 1e-3
     # The command is the double integrator of its acceleration, sample to sample.
-    np.testing.assert_allclose(
-        result.pose[1:], result.pose[:-1] + DT * result.velocity[:-1]
-        + 0.5 * DT**2 * result.acceleration[:-1], atol=1e-12)
-    np.testing.assert_allclose(result.velocity[1:],
-                               result.velocity[:-1] + DT * result.acceleration[:-1], atol=1e-12)
+    np.testing.assert_allclose(pose[1:], pose[:-1] + DT * velocity[:-1]
+                               + 0.5 * DT**2 * acceleration[:-1], atol=1e-12)
+    np.testing.assert_allclose(velocity[1:], velocity[:-1] + DT * acceleration[:-1],
+                               atol=1e-12)
 
 
-def test_sustained_small_force_is_given_by_tilt_at_the_scaled_level(cueing):
-    # 0.5 m/s^2 forward (body x), half of it to be reproduced: 0.25 m/s^2, sustained, which a
-    # platform of finite stroke can only give by pitching the cab (gravity through R^T).
+def test_sustained_small_force_is_given_by_tilt_at_the_scaled_level(platform, cache):
+    # 0.5 m/s^2 forward (body x), half of it to be reproduced, held: a platform of finite
+    # stroke can only give it by pitching the cab (gravity through R^T).
     n = 1200
     force, rate = constant_input(n, REST + [0.5, 0.0, 0.0])
-    cueing.reset()
-    result = cueing.run(force, rate)
-    target = WashoutParameters().gain_x * 0.5
+    result = make(platform, cache, prediction="hold", tracking="physical",
+                  scale_force=0.5).run(force, rate)
+    target = 0.25
     tail = slice(n - 100, n)
     np.testing.assert_allclose(result.cue_specific_force[tail, 0], target, atol=0.01 * target)
     np.testing.assert_allclose(result.cue_specific_force[tail, 1], 0.0, atol=1e-6)
-    # ... by tilt, not by acceleration: the platform is back at rest near neutral, pitched.
     assert np.abs(result.velocity[tail]).max() < 1e-3
     assert np.abs(result.pose[tail, :3]).max() < 0.01
     pitch = -np.arcsin(target / G)  # platform pitch is negative nose up
     np.testing.assert_allclose(result.pose[tail, 4], pitch, atol=0.02 * abs(pitch))
 
 
-def test_budget_zero_falls_back_on_every_sample_to_the_classical_washout(platform):
+def test_predictions_hold_decay_and_preview_are_what_they_say():
+    now = REST6 + [1.0, -2.0, 0.5, 0.1, 0.0, -0.2]
+    tau = np.array([0.0, 0.05, 0.2, 1.0, 3.0])
+    constant = np.array([0.5, 0.5, 0.5, 0.25, 0.25, 0.25])
+    np.testing.assert_array_equal(predict("hold", now, REST6, tau, constant, DT),
+                                  np.tile(now, (5, 1)))
+    decay = predict("decay", now, REST6, tau, constant, DT)
+    for i, t in enumerate(tau):  # r(t) = rest + (r(0) - rest) exp(-t / T), per axis
+        np.testing.assert_allclose(decay[i], REST6 + (now - REST6) * np.exp(-t / constant),
+                                   rtol=1e-14)
+    future = REST6 + np.outer(np.arange(1, 11), [1.0, 0, 0, 0, 0, 0.01])  # a ramp
+    preview = predict("preview", now, REST6, np.array([0.0, 0.025, 0.05, 0.5]), constant,
+                      DT, future)
+    np.testing.assert_allclose(preview[1], 0.5 * (future[1] + future[2]))  # between samples
+    np.testing.assert_allclose(preview[2], future[4])
+    np.testing.assert_allclose(preview[3], future[-1])  # held past its end
+    np.testing.assert_array_equal(preview[0], now)
+    with pytest.raises(ValueError, match="preview"):
+        predict("preview", now, REST6, tau, constant, DT)
+
+
+def test_preview_of_a_step_gives_an_onset_before_the_step(platform, cache):
+    # A surge step at sample 100: only the preview knows it is coming.
+    n = 140
+    force, rate = constant_input(n)
+    force[100:, 0] = 2.0
+    early = {}
+    for prediction in ("hold", "decay", "preview"):
+        result = make(platform, cache, prediction=prediction).run(force, rate)
+        early[prediction] = np.abs(result.cue_specific_force[:100, 0]).max()
+        assert not result.fallback.any()
+    assert early["hold"] == 0.0 and early["decay"] == 0.0  # nothing to cue before the step
+    assert early["preview"] > 0.05  # m/s^2: the platform moves before the step
+
+
+def test_preview_in_step_is_the_same_as_run(platform, cache):
+    t = np.arange(60) * DT
+    force = REST + np.column_stack([np.sin(3 * t), 0.5 * np.sin(2 * t), 0 * t])
+    rate = np.column_stack([0.1 * np.sin(2 * t), 0 * t, 0.2 * np.sin(t)])
+    cueing = make(platform, cache, prediction="preview")
+    run = cueing.run(force, rate)
+    cueing.reset()
+    motion = np.hstack([force, rate])
+    steps = [cueing.step(force[k], rate[k], preview=motion[k + 1:]) for k in range(t.size)]
+    np.testing.assert_array_equal(np.array([s.pose for s in steps]), run.pose)
+    with pytest.raises(ValueError, match="preview"):
+        cueing.step(force[0], rate[0])
+
+
+def test_perceived_tracking_keeps_the_pilots_perception_as_perceive_has_it(platform, cache):
+    # The cue-side filter states the MPC plans from are perceive() applied to the cues so far,
+    # the aircraft side perceive() of the (scaled) aircraft motion, at every sample.
+    t = np.arange(120) * DT
+    force = REST + np.column_stack([2 * np.sin(3 * t), np.sin(2 * t), np.sin(5 * t)])
+    rate = np.column_stack([0.2 * np.sin(2 * t), 0.1 * np.cos(3 * t), 0.3 * np.sin(t)])
+    cueing = make(platform, cache, tracking="perceived", scale_force=0.8)
+    cues, aircraft = [], []
+    for k in range(t.size):
+        result = cueing.step(force[k], rate[k])
+        cues.append(np.concatenate([result.cue_specific_force, result.cue_angular_rate]))
+        ref_force, ref_rate = cueing.scaled_reference(force[k], rate[k])
+        aircraft.append(np.concatenate([ref_force, ref_rate]))
+        cue_now, aircraft_now = cueing.perceived()
+        if k in (0, 1, 57, t.size - 1):
+            c, a = np.array(cues), np.array(aircraft)
+            expected_cue = perceive(c[:, :3], c[:, 3:], DT, G).stacked()[-1]
+            expected_aircraft = perceive(a[:, :3], a[:, 3:], DT, G).stacked()[-1]
+            np.testing.assert_allclose(cue_now, expected_cue, rtol=1e-10, atol=1e-12)
+            np.testing.assert_allclose(aircraft_now, expected_aircraft, rtol=1e-10,
+                                       atol=1e-12)
+
+
+def test_the_perceived_error_model_predicts_the_canals_and_otoliths(cache):
+    # The horizon's perceived errors (the error filter's map from its state and the cue
+    # errors) against an independent fine integration of the same linear models.
+    from hexamodel.cueing.mpc_problem import Condensing, Weights
+    from hexamodel.cueing.mpc_reference import PerceptionState
+
+    state = PerceptionState(DT)
+    model = (state._A, state._B, state._C, state._D)
+    N = 6
+    c = Condensing(0.07, 0.15, N, Weights(np.ones(6), np.ones(12), np.ones(6), np.ones(6),
+                                          0.0), model, physical_share=0.0)
+    rng = np.random.default_rng(3)
+    errors, z0 = rng.normal(size=(N, 6)), rng.normal(size=(6, 2))
+    got = (c.M_z @ z0.reshape(-1) + c.M_e @ errors.reshape(-1))[:6 * N].reshape(N, 6)
+    expected = np.zeros((N, 6))
+    for a in range(6):
+        z = z0[a].copy()
+        for k, h in enumerate(c.steps):
+            substeps = 4000
+            dt = h / substeps
+            total = 0.0
+            for _ in range(substeps):  # midpoint rule, the input held over the interval
+                half = z + 0.5 * dt * (model[0][a] @ z + model[1][a] * errors[k, a])
+                total += (model[2][a] @ half + model[3][a] * errors[k, a]) * dt
+                z = z + dt * (model[0][a] @ half + model[1][a] * errors[k, a])
+            expected[k, a] = total / h
+    # The model takes each interval's mean as the mean of its ends' (trapezoid): 1 % here.
+    np.testing.assert_allclose(got, expected, atol=0.01 * np.abs(expected).max())
+
+
+def test_a_fallback_continues_the_plan_and_blends_instead_of_jumping(platform, cache):
+    # An iteration cap the active-set solver cannot always meet on the aggressive input:
+    # some solves fail for real, and the fallback must take over without a jump.
+    force, rate = aggressive_input(300)
+
+    def jumps(result):
+        """Largest finite-difference acceleration of the commanded velocity [m/s², rad/s²]."""
+        return np.abs(np.diff(result.velocity, axis=0) / DT).max(axis=0)
+
+    capped = {"max_iterations": 55}
+    blended = make(platform, cache, FULL, fallback_hold=0.03, fallback_blend=0.1,
+                   **capped).run(force, rate)
+    switched = make(platform, cache, FULL, fallback_hold=0.0, fallback_blend=0.0,
+                    **capped).run(force, rate)
+    classical = MotionCueing(platform, FULL, dt=DT).run(force, rate)
+    # every part of the fallback was used: the plan held, the blend, the classical command,
+    # and the return to fresh solutions
+    held = blended.fallback & (blended.blend == 0.0)
+    mixing = (blended.blend > 0.0) & (blended.blend < 1.0)
+    assert held.any() and mixing.any() and (blended.blend == 1.0).any()
+    assert np.all(blended.blend[~blended.fallback] == 0.0)
+    back = np.flatnonzero(blended.fallback[:-1] & ~blended.fallback[1:])
+    assert back.size > 0
+    assert not blended.limited.any()
+    # No faster than the commands themselves move: the MPC's bounds or the classical's own.
+    bound = np.maximum(np.array(OFFLINE.max_acceleration + OFFLINE.max_angular_acceleration),
+                       jumps(classical))
+    assert np.all(jumps(blended) <= bound)
+    assert np.any(jumps(switched) > 3 * bound)  # where switching at once jumps
+
+
+def test_budget_zero_falls_back_on_every_sample_to_the_classical_washout(platform, cache):
     rng = np.random.default_rng(1)
     n = 300
     force = REST + rng.normal(0.0, 1.0, (n, 3)).cumsum(axis=0) * 0.05
     rate = rng.normal(0.0, 0.02, (n, 3)).cumsum(axis=0) * 0.1
-    mpc = MpcCueing(platform, dt=DT, mpc=dataclasses.replace(OFFLINE, budget=0.0)).run(
-        force, rate)
+    mpc = make(platform, cache, budget=0.0).run(force, rate)
     classical = MotionCueing(platform, dt=DT).run(force, rate)
-    assert mpc.fallback.all()
+    assert mpc.fallback.all() and np.all(mpc.blend == 1.0)
     assert np.all(mpc.solve_time == 0.0)
     for name in ("pose", "velocity", "acceleration", "scale", "limited",
                  "cue_specific_force", "cue_angular_rate"):
@@ -95,27 +273,51 @@ def test_budget_zero_falls_back_on_every_sample_to_the_classical_washout(platfor
     np.testing.assert_array_equal(mpc.demand.pose, classical.demand.pose)
 
 
-def test_step_equals_run_and_reset_starts_again(platform, cueing):
+def test_step_equals_run_and_reset_starts_again_and_progress_is_told(platform, cache):
     t = np.arange(150) * DT
     force = REST + np.column_stack([2 * np.sin(3 * t), np.sin(2 * t), np.sin(5 * t)])
     rate = np.column_stack([0.2 * np.sin(2 * t), 0.1 * np.cos(3 * t), 0.3 * np.sin(t)])
-    cueing.reset()
-    run = cueing.run(force, rate)
+    cueing = make(platform, cache)
+    told = []
+    run = cueing.run(force, rate, progress=lambda done, total: told.append((done, total)))
+    assert told[-1] == (t.size, t.size) and len(told) > 10
+    assert all(b[0] > a[0] and b[1] == t.size for a, b in zip(told, told[1:], strict=False))
     cueing.reset()
     steps = [cueing.step(force[k], rate[k]) for k in range(t.size)]
     assert isinstance(run, MpcResult)
     assert steps[0].pose.shape == (6,) and steps[0].fallback.shape == ()
     for name in ("pose", "velocity", "acceleration", "cue_specific_force", "fallback",
-                 "iterations"):
+                 "iterations", "blend"):
         np.testing.assert_array_equal(np.array([getattr(s, name) for s in steps]),
                                       getattr(run, name))
     assert run.solve_time.shape == (t.size,) and np.all(run.solve_time > 0)
+    assert not run.fallback.any()
     cueing.reset()
     again = cueing.run(force, rate)
     np.testing.assert_array_equal(again.pose, run.pose)
 
 
-def test_reference_hook_chooses_what_is_tracked(platform):
+def test_compiled_linearisation_equals_casadis_virtual_machine(platform, cache):
+    compiled = make(platform, cache)
+    interpreted = make(platform, cache, compiled=False)
+    rng = np.random.default_rng(7)
+    N = OFFLINE.horizon
+    XM = rng.normal(0.0, 0.05, (N, 12))
+    U = rng.normal(0.0, 1.0, (N, 6))
+    XN = rng.normal(0.0, 0.05, (N + 1, 12))
+    for a, b in zip(compiled._linearise(XM, U, XN), interpreted._linearise(XM, U, XN),
+                    strict=True):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
+    # and the cue at a point is pilot_cues' (the core's, independently written)
+    from hexamodel.cueing.cues import pilot_cues
+
+    force, rate = pilot_cues(platform, XM[:, :6], XM[:, 6:], U,
+                             WashoutParameters().pilot_station)
+    y = compiled._linearise(XM, U, XN)[0]
+    np.testing.assert_allclose(y, np.hstack([force, rate]), rtol=1e-12, atol=1e-12)
+
+
+def test_reference_hook_chooses_what_is_tracked(platform, cache):
     # A "perception model" that perceives nothing: the MPC's best answer is to stay at rest.
     calls = []
 
@@ -123,13 +325,18 @@ def test_reference_hook_chooses_what_is_tracked(platform):
         calls.append((force.copy(), rate.copy()))
         return REST, np.zeros(3)
 
-    cueing = MpcCueing(platform, dt=DT, mpc=OFFLINE, reference=nothing)
+    cueing = MpcCueing(platform, dt=DT, mpc=dataclasses.replace(OFFLINE, scale_force=0.5,
+                                                                 scale_rate=0.5),
+                       reference=nothing, cache_dir=cache)
     force, rate = constant_input(20, REST + [3.0, 0.0, 0.0], (0.0, 0.0, 0.3))
     result = cueing.run(force, rate)
     assert len(calls) == 20
-    np.testing.assert_allclose(calls[0][0], REST + [1.5, 0.0, 0.0])  # scaled by the gains
+    np.testing.assert_allclose(calls[0][0], REST + [1.5, 0.0, 0.0])  # the MPC's own scale
     np.testing.assert_allclose(calls[0][1], [0.0, 0.0, 0.15])
     assert np.abs(result.pose).max() < 1e-6
+    with pytest.raises(ValueError, match="reference"):
+        MpcCueing(platform, dt=DT, mpc=dataclasses.replace(OFFLINE, prediction="preview"),
+                  reference=nothing, cache_dir=cache)
 
 
 @pytest.mark.parametrize(("field", "value", "message"), [
@@ -137,16 +344,29 @@ def test_reference_hook_chooses_what_is_tracked(platform):
     ("step", 0.0, "mpc.step"),
     ("weight_force", -1.0, "mpc.weight_force"),
     ("weight_rate", (1.0, 2.0), "mpc.weight_rate"),
+    ("scale_force", -0.1, "mpc.scale_force"),
+    ("max_acceleration", 0.0, "mpc.max_acceleration"),
+    ("braking_time", 0.0, "mpc.braking_time"),
+    ("prediction", "guess", "mpc.prediction"),
+    ("prediction_time_force", 0.0, "mpc.prediction_time_force"),
+    ("tracking", "felt", "mpc.tracking"),
+    ("physical_share", 1.5, "mpc.physical_share"),
     ("tilt_limit", 2.0, "mpc.tilt_limit"),
     ("speed_backoff", 1.0, "mpc.speed_backoff"),
     ("solver", "snopt", "mpc.solver"),
     ("max_iterations", 0, "mpc.max_iterations"),
     ("budget", -0.001, "mpc.budget"),
+    ("fallback_blend", -1.0, "mpc.fallback_blend"),
     ("compiled", 1, "mpc.compiled"),
 ])
 def test_parameters_are_validated_by_name(field, value, message):
     with pytest.raises(ValueError, match=message):
         MpcParameters(**{field: value})
+
+
+def test_braking_time_shorter_than_an_interval_is_refused(platform, cache):
+    with pytest.raises(ValueError, match="mpc.braking_time"):
+        make(platform, cache, braking_time=0.1, step=0.15).step(REST, np.zeros(3))
 
 
 def test_weights_take_a_number_or_three():
@@ -163,9 +383,10 @@ def test_importing_hexamodel_does_not_import_casadi():
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
-def test_omct_drives_the_mpc_at_one_frequency_and_one_test(platform):
+def test_omct_drives_the_mpc_at_one_frequency_and_one_test(platform, cache, monkeypatch):
     from hexamodel.cueing import omct
 
+    monkeypatch.setenv("HEXAMODEL_CACHE", str(cache))
     # Short fade and settling: a smoke test of the chain, not a measurement.
     options = omct.OmctOptions(chain="commanded", algorithm="mpc", mpc=OFFLINE,
                                fade_time=1.0, settle_time=1.0, measure_time=0.1)
@@ -180,21 +401,15 @@ def test_omct_drives_the_mpc_at_one_frequency_and_one_test(platform):
         omct.OmctOptions(algorithm="optimal")
 
 
-def test_cue_score_json_of_the_mpc_has_the_classical_shape(tmp_path, monkeypatch, capsys):
+def test_cue_score_json_of_the_mpc_has_the_classical_shape(tmp_path, monkeypatch, capsys,
+                                                           cache):
     import json
 
     from hexamodel import AircraftMotion
     from hexamodel.cli import main
-    from hexamodel.cueing import mpc as mpc_module
     from hexamodel.io.aircraft_files import write_aircraft_motion
 
-    # The command compiles the MPC; CasADi's virtual machine is quicker to build in a test.
-    class Interpreted(MpcParameters):
-        def __post_init__(self):
-            object.__setattr__(self, "compiled", False)
-            super().__post_init__()
-
-    monkeypatch.setattr(mpc_module, "MpcParameters", Interpreted)
+    monkeypatch.setenv("HEXAMODEL_CACHE", str(cache.parent))
     t = np.arange(120) * DT
     force = REST + np.column_stack([2 * np.sin(3 * t), np.sin(2 * t), np.sin(5 * t)])
     rate = np.column_stack([0.2 * np.sin(2 * t), 0.1 * np.cos(3 * t), 0.3 * np.sin(t)])
@@ -205,10 +420,13 @@ def test_cue_score_json_of_the_mpc_has_the_classical_shape(tmp_path, monkeypatch
                 else type(value).__name__)
 
     shapes = []
-    for algorithm in ("classical", "mpc"):
+    for algorithm, extra in (("classical", []), ("mpc", ["--prediction", "preview",
+                                                          "--tracking", "physical"])):
         assert main(["cue", "--motion", str(tmp_path / "m.csv"), "--algorithm", algorithm,
-                     "--score", "--json"]) == 0
+                     "--score", "--json", *extra]) == 0
         data = json.loads(capsys.readouterr().out)
         assert data["score"]["total"] > 0 and 0 <= data["limited_fraction"] <= 1
         shapes.append(shape(data))
     assert shapes[0] == shapes[1]
+    assert main(["cue", "--motion", str(tmp_path / "m.csv"), "--prediction", "hold"]) == 2
+    assert "--prediction: only with --algorithm mpc" in capsys.readouterr().err

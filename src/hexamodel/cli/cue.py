@@ -43,6 +43,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--budget", type=float, metavar="S",
                         help="mpc: wall time a solve may take before its sample falls back "
                         "(default: 0.009; 0 = always fall back)")
+    parser.add_argument("--prediction", choices=("hold", "decay", "preview"),
+                        help="mpc: the aircraft's motion over the horizon: held, decaying "
+                        "toward rest (default: what a piloted flight allows), or the "
+                        "recorded flight's known future")
+    parser.add_argument("--tracking", choices=("physical", "perceived"),
+                        help="mpc: track the cues, or the cues as the otoliths and canals "
+                        "perceive them (default: perceived)")
     parser.add_argument("--out", type=Path, metavar="FILE.csv",
                         help="results CSV: t, aircraft.*, command.*, cue.*, cueing.limited, "
                         "leg.length[i], leg.force[i]")
@@ -89,15 +96,23 @@ def run(args: argparse.Namespace) -> int:
 
         from hexamodel.cueing.mpc import MpcCueing, MpcParameters
 
-        mpc = MpcParameters(compiled=True)
-        if args.budget is not None:
-            mpc = dataclasses.replace(mpc, budget=args.budget)
+        chosen = {name: getattr(args, name) for name in ("budget", "prediction", "tracking")
+                  if getattr(args, name) is not None}
+        mpc = dataclasses.replace(MpcParameters(compiled=True), **chosen)
         cueing = MpcCueing(platform, parameters, dt=motion.step, mpc=mpc)
     else:
-        if args.budget is not None:
-            raise ValueError("--budget: only with --algorithm mpc")
+        for option in ("budget", "prediction", "tracking"):
+            if getattr(args, option) is not None:
+                raise ValueError(f"--{option}: only with --algorithm mpc")
         cueing = MotionCueing(platform, parameters, dt=motion.step)
-    result = cueing.run(motion.specific_force, motion.angular_rate)
+    if args.algorithm == "mpc":
+        from hexamodel.cli.progress import ProgressBar
+
+        with ProgressBar("mpc cueing", eta=True) as bar:
+            result = cueing.run(motion.specific_force, motion.angular_rate,
+                                progress=lambda done, total: bar(done / max(total, 1)))
+    else:
+        result = cueing.run(motion.specific_force, motion.angular_rate)
     perceived = None
     if args.score:
         from hexamodel.cueing.perception import perceive, score_cues

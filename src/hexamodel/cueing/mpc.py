@@ -164,6 +164,14 @@ class MpcParameters:
         The QP solver (:mod:`hexamodel.cueing.mpc_qp`).
     max_iterations : int
         The QP solver's iteration cap, >= 1 (a capped solve fails: its sample falls back).
+    sqp_iterations : int
+        Most QPs per sample, >= 1: after each, the plan's constraints are evaluated, and
+        another Gauss-Newton step is taken from it while they are violated by more than
+        ``backoff`` (most samples need one: real-time iteration).
+    trust_region : float
+        How far one QP may move each acceleration from the plan it was linearised about, as
+        a fraction of ``max_acceleration`` and ``max_angular_acceleration``, > 0: the
+        linearisation of the legs holds only near that plan.
     tolerance : float
         The QP solver's tolerance, > 0.
     budget : float, optional
@@ -210,6 +218,8 @@ class MpcParameters:
     speed_backoff: float = 0.01
     solver: str = "daqp"
     max_iterations: int = 200
+    sqp_iterations: int = 3
+    trust_region: float = 0.5
     tolerance: float = 1e-8
     budget: float | None = 0.009
     fallback_hold: float = 0.2
@@ -217,13 +227,13 @@ class MpcParameters:
     compiled: bool = False
 
     def __post_init__(self) -> None:
-        for name in ("horizon", "max_iterations"):
+        for name in ("horizon", "max_iterations", "sqp_iterations"):
             value, least = getattr(self, name), 2 if name == "horizon" else 1
             if isinstance(value, bool) or not isinstance(value, int | np.integer) \
                     or value < least:
                 raise ValueError(f"mpc.{name} must be an integer >= {least}, got {value!r}")
             object.__setattr__(self, name, int(value))
-        for name in ("step", "prediction_time_force", "prediction_time_rate", "braking_time",
+        for name in ("trust_region", "step", "prediction_time_force", "prediction_time_rate", "braking_time",
                      "tolerance"):
             object.__setattr__(self, name, _validate.positive(f"mpc.{name}",
                                                               getattr(self, name)))
@@ -281,6 +291,29 @@ class MpcResult(CueingResult):
     solve_time: np.ndarray
     iterations: np.ndarray
     blend: np.ndarray
+
+
+@dataclass(frozen=True)
+class MpcPlan:
+    """The plan the next sample starts from (the last solution, shifted along the grid).
+
+    Attributes
+    ----------
+    time : (N + 1,)
+        The nodes' times ahead of the next sample [s] (0 first).
+    state : (N + 1, 12)
+        Pose and velocity relative to neutral at the nodes (the first is the next sample's).
+    control : (N, 6)
+        The acceleration held over each interval.
+    valid : bool
+        Whether it is a solution (False before the first one and after a fallback that
+        ended in the classical washout).
+    """
+
+    time: np.ndarray
+    state: np.ndarray
+    control: np.ndarray
+    valid: bool
 
 
 class MpcCueing:
@@ -377,6 +410,9 @@ class MpcCueing:
         points = N + 1 + len(problem.BRAKING_POINTS)
         self._low, self._high = np.tile(node_low, points), np.tile(node_high, points)
         self._u_bound = np.tile(self._u_max, N)
+        rows = problem.NODE_ROWS
+        self._near = np.r_[0:rows, N * rows:(N + 1) * rows]  # node 1, the next sample
+        self._trust = np.tile(self._u_max * m.trust_region, N)
         self._perception_model = None
         if m.tracking == "perceived":
             state = self._cue_perception
@@ -478,6 +514,13 @@ class MpcCueing:
         scaled = self._rest + self._scale * (stacked - self._rest)
         return scaled[..., :3], scaled[..., 3:]
 
+    def plan(self) -> MpcPlan:
+        """The current plan (see :class:`MpcPlan`)."""
+        c = self._condensing(self._phase)
+        nodes = (c.Phi_n2 @ self._state + c.G_n2 @ self._plan.reshape(-1)).reshape(-1, 12)
+        return MpcPlan(np.concatenate([[0.0], np.cumsum(c.steps)]),
+                       np.vstack([self._state, nodes]), self._plan.copy(), self._plan_valid)
+
     def perceived(self) -> tuple[np.ndarray, np.ndarray]:
         """The pilot's perception at the last sample, ``(cue, aircraft)``, each (6,)
         ``[f_x, f_y, f_z, p, q, r]`` (force as deviation from rest): what
@@ -494,14 +537,26 @@ class MpcCueing:
             ref_force, ref_rate = self.reference(ref_force, ref_rate)
         return np.concatenate([ref_force, ref_rate])
 
-    def _qp_data(self, condensing, reference: np.ndarray):
-        """The QP ``min 1/2 U'HU + g'U, lba <= A U <= uba`` at this sample."""
+    def _linearised(self, condensing, plan: np.ndarray) -> tuple:
+        """The stage linearisations about ``plan`` (N, 6) from the current state, and the
+        plan's largest violation of the constraints [their units] (<= 0: feasible)."""
         c, N = condensing, self.mpc.horizon
-        x0, plan = self._state, self._plan
-        flat = plan.reshape(-1)
+        x0, flat = self._state, plan.reshape(-1)
         nodes = (c.Phi_c2 @ x0 + c.G_c2 @ flat).reshape(N + 1, 12)
         mids = (c.Phi_m2 @ x0 + c.G_m2 @ flat).reshape(N, 12)
-        y, Yx, Yu, con, Cx, ter, Tx = self._linearise(mids, plan, nodes)
+        out = self._linearise(mids, plan, nodes)
+        values = np.concatenate([out[3].reshape(-1), out[5]])
+        end = nodes[N - 1, 6:]
+        violation = max(float(np.max(self._low - values)), float(np.max(values - self._high)),
+                        float(np.max(np.abs(end) - self._end_speed)))
+        return out, violation
+
+    def _qp_data(self, condensing, plan: np.ndarray, linearised: tuple,
+                 reference: np.ndarray):
+        """The QP ``min 1/2 U'HU + g'U, lba <= A U <= uba`` linearised about ``plan``."""
+        c, N = condensing, self.mpc.horizon
+        x0, flat = self._state, plan.reshape(-1)
+        y, Yx, Yu, con, Cx, ter, Tx = linearised
         J = Yx @ c.G_m                                          # (N, 6, 6N)
         index = np.arange(N)
         J.reshape(N, 6, N, 6)[index, :, index, :] += Yu
@@ -520,19 +575,42 @@ class MpcCueing:
         free = (c.Phi_n[-1] @ x0)[6:]
         lba = np.concatenate([self._low + shift, -self._end_speed - free])
         uba = np.concatenate([self._high + shift, self._end_speed - free])
+        # The next sample's state and the first node are all but fixed by the current one:
+        # where the plan violates them already (by the linearisation's error), they may not
+        # get worse but need not be met at once, so that the QP always has a solution.
+        near = self._near
+        now = A[near] @ flat
+        lba[near] = np.minimum(lba[near], now)
+        uba[near] = np.maximum(uba[near], now)
         return H, g, A, lba, uba
 
     def _solve(self, condensing, reference: np.ndarray):
-        """``(U (N, 6) or None, seconds, iterations)``."""
+        """``(U (N, 6) or None, seconds, iterations)``: Gauss-Newton SQP steps from the
+        shifted plan, one QP each, until the plan keeps the constraints to within the
+        backoff (most samples: one) or ``sqp_iterations`` are done."""
         start = time.perf_counter()
-        H, g, A, lba, uba = self._qp_data(condensing, reference)
-        U, iterations = self._qp.solve(H, g, A, lba, uba, -self._u_bound, self._u_bound)
+        plan, iterations = self._plan, 0
+        linearised, _ = self._linearised(condensing, plan)
+        for step in range(self.mpc.sqp_iterations):
+            H, g, A, lba, uba = self._qp_data(condensing, plan, linearised, reference)
+            low, high = -self._u_bound, self._u_bound
+            if step > 0:  # a correction: near the plan, where its linearisation holds
+                flat = plan.reshape(-1)
+                low = np.maximum(low, flat - self._trust)
+                high = np.minimum(high, flat + self._trust)
+            U, count = self._qp.solve(H, g, A, lba, uba, low, high)
+            iterations += count
+            if U is None or not np.all(np.isfinite(U)):
+                return None, time.perf_counter() - start, iterations
+            plan = U.reshape(self.mpc.horizon, 6)
+            linearised, violation = self._linearised(condensing, plan)
+            if violation <= self.mpc.backoff:
+                break
         elapsed = time.perf_counter() - start
         budget = self.mpc.budget
-        if U is None or not np.all(np.isfinite(U)) or (budget is not None
-                                                        and elapsed > budget):
+        if budget is not None and elapsed > budget:
             return None, elapsed, iterations
-        return U.reshape(self.mpc.horizon, 6), elapsed, iterations
+        return plan, elapsed, iterations
 
     def step(self, specific_force: np.ndarray, angular_rate: np.ndarray,
              dt: float | None = None, preview: np.ndarray | None = None) -> MpcResult:
@@ -655,7 +733,8 @@ class MpcCueing:
             return
         self._phase = 0
         h, brake = samples * self.dt, self.mpc.braking_time
-        appended = -2.0 * self._end_velocity / (h + brake)
+        # (clipped: the QP's soft rows may leave the end velocity a hair above its bound)
+        appended = np.clip(-2.0 * self._end_velocity / (h + brake), -self._u_max, self._u_max)
         self._plan = np.vstack([self._plan[1:], appended[None, :]])
         self._end_velocity = self._end_velocity * (brake - h) / (brake + h)
 

@@ -5,14 +5,11 @@ warm started from the previous sample's solution, and says whether it converged.
 maintained libraries installed with the ``mpc`` extra and called on numpy arrays directly:
 
 - ``"daqp"``: DAQP, a dual active-set method for dense QPs (Arnström, Bemporad, Axehill),
-  warm started with the previous active set; the general constraints (legs, tilt, terminal
-  condition) are soft, their squared violation weighted by ``1 / RHO_SOFT``, so that a
-  linearisation error of a fraction of a millimetre never makes the QP infeasible (the
-  acceleration bounds stay hard);
+  warm started with the previous active set (and cold if that fails);
 - ``"proxqp"``: ProxQP of proxsuite (dense backend), a proximal augmented-Lagrangian method,
-  warm started with the previous primal and dual solution (hard constraints);
+  warm started with the previous primal and dual solution;
 - ``"piqp"``: PIQP (dense), a proximal interior-point method (no warm start: interior-point
-  methods do not profit from one; hard constraints).
+  methods do not profit from one).
 """
 
 from __future__ import annotations
@@ -49,15 +46,11 @@ class Daqp(QpSolver):
         self._daqp = _import("daqp", "daqp")
         super().__init__(*args)
 
-    #: DAQP's constraint flags: active, at the lower bound, soft.
-    ACTIVE, LOWER, SOFT = 1, 2, 8
-    #: The inverse weight of a soft constraint's squared violation.
-    RHO_SOFT = 1e-8
+    #: DAQP's constraint flags: active, at the lower bound.
+    ACTIVE, LOWER = 1, 2
 
     def reset(self) -> None:
-        self._soft = np.zeros(self.variables + self.rows, dtype=np.int32)
-        self._soft[self.variables:] = self.SOFT
-        self._sense = self._soft.copy()
+        self._sense = np.zeros(self.variables + self.rows, dtype=np.int32)
 
     def solve(self, H, g, A, lba, uba, lbx, ubx):
         upper = np.concatenate([ubx, uba])
@@ -66,16 +59,16 @@ class Daqp(QpSolver):
         for attempt in range(2):  # warm (the last active set), then cold if that failed
             x, _, flag, info = self._daqp.solve(
                 H, g, A, upper, lower, self._sense.copy(), primal_tol=self.tolerance,
-                iter_limit=self.max_iterations, rho_soft=self.RHO_SOFT)
+                iter_limit=self.max_iterations)
             iterations += int(info.get("iterations", 0))
             x = np.asarray(x)
             if flag >= 1 and np.all(np.isfinite(x)):
                 lam = np.asarray(info["lam"])
-                self._sense = self._soft | np.where(
+                self._sense = np.where(
                     lam > 0.0, self.ACTIVE, np.where(lam < 0.0, self.ACTIVE | self.LOWER, 0)
                 ).astype(np.int32)
                 return x, iterations
-            if np.array_equal(self._sense, self._soft):
+            if not self._sense.any():
                 break
             self.reset()
         self.reset()

@@ -1,0 +1,76 @@
+"""The flights and the judging shared by the MPC benchmarks (``mpc_scores.py``,
+``mpc_choose_defaults.py``): AH-1S windows flown once and cached, cueing runs scored by the
+perception model, with the legs' usage and the safety layer's activity.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
+
+from hexamodel import Platform, simulate  # noqa: E402
+from hexamodel.cueing.perception import AXES, PerceptionParameters, perceive, score_cues  # noqa: E402
+from hexamodel.trajectories.trajectory import Trajectory  # noqa: E402
+
+#: (name, variant, start [s], duration [s]): the windows the MPC's defaults were chosen on
+#: (those the classical tuning of docs/tuning.md trains on) and the held-out ones.
+TRAINING = (("variant 1, 110-170 s", 1, 110.0, 60.0), ("variant 2, 110-170 s", 2, 110.0, 60.0))
+HELD_OUT = (("variant 3, 110-170 s", 3, 110.0, 60.0), ("variant 4, 110-170 s", 4, 110.0, 60.0),
+            ("lift-off, 0-60 s", 3, 0.0, 60.0))
+STEP = 0.01
+
+
+def flight(variant: int, start: float, duration: float, cache: Path | None = None):
+    """The AH-1S flight test's motion in ``[start, start + duration)`` at 100 Hz (flown once
+    and kept in ``cache``): an AircraftMotion."""
+    from hexamodel import AircraftMotion
+
+    path = None if cache is None else cache / f"ah1s_{variant}_{start:g}_{duration:g}.npz"
+    if path is not None and path.exists():
+        data = np.load(path)
+        return AircraftMotion(data["time"], data["force"], data["rate"])
+    from hexamodel.io.jsbsim import fly
+
+    motion = fly("ah1s_flight_test", start + duration, STEP,
+                 {"simulation/test-variant": variant}).motion
+    keep = (motion.time >= start - 1e-9) & (motion.time < start + duration - 1e-9)
+    motion = AircraftMotion(motion.time[keep] - motion.time[keep][0],
+                            motion.specific_force[keep], motion.angular_rate[keep])
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        np.savez(path, time=motion.time, force=motion.specific_force, rate=motion.angular_rate)
+    return motion
+
+
+def judge(platform: Platform, motion, result, legs: bool = True) -> dict:
+    """Perception score (total, per-axis normalised errors, correlations), safety-layer
+    activity, fallbacks and the legs' largest stroke, speed and force usage (1 = limit)."""
+    perception = PerceptionParameters()
+    aircraft = perceive(motion.specific_force, motion.angular_rate, motion.step,
+                        platform.gravity, perception)
+    cue = perceive(result.cue_specific_force, result.cue_angular_rate, motion.step,
+                   platform.gravity, perception)
+    score = score_cues(aircraft, cue, motion.step, perception)
+    a = aircraft.stacked()
+    scale = np.maximum(np.sqrt(np.mean(a**2, axis=0)), perception.thresholds)
+    row = {"total": score.total,
+           "axes": {axis: score.axes[axis].rms / float(scale[i]) for i, axis in enumerate(AXES)},
+           "correlation": {axis: score.axes[axis].correlation for axis in AXES},
+           "limited_fraction": float(np.mean(result.limited)),
+           "fallback": int(np.sum(getattr(result, "fallback", 0)))}
+    if legs:
+        trajectory = Trajectory.from_relative(motion.time, result.pose, result.velocity,
+                                              result.acceleration, platform.neutral_pose, "cue")
+        simulated = simulate(platform, trajectory)
+        actuator = platform.actuator
+        middle = 0.5 * (actuator.min_length + actuator.max_length)
+        row["usage"] = {
+            "stroke": float(np.max(np.abs(simulated.lengths - middle)) / (0.5 * actuator.stroke)),
+            "speed": float(np.max(np.abs(simulated.velocities)) / actuator.max_velocity),
+            "force": float(np.max(np.abs(simulated.forces)) / actuator.max_force)}
+        row["legs_within_limits"] = bool(simulated.feasible)
+    return row

@@ -1,0 +1,102 @@
+"""Is the MPC real time at 100 Hz, quiet and with one core kept busy? One run, one table.
+
+``PYTHONPATH=src python benchmarks/mpc_realtime.py [--duration 60] [--solvers daqp proxqp
+piqp] [--table FILE.md]`` flies JSBSim's AH-1S flight test (variant 3, the autorotation, the
+most demanding of the four, from 110 s) and cues it with
+:class:`~hexamodel.cueing.mpc.MpcCueing` (compiled, default parameters and budget, each QP
+solver in turn), first as the machine is, then while a process this script starts keeps one
+core busy (a Python busy loop; killed afterwards). Per solver and condition: the median, 99th
+and 99.9th percentile and the largest of the per-sample solve time (linearisation and QP, the
+time the budget limits), the mean wall time of a whole sample (``run`` divided by the
+samples: classical washout, reference, linearisation, QP, safety layer, cues, perception),
+the samples over the budget and the fallback fraction, and the load average when the run
+started. The MPC's own BLAS calls run on one thread (``MpcCueing.run`` limits it).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
+
+from mpc_flights import flight  # noqa: E402
+
+from hexamodel import Platform  # noqa: E402
+from hexamodel.cueing.mpc import MpcCueing, MpcParameters  # noqa: E402
+
+BUSY = "while True:\n    pass\n"
+
+
+def measure(platform, motion, solver: str) -> dict:
+    cueing = MpcCueing(platform, dt=motion.step, mpc=MpcParameters(compiled=True,
+                                                                   solver=solver))
+    cueing.run(motion.specific_force[:200], motion.angular_rate[:200])  # warm caches
+    cueing.reset()
+    load = os.getloadavg()[0]
+    begin = time.perf_counter()
+    result = cueing.run(motion.specific_force, motion.angular_rate)
+    wall = (time.perf_counter() - begin) / motion.time.size
+    solve = result.solve_time * 1e3
+    budget = cueing.mpc.budget * 1e3
+    return {"solver": solver, "load": load, "samples": solve.size,
+            "median": float(np.median(solve)), "p99": float(np.percentile(solve, 99)),
+            "p999": float(np.percentile(solve, 99.9)), "max": float(solve.max()),
+            "sample": wall * 1e3, "over": int(np.sum(solve > budget)),
+            "fallback": float(np.mean(result.fallback)), "budget": budget}
+
+
+def table(rows) -> str:
+    lines = ["| condition | solver | load average | samples | median [ms] | 99th [ms] | "
+             "99.9th [ms] | max [ms] | whole sample, mean [ms] | over budget | fallback |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for row in rows:
+        lines.append(f"| {row['condition']} | {row['solver']} | {row['load']:.1f} | "
+                     f"{row['samples']} | {row['median']:.2f} | {row['p99']:.2f} | "
+                     f"{row['p999']:.2f} | {row['max']:.2f} | {row['sample']:.2f} | "
+                     f"{row['over']} | {100 * row['fallback']:.2f} % |")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=60.0)
+    parser.add_argument("--solvers", nargs="+", default=["daqp", "proxqp", "piqp"])
+    parser.add_argument("--cache", type=Path, help="keep the flown flight here")
+    parser.add_argument("--table", type=Path, help="write the markdown table here")
+    args = parser.parse_args()
+    platform = Platform.default()
+    motion = flight(3, 110.0, args.duration, args.cache)
+    MpcCueing(platform, dt=motion.step, mpc=MpcParameters(compiled=True))  # compile once
+    rows = []
+    for condition in ("as the machine is", "one core kept busy"):
+        busy = None
+        if condition == "one core kept busy":
+            busy = subprocess.Popen([sys.executable, "-c", BUSY])
+            time.sleep(1.0)
+        try:
+            for solver in args.solvers:
+                row = dict(measure(platform, motion, solver), condition=condition)
+                rows.append(row)
+                print(f"{condition}, {solver}: median {row['median']:.2f} ms, 99.9th "
+                      f"{row['p999']:.2f} ms, fallback {100 * row['fallback']:.2f} %",
+                      flush=True)
+        finally:
+            if busy is not None:
+                busy.kill()
+                busy.wait()
+    text = table(rows)
+    print("\n" + text)
+    if args.table is not None:
+        args.table.write_text(text + "\n", encoding="utf-8")
+
+
+if __name__ == "__main__":
+    main()
