@@ -214,11 +214,11 @@ class MpcParameters:
     max_angular_acceleration: float | tuple[float, float, float] = 30.0
     braking_time: float = 0.5
     tilt_limit: float | None = None
-    backoff: float = 1e-3
+    backoff: float = 3e-3
     speed_backoff: float = 0.01
     solver: str = "daqp"
     max_iterations: int = 200
-    sqp_iterations: int = 3
+    sqp_iterations: int = 2
     trust_region: float = 0.5
     tolerance: float = 1e-8
     budget: float | None = 0.009
@@ -396,7 +396,8 @@ class MpcCueing:
         self._linearise = (problem.CompiledEvaluator(ca, function, m.horizon, self.cache_dir)
                            if m.compiled else problem.Evaluator(function, m.horizon))
         N = m.horizon
-        self._rows = problem.NODE_ROWS * (N + 1) + problem.TERMINAL_ROWS + problem.NU
+        self._rows = (problem.NODE_ROWS * (N + problem.EXTRA_POINTS) + problem.TERMINAL_ROWS
+                      + problem.NU)
         self._qp = qp_solver(m.solver, problem.NU * N, self._rows, m.max_iterations,
                              m.tolerance)
         self._weights = problem.Weights(
@@ -407,11 +408,9 @@ class MpcCueing:
             m.weight_terminal * np.array(m.weight_position + m.weight_attitude),
             m.weight_jerk)
         node_low, node_high = self._bounds.node()
-        points = N + 1 + len(problem.BRAKING_POINTS)
+        points = N + problem.EXTRA_POINTS + len(problem.BRAKING_POINTS)
         self._low, self._high = np.tile(node_low, points), np.tile(node_high, points)
         self._u_bound = np.tile(self._u_max, N)
-        rows = problem.NODE_ROWS
-        self._near = np.r_[0:rows, N * rows:(N + 1) * rows]  # node 1, the next sample
         self._trust = np.tile(self._u_max * m.trust_region, N)
         self._perception_model = None
         if m.tracking == "perceived":
@@ -542,7 +541,7 @@ class MpcCueing:
         plan's largest violation of the constraints [their units] (<= 0: feasible)."""
         c, N = condensing, self.mpc.horizon
         x0, flat = self._state, plan.reshape(-1)
-        nodes = (c.Phi_c2 @ x0 + c.G_c2 @ flat).reshape(N + 1, 12)
+        nodes = (c.Phi_c2 @ x0 + c.G_c2 @ flat).reshape(-1, 12)
         mids = (c.Phi_m2 @ x0 + c.G_m2 @ flat).reshape(N, 12)
         out = self._linearise(mids, plan, nodes)
         values = np.concatenate([out[3].reshape(-1), out[5]])
@@ -567,7 +566,7 @@ class MpcCueing:
         H = c.H_fixed + J.T @ QJ
         g = J.T @ (c.P_z @ z0 + c.Q @ error - QJ @ flat) + c.K_x @ x0 + c.K_u @ self._u_prev
         A = np.empty((self._rows, 6 * N))
-        nodes_rows = 13 * (N + 1)
+        nodes_rows = c.G_c.shape[0] * 13
         A[:nodes_rows] = (Cx @ c.G_c).reshape(nodes_rows, 6 * N)
         A[nodes_rows:-6] = Tx @ c.G_n[-1]
         A[-6:] = c.G_n[-1][6:]
@@ -575,13 +574,6 @@ class MpcCueing:
         free = (c.Phi_n[-1] @ x0)[6:]
         lba = np.concatenate([self._low + shift, -self._end_speed - free])
         uba = np.concatenate([self._high + shift, self._end_speed - free])
-        # The next sample's state and the first node are all but fixed by the current one:
-        # where the plan violates them already (by the linearisation's error), they may not
-        # get worse but need not be met at once, so that the QP always has a solution.
-        near = self._near
-        now = A[near] @ flat
-        lba[near] = np.minimum(lba[near], now)
-        uba[near] = np.maximum(uba[near], now)
         return H, g, A, lba, uba
 
     def _solve(self, condensing, reference: np.ndarray):
@@ -600,8 +592,17 @@ class MpcCueing:
                 high = np.minimum(high, flat + self._trust)
             U, count = self._qp.solve(H, g, A, lba, uba, low, high)
             iterations += count
+            if U is None and step == 0:
+                # Restoration: the rows the plan violates may not get worse but need not be
+                # met at once, so the plan itself is feasible and the QP has a solution.
+                now = A @ plan.reshape(-1)
+                U, count = self._qp.solve(H, g, A, np.minimum(lba, now), np.maximum(uba, now),
+                                          low, high)
+                iterations += count
             if U is None or not np.all(np.isfinite(U)):
-                return None, time.perf_counter() - start, iterations
+                if step == 0:
+                    return None, time.perf_counter() - start, iterations
+                break  # a correction failed: the last step's plan stands
             plan = U.reshape(self.mpc.horizon, 6)
             linearised, violation = self._linearised(condensing, plan)
             if violation <= self.mpc.backoff:

@@ -44,6 +44,10 @@ NODE_ROWS = 13                 # per point: 6 leg lengths, 6 leg speeds, the com
 #: the stopping point).
 BRAKING_POINTS = (0.5, 1.0)
 TERMINAL_ROWS = len(BRAKING_POINTS) * NODE_ROWS
+#: Points checked besides the nodes: the next sample's state (the first interval is up to
+#: a whole interval long, and a path that keeps its constraints at its ends may still leave
+#: them between).
+EXTRA_POINTS = 1
 
 
 @dataclass(frozen=True)
@@ -132,7 +136,7 @@ def linearisation(ca: Any, platform: Platform, station: np.ndarray, horizon: int
     ``linearise(XM (12, N), U (6, N), XN (12, N + 1)) -> (y (6, N), Yx (6, 12 N),
     Yu (6, 6 N), c (13, N + 1), Cx (13, 12 (N + 1)), t (26, 1), Tx (26, 12))``: the cues at
     the intervals' midpoints ``XM`` with their Jacobians, the constraints at the points ``XN``
-    (the nodes after the current one, then the next sample's state) with theirs, and the
+    (the nodes after the current one, then the :data:`EXTRA_POINTS`) with theirs, and the
     terminal condition at the last node: the constraints at
     the braking segment's points ``q + s v T_b / 2`` (``s`` in :data:`BRAKING_POINTS`)
     moving at ``v``.
@@ -149,9 +153,9 @@ def linearisation(ca: Any, platform: Platform, station: np.ndarray, horizon: int
     terminal = ca.Function("terminal", [x], [t, ca.jacobian(t, x)])
     XM = ca.MX.sym("XM", NX, horizon)
     U = ca.MX.sym("U", NU, horizon)
-    XN = ca.MX.sym("XN", NX, horizon + 1)
+    XN = ca.MX.sym("XN", NX, horizon + EXTRA_POINTS)
     ys = stage.map(horizon)(XM, U)
-    cs = node.map(horizon + 1)(XN)
+    cs = node.map(horizon + EXTRA_POINTS)(XN)
     ts = terminal(XN[:, horizon - 1])
     outputs = [ca.densify(v) for v in (*ys, *cs, *ts)]
     return ca.Function("linearise", [XM, U, XN], outputs,
@@ -181,8 +185,8 @@ def _per_stage(flat: list, N: int) -> tuple:
     y, Yx, Yu, c, Cx, t, Tx = flat
     T = TERMINAL_ROWS
     return (y.reshape(N, NY), Yx.reshape(N, NX, NY).transpose(0, 2, 1),
-            Yu.reshape(N, NU, NY).transpose(0, 2, 1), c.reshape(N + 1, NODE_ROWS),
-            Cx.reshape(N + 1, NX, NODE_ROWS).transpose(0, 2, 1), t.reshape(T),
+            Yu.reshape(N, NU, NY).transpose(0, 2, 1), c.reshape(N + EXTRA_POINTS, NODE_ROWS),
+            Cx.reshape(N + EXTRA_POINTS, NX, NODE_ROWS).transpose(0, 2, 1), t.reshape(T),
             Tx.reshape(NX, T).T)
 
 
@@ -230,7 +234,7 @@ class CompiledEvaluator(Evaluator):
         self._iw = np.zeros(max(n_iw, 1), dtype=np.int64)
         self._w = np.zeros(max(n_w, 1))
         self._inputs = [np.zeros((horizon, NX)), np.zeros((horizon, NU)),
-                        np.zeros((horizon + 1, NX))]
+                        np.zeros((horizon + EXTRA_POINTS, NX))]
         self._outputs = [np.zeros(function.nnz_out(i)) for i in range(function.n_out())]
         self._arg = (ctypes.c_void_p * max(n_arg, 3))(
             *[a.ctypes.data for a in self._inputs])
@@ -297,7 +301,7 @@ class Condensing:
         The intervals' midpoints likewise.
     Phi_c, G_c : (N + 1, 12, 12), (N + 1, 12, 6 N)
         The points whose constraints are checked: the nodes 1..N, then the next sample's
-        state (or the middle of the second interval when the next sample is node 1).
+        state (when that is node 1: halfway into the second interval).
     tau : (N,)
         The midpoints' times ahead [s].
     M_z, M_e : (6 N or 12 N, 12), (6 N or 12 N, 6 N)
@@ -343,10 +347,10 @@ class Condensing:
         # the points whose constraints are checked: the nodes, then the next sample (or,
         # when that is the first node, the middle of the second interval)
         sample = h0 if sample is None else sample
-        check = sample if sample < h0 * (1.0 - 1e-9) else h0 + 0.5 * h
-        Phi_s, G_s = self._state_at(check, steps)
-        self.Phi_c = np.concatenate([self.Phi_n, Phi_s[None]])
-        self.G_c = np.concatenate([self.G_n, G_s[None]])
+        checks = (sample,) if sample < h0 * (1.0 - 1e-9) else (h0 + 0.5 * h,)
+        extra = [self._state_at(t, steps) for t in checks]
+        self.Phi_c = np.concatenate([self.Phi_n, [e[0] for e in extra]])
+        self.G_c = np.concatenate([self.G_n, [e[1] for e in extra]])
         self.Phi_c2, self.G_c2 = self.Phi_c.reshape(-1, NX), self.G_c.reshape(-1, n)
         self.Phi_n2, self.G_n2 = self.Phi_n.reshape(N * NX, NX), self.G_n.reshape(N * NX, n)
         self.Phi_m2, self.G_m2 = self.Phi_m.reshape(N * NX, NX), self.G_m.reshape(N * NX, n)

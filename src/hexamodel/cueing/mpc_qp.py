@@ -56,7 +56,7 @@ class Daqp(QpSolver):
         upper = np.concatenate([ubx, uba])
         lower = np.concatenate([lbx, lba])
         iterations = 0
-        for attempt in range(2):  # warm (the last active set), then cold if that failed
+        for _attempt in range(2):  # warm (the last active set), then cold if that failed
             x, _, flag, info = self._daqp.solve(
                 H, g, A, upper, lower, self._sense.copy(), primal_tol=self.tolerance,
                 iter_limit=self.max_iterations)
