@@ -233,8 +233,8 @@ class MpcParameters:
                     or value < least:
                 raise ValueError(f"mpc.{name} must be an integer >= {least}, got {value!r}")
             object.__setattr__(self, name, int(value))
-        for name in ("trust_region", "step", "prediction_time_force", "prediction_time_rate", "braking_time",
-                     "tolerance"):
+        for name in ("trust_region", "step", "prediction_time_force", "prediction_time_rate",
+                     "braking_time", "tolerance"):
             object.__setattr__(self, name, _validate.positive(f"mpc.{name}",
                                                               getattr(self, name)))
         for name in _AXES3:
