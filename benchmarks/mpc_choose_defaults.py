@@ -26,15 +26,16 @@ from mpc_flights import TRAINING, flight, judge  # noqa: E402
 
 #: The fields searched and the factors tried on each (multiplicative; tuples scale alike).
 SEARCH = {
-    "weight_force": (0.5, 2.0), "weight_rate": (0.5, 2.0), "weight_position": (0.5, 2.0),
-    "weight_velocity": (0.5, 2.0), "weight_angular_velocity": (0.5, 2.0),
-    "weight_jerk": (0.1, 10.0), "prediction_time_force": (0.5, 2.0),
-    "prediction_time_rate": (0.5, 2.0), "physical_share": (0.5, 2.0),
-    "braking_time": (0.7, 1.5),
+    "prediction_time_force": (0.3, 3.0), "prediction_time_rate": (0.3, 3.0),
+    "weight_rate.2": (0.3, 3.0), "weight_rate.0": (0.3, 3.0), "weight_force.1": (0.3, 3.0),
+    "weight_force.0": (0.3, 3.0), "weight_force.2": (0.3, 3.0), "weight_rate.1": (0.3, 3.0),
+    "weight_position": (0.3, 3.0), "weight_velocity": (0.3, 3.0),
+    "weight_attitude.2": (0.3, 3.0), "weight_angular_velocity": (0.3, 3.0),
+    "weight_jerk": (0.1, 10.0), "braking_time": (0.6, 1.6),
 }
 
 
-def evaluate(overrides: dict, cache: str) -> tuple[float, bool, list]:
+def evaluate(overrides: dict, cache: str, duration: float = 60.0) -> tuple[float, bool, list]:
     from hexamodel import Platform
     from hexamodel.cueing.mpc import MpcCueing, MpcParameters
 
@@ -42,8 +43,8 @@ def evaluate(overrides: dict, cache: str) -> tuple[float, bool, list]:
     mpc = MpcParameters(**dict(overrides, compiled=True, budget=None))
     cueing = MpcCueing(platform, dt=0.01, mpc=mpc)
     rows = []
-    for _, variant, start, duration in TRAINING:
-        motion = flight(variant, start, duration, Path(cache))
+    for _, variant, start, length in TRAINING:
+        motion = flight(variant, start, min(duration, length), Path(cache))
         cueing.reset()
         result = cueing.run(motion.specific_force, motion.angular_rate)
         rows.append(judge(platform, motion, result))
@@ -51,16 +52,27 @@ def evaluate(overrides: dict, cache: str) -> tuple[float, bool, list]:
     return sum(r["total"] for r in rows), ok, rows
 
 
-def scaled(value, factor):
-    if isinstance(value, tuple):
-        return tuple(v * factor for v in value)
-    return value * factor
+def changed(best: dict, defaults, key: str, factor: float) -> dict:
+    """``best`` with field ``key`` (``name`` or ``name.i``, one element of a tuple) scaled."""
+    name, _, index = key.partition(".")
+    value = best.get(name, getattr(defaults, name))
+    if index:
+        value = list(value)
+        value[int(index)] *= factor
+        value = tuple(value)
+    elif isinstance(value, tuple):
+        value = tuple(v * factor for v in value)
+    else:
+        value = value * factor
+    return dict(best, **{name: value})
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cache", type=Path, required=True, help="flights are kept here")
     parser.add_argument("--rounds", type=int, default=2)
+    parser.add_argument("--duration", type=float, default=60.0,
+                        help="seconds of each training window used (from its start)")
     parser.add_argument("--start", nargs="*", default=[], metavar="KEY=VALUE",
                         help="starting values (Python literals) instead of the defaults")
     args = parser.parse_args()
@@ -69,32 +81,30 @@ def main() -> None:
     best = {key: ast.literal_eval(value) for key, value in
             (item.split("=", 1) for item in args.start)}
     defaults = MpcParameters()
-    for _, variant, start, duration in TRAINING:
-        flight(variant, start, duration, args.cache)
-    objective, ok, _ = evaluate(best, str(args.cache))
+    for _, variant, start, length in TRAINING:
+        flight(variant, start, min(args.duration, length), args.cache)
+    objective, ok, _ = evaluate(best, str(args.cache), args.duration)
     print(f"start: {objective:.4f} ({'ok' if ok else 'limits'}) {best}", flush=True)
     with ProcessPoolExecutor(max_workers=2) as pool:
         for round_ in range(args.rounds):
             for field, factors in SEARCH.items():
-                base = best.get(field, getattr(defaults, field))
                 trials = []
                 for factor in factors:
-                    value = scaled(base, factor)
-                    if field == "physical_share":
-                        value = min(value, 1.0)
-                    trial = dict(best, **{field: value})
+                    trial = changed(best, defaults, field, factor)
                     try:
                         dataclasses.replace(defaults, **trial)
                     except ValueError:
                         continue
-                    trials.append((trial, pool.submit(evaluate, trial, str(args.cache))))
+                    trials.append((trial, pool.submit(evaluate, trial, str(args.cache),
+                                                      args.duration)))
                 begin = time.perf_counter()
                 for trial, future in trials:
                     value, ok, _ = future.result()
                     mark = ""
                     if ok and value < objective:
                         objective, best, mark = value, trial, "  <- kept"
-                    print(f"round {round_ + 1} {field}={trial[field]!r}: {value:.4f}"
+                    name = field.partition(".")[0]
+                    print(f"round {round_ + 1} {name}={trial[name]!r}: {value:.4f}"
                           f"{'' if ok else ' (limits)'}{mark}", flush=True)
                 print(f"  ({time.perf_counter() - begin:.0f} s)", flush=True)
     print(f"\nbest: {objective:.4f}\n{best!r}")

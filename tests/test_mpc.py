@@ -86,11 +86,10 @@ def test_aggressive_input_every_solve_feasible_and_the_shifted_plan_feasible_nex
         assert np.all(np.abs(plan.control) <= np.tile(cueing._u_max, (m.horizon, 1)) * 1.000001)
     # Up to the error of the linearisation the last QP was solved on (real-time iteration:
     # at most sqp_iterations Gauss-Newton steps a sample). Here, with the whole stroke and
-    # the legs' speed in use, that is within 1 cm, 10 cm/s and 3 degrees at the nodes and
-    # 4 cm, 10 cm/s and 3 degrees on the braking segment (see docs/mpc.md), far out in a plan
-    # that the next samples revise; the commands sent are checked below.
-    assert np.all(worst_nodes <= [0.01, 0.1, np.radians(3.0)])
-    assert np.all(worst_braking <= [0.04, 0.1, np.radians(3.0)])
+    # the legs' speed in use, within 1 cm, 5 cm/s and 1 degree (see docs/mpc.md); the
+    # commands sent are checked below.
+    assert np.all(worst_nodes <= [0.01, 0.05, np.radians(1.0)])
+    assert np.all(worst_braking <= [0.01, 0.05, np.radians(1.0)])
     pose = np.array([r.pose for r in results])
     velocity = np.array([r.velocity for r in results])
     acceleration = np.array([r.acceleration for r in results])
@@ -243,32 +242,38 @@ def test_the_perceived_error_model_predicts_the_canals_and_otoliths(cache):
 
 
 def test_a_fallback_continues_the_plan_and_blends_instead_of_jumping(platform, cache):
-    # An iteration cap the active-set solver cannot always meet on the aggressive input:
-    # some solves fail for real, and the fallback must take over without a jump.
-    force, rate = aggressive_input(300)
+    # Smooth motion growing from rest, and an iteration cap the active-set solver meets at
+    # rest but not once the motion is under way: solves fail for real, after a valid plan,
+    # and the fallback must take over without a jump in the command.
+    n = 300
+    t = np.arange(n) * DT
+    ramp = np.clip((t - 0.5) / 0.5, 0.0, 1.0)
+    force = REST + np.column_stack([4 * ramp * np.sin(2 * t), 3 * ramp * np.sin(1.5 * t + 1),
+                                    2 * ramp * np.sin(3 * t)])
+    rate = np.column_stack([0.3 * ramp * np.sin(2 * t), 0.2 * ramp * np.sin(t),
+                            0.4 * ramp * np.sin(1.3 * t)])
 
     def jumps(result):
         """Largest finite-difference acceleration of the commanded velocity [m/s², rad/s²]."""
         return np.abs(np.diff(result.velocity, axis=0) / DT).max(axis=0)
 
-    capped = {"max_iterations": 55}
-    blended = make(platform, cache, FULL, fallback_hold=0.03, fallback_blend=0.1,
-                   **capped).run(force, rate)
-    switched = make(platform, cache, FULL, fallback_hold=0.0, fallback_blend=0.0,
-                    **capped).run(force, rate)
+    capped = {"max_iterations": 8, "fallback_hold": 0.03}
+    blended = make(platform, cache, FULL, fallback_blend=0.2, **capped).run(force, rate)
+    switched = make(platform, cache, FULL, **dict(capped, fallback_hold=0.0),
+                    fallback_blend=0.0).run(force, rate)
     classical = MotionCueing(platform, FULL, dt=DT).run(force, rate)
-    # every part of the fallback was used: the plan held, the blend, the classical command,
-    # and the return to fresh solutions
+    # fresh solutions first, then every part of the fallback: the plan held, the blend, the
+    # classical command
+    assert not blended.fallback[:50].any() and blended.fallback.sum() > 100
     held = blended.fallback & (blended.blend == 0.0)
     mixing = (blended.blend > 0.0) & (blended.blend < 1.0)
-    assert held.any() and mixing.any() and (blended.blend == 1.0).any()
+    assert held.sum() == 3 and mixing.sum() == 19 and (blended.blend == 1.0).any()
     assert np.all(blended.blend[~blended.fallback] == 0.0)
-    back = np.flatnonzero(blended.fallback[:-1] & ~blended.fallback[1:])
-    assert back.size > 0
+    assert np.all(np.diff(blended.blend[blended.fallback]) >= 0.0)
     # No faster than the commands themselves move: the MPC's bounds or the classical's own.
     bound = np.maximum(np.array(OFFLINE.max_acceleration + OFFLINE.max_angular_acceleration),
                        jumps(classical))
-    assert np.all(jumps(blended) <= bound * (1 + 1e-9))
+    assert np.all(jumps(blended) <= bound)
     assert np.any(jumps(switched) > 3 * bound)  # where switching at once jumps
 
 

@@ -1,0 +1,214 @@
+"""The MPC against the default and the tuned classical washout, by the perception score.
+
+``PYTHONPATH=src python benchmarks/mpc_scores.py --tuned DIR [--cache DIR] [--table FILE.md]
+[--json FILE] [--png FILE.png]`` cues JSBSim's AH-1S flight test windows
+(:data:`mpc_flights.TRAINING`, the windows the MPC's defaults were chosen on and the
+classical washout is tuned on, and :data:`mpc_flights.HELD_OUT`, seen by neither) on the
+default platform with
+
+- the classical washout with its default parameters;
+- the classical washout tuned by ``hexamodel tune`` on the training windows (40 trials,
+  seed 1, 2 workers: ``DIR/tuned.toml``; run first, into ``DIR``, when it is not there);
+- the MPC with its default parameters (``prediction="decay"``: what a piloted flight allows),
+  compiled, ``budget=None`` (every solve used, so the numbers do not depend on the load);
+- the MPC with ``prediction="preview"``: the recorded flight's future known, the upper bound.
+
+Per window and cueing: the perception score's total and per-axis normalised errors, the
+perceived-``f_z`` correlation, the safety layer's activity, the fallbacks and the legs' largest
+stroke, speed and force usage along the commanded motion (``hexamodel.simulate``; 1 = at the
+limit). Then the held-out sums and the targets of ``docs/mpc.md``. Needs jsbsim, casadi,
+daqp, gcc, optuna and Dask (for the tuning) and matplotlib (``--png``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
+
+from mpc_flights import HELD_OUT, TRAINING, flight, judge  # noqa: E402
+
+from hexamodel.cueing.perception import AXES  # noqa: E402
+
+CUEINGS = ("classical, default", "classical, tuned", "MPC, piloted (decay)",
+           "MPC, preview")
+
+
+def tune(directory: Path) -> Path:
+    """``DIR/tuned.toml``, running the documented tuning first when it is missing."""
+    tuned = directory / "tuned.toml"
+    if not tuned.exists():
+        command = [sys.executable, "-c",
+                   "import sys; from hexamodel.cli import main; sys.exit(main(sys.argv[1:]))",
+                   "tune", "--jsbsim",
+                   "ah1s_flight_test:1", "ah1s_flight_test:2", "--start", "110",
+                   "--duration", "60", "--trials", "40", "--workers", "2", "--seed", "1",
+                   "--out", str(directory), "--no-plot"]
+        print("tuning the classical washout: hexamodel", " ".join(command[3:]), flush=True)
+        subprocess.run(command, check=True)
+    return tuned
+
+
+def cue_window(window, tuned: str, cache: str) -> list[dict]:
+    """All four cueings of one window: rows of :func:`mpc_flights.judge`."""
+    from hexamodel import MotionCueing, Platform, WashoutParameters
+    from hexamodel.cueing.mpc import MpcCueing, MpcParameters
+
+    name, variant, start, duration = window
+    platform = Platform.default()
+    motion = flight(variant, start, duration, Path(cache))
+    force, rate = motion.specific_force, motion.angular_rate
+    rows = []
+    for cueing in CUEINGS:
+        if cueing.startswith("classical"):
+            washout = (WashoutParameters() if cueing.endswith("default")
+                       else WashoutParameters.from_file(tuned))
+            result = MotionCueing(platform, washout, dt=motion.step).run(force, rate)
+        else:
+            prediction = "preview" if cueing.endswith("preview") else "decay"
+            mpc = MpcParameters(compiled=True, budget=None, prediction=prediction)
+            result = MpcCueing(platform, dt=motion.step, mpc=mpc).run(force, rate)
+        rows.append(dict(judge(platform, motion, result), window=name, cueing=cueing,
+                         held_out=window in HELD_OUT))
+    return rows
+
+
+def table(rows: list[dict]) -> str:
+    lines = ["| window | cueing | total | f_x | f_y | f_z | p | q | r | corr. f_z | "
+             "safety layer | fallback | stroke | speed | force |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for row in rows:
+        u = row["usage"]
+        axes = " | ".join(f"{row['axes'][a]:.3f}" for a in AXES)
+        lines.append(f"| {row['window']}{' (held out)' if row['held_out'] else ''} | "
+                     f"{row['cueing']} | **{row['total']:.4f}** | {axes} | "
+                     f"{row['correlation']['f_z']:.2f} | {100 * row['limited_fraction']:.2f} % "
+                     f"| {row['fallback']} | {u['stroke']:.2f} | {u['speed']:.2f} | "
+                     f"{u['force']:.2f} |")
+    for held in (False, True):
+        for cueing in CUEINGS:
+            mine = [r for r in rows if r["cueing"] == cueing and r["held_out"] == held]
+            total = sum(r["total"] for r in mine)
+            axes = " | ".join(f"{sum(r['axes'][a] for r in mine):.3f}" for a in AXES)
+            usage = [max(r["usage"][k] for r in mine) for k in ("stroke", "speed", "force")]
+            limited = 100 * max(r["limited_fraction"] for r in mine)
+            lines.append(f"| sum, {'held out' if held else 'training'} (usage: max) | "
+                         f"{cueing} | **{total:.4f}** | {axes} | | {limited:.2f} % | "
+                         f"{sum(r['fallback'] for r in mine)} | "
+                         + " | ".join(f"{x:.2f}" for x in usage) + " |")
+    return "\n".join(lines)
+
+
+def targets(rows: list[dict]) -> str:
+    """The targets of docs/mpc.md on the held-out windows, met or not, with the numbers."""
+    held = [r for r in rows if r["held_out"]]
+
+    def of(cueing):
+        return [r for r in held if r["cueing"] == cueing]
+
+    lines = []
+    tuned = sum(r["total"] for r in of("classical, tuned"))
+    for cueing in ("MPC, piloted (decay)", "MPC, preview"):
+        mpc = of(cueing)
+        total = sum(r["total"] for r in mpc)
+        change = 100 * (total / tuned - 1)
+        lines.append(f"- {cueing}: held-out total {total:.4f} against the tuned classical's "
+                     f"{tuned:.4f} ({change:+.1f} %; target -15 %): "
+                     f"{'met' if change <= -15 else 'NOT met'}")
+        worse = [f"{r['window']} {a} {r['axes'][a]:.3f} > {d['axes'][a]:.3f}"
+                 for r, d in zip(mpc, of("classical, default"), strict=True) for a in AXES
+                 if r["axes"][a] > d["axes"][a] + 1e-9]
+        lines.append(f"  - no axis worse than the default classical's: "
+                     f"{'met' if not worse else 'NOT met: ' + '; '.join(worse)}")
+        correlation = [r["correlation"]["f_z"] for r in mpc]
+        lines.append(f"  - perceived f_z correlation: {', '.join(f'{c:.2f}' for c in correlation)}"
+                     f" (target > 0.5)")
+        more = [r["window"] for r, c in zip(mpc, of("classical, default"), strict=True)
+                if r["limited_fraction"] > c["limited_fraction"] or not r["legs_within_limits"]]
+        lines.append(f"  - no more safety-layer activity, legs within limits: "
+                     f"{'met' if not more else 'NOT met: ' + ', '.join(more)}")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--tuned", type=Path, required=True,
+                        help="the classical tuning's directory (tuned first if empty)")
+    parser.add_argument("--cache", type=Path, default=Path("mpc-flights"),
+                        help="the flown windows are kept here")
+    parser.add_argument("--table", type=Path)
+    parser.add_argument("--json", type=Path)
+    parser.add_argument("--png", type=Path, help="perceived signals of the first held-out "
+                        "window")
+    args = parser.parse_args()
+    tuned = tune(args.tuned)
+    windows = TRAINING + HELD_OUT
+    for _, variant, start, duration in windows:
+        flight(variant, start, duration, args.cache)
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        futures = [pool.submit(cue_window, w, str(tuned), str(args.cache)) for w in windows]
+        rows = []
+        for window, future in zip(windows, futures, strict=True):
+            rows += future.result()
+            print(f"{window[0]}: " + ", ".join(f"{r['cueing']} {r['total']:.4f}"
+                                               for r in rows[-len(CUEINGS):]), flush=True)
+    text = table(rows) + "\n\n" + targets(rows)
+    print("\n" + text)
+    if args.table is not None:
+        args.table.write_text(text + "\n", encoding="utf-8")
+    if args.json is not None:
+        args.json.write_text(json.dumps(rows, indent=1), encoding="utf-8")
+    if args.png is not None:
+        figure(HELD_OUT[0], str(tuned), args.cache).savefig(args.png, dpi=80)
+        print(f"plot: {args.png}")
+
+
+def figure(window, tuned: str, cache: Path):
+    """Perceived signals of ``window``: aircraft, classical default and tuned, MPC."""
+    import numpy as np
+
+    from hexamodel import MotionCueing, Platform, WashoutParameters
+    from hexamodel.cueing.mpc import MpcCueing, MpcParameters
+    from hexamodel.cueing.perception import perceive
+    from hexamodel.plotting.base import new_figure
+
+    name, variant, start, duration = window
+    platform = Platform.default()
+    motion = flight(variant, start, duration, cache)
+    force, rate = motion.specific_force, motion.angular_rate
+    series = {"aircraft": perceive(force, rate, motion.step, platform.gravity).stacked()}
+    for label, cueing in (
+            ("classical, default", MotionCueing(platform, dt=motion.step)),
+            ("classical, tuned", MotionCueing(platform, WashoutParameters.from_file(tuned),
+                                              dt=motion.step)),
+            ("MPC, piloted", MpcCueing(platform, dt=motion.step,
+                                       mpc=MpcParameters(compiled=True, budget=None)))):
+        result = cueing.run(force, rate)
+        series[label] = perceive(result.cue_specific_force, result.cue_angular_rate,
+                                 motion.step, platform.gravity).stacked()
+    fig = new_figure(figsize=(11, 7.5))
+    axes = fig.subplots(3, 2, sharex=True)
+    labels = ("f_x [m/s²]", "f_y [m/s²]", "f_z + g [m/s²]", "p [°/s]", "q [°/s]", "r [°/s]")
+    for i, ax in enumerate(axes.T.reshape(-1)):
+        k = 1.0 if i < 3 else np.degrees(1.0)
+        for label, values in series.items():
+            ax.plot(motion.time, k * values[:, i], "k--" if label == "aircraft" else "-",
+                    lw=1.0, label=label)
+        ax.set_ylabel("perceived " + labels[i], fontsize=9)
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=8, loc="upper right")
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
+    fig.suptitle(f"AH-1S flight test, {name} (held out): perceived motion, aircraft axes")
+    fig.tight_layout()
+    return fig
+
+
+if __name__ == "__main__":
+    main()
