@@ -35,6 +35,28 @@ SEARCH = {
 }
 
 
+def classical_axes(cache: str, duration: float) -> list[dict]:
+    """The default classical washout's per-axis errors on the training windows."""
+    from hexamodel import MotionCueing, Platform
+
+    platform, rows = Platform.default(), []
+    for _, variant, start, length in TRAINING:
+        motion = flight(variant, start, min(duration, length), Path(cache))
+        result = MotionCueing(platform, dt=motion.step).run(motion.specific_force,
+                                                            motion.angular_rate)
+        rows.append(judge(platform, motion, result, legs=False)["axes"])
+    return rows
+
+
+def objective_of(rows: list[dict], reference: list[dict] | None, penalty: float) -> float:
+    """The sum of the totals, plus ``penalty`` times every axis's excess over ``reference``."""
+    value = sum(r["total"] for r in rows)
+    if reference is not None:
+        value += penalty * sum(max(0.0, r["axes"][a] - ref[a])
+                               for r, ref in zip(rows, reference, strict=True) for a in ref)
+    return value
+
+
 def evaluate(overrides: dict, cache: str, duration: float = 60.0) -> tuple[float, bool, list]:
     from hexamodel import Platform
     from hexamodel.cueing.mpc import MpcCueing, MpcParameters
@@ -71,6 +93,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cache", type=Path, required=True, help="flights are kept here")
     parser.add_argument("--rounds", type=int, default=2)
+    parser.add_argument("--axis-penalty", type=float, default=0.0,
+                        help="add this times each axis's excess over the default classical "
+                        "washout's error (same windows) to the objective")
+    parser.add_argument("--fields", nargs="*", help="search only these (default: all)")
     parser.add_argument("--duration", type=float, default=60.0,
                         help="seconds of each training window used (from its start)")
     parser.add_argument("--start", nargs="*", default=[], metavar="KEY=VALUE",
@@ -83,11 +109,16 @@ def main() -> None:
     defaults = MpcParameters()
     for _, variant, start, length in TRAINING:
         flight(variant, start, min(args.duration, length), args.cache)
-    objective, ok, _ = evaluate(best, str(args.cache), args.duration)
+    reference = (classical_axes(str(args.cache), args.duration) if args.axis_penalty > 0
+                 else None)
+    _, ok, rows = evaluate(best, str(args.cache), args.duration)
+    objective = objective_of(rows, reference, args.axis_penalty)
     print(f"start: {objective:.4f} ({'ok' if ok else 'limits'}) {best}", flush=True)
     with ProcessPoolExecutor(max_workers=2) as pool:
         for round_ in range(args.rounds):
             for field, factors in SEARCH.items():
+                if args.fields and field not in args.fields:
+                    continue
                 trials = []
                 for factor in factors:
                     trial = changed(best, defaults, field, factor)
@@ -99,7 +130,8 @@ def main() -> None:
                                                       args.duration)))
                 begin = time.perf_counter()
                 for trial, future in trials:
-                    value, ok, _ = future.result()
+                    _, ok, rows = future.result()
+                    value = objective_of(rows, reference, args.axis_penalty)
                     mark = ""
                     if ok and value < objective:
                         objective, best, mark = value, trial, "  <- kept"
