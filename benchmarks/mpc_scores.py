@@ -11,7 +11,9 @@ default platform with
   seed 1, 2 workers: ``DIR/tuned.toml``; run first, into ``DIR``, when it is not there);
 - the MPC with its default parameters (``prediction="decay"``: what a piloted flight allows),
   compiled, ``budget=None`` (every solve used, so the numbers do not depend on the load);
-- the MPC with ``prediction="preview"``: the recorded flight's future known, the upper bound.
+- the MPC with ``prediction="preview"``: the recorded flight's future known, the upper bound;
+- the MPC piloted with ``tracking="perceived"``: the perceived cue tracked instead of the
+  physical one, the other parameters the same.
 
 Per window and cueing: the perception score's total and per-axis normalised errors, the
 perceived-``f_z`` correlation, the safety layer's activity, the fallbacks and the legs' largest
@@ -37,7 +39,7 @@ from mpc_flights import HELD_OUT, TRAINING, flight, judge  # noqa: E402
 from hexamodel.cueing.perception import AXES  # noqa: E402
 
 CUEINGS = ("classical, default", "classical, tuned", "MPC, piloted (decay)",
-           "MPC, preview")
+           "MPC, preview", "MPC, piloted, perceived tracking")
 
 
 def tune(directory: Path) -> Path:
@@ -55,7 +57,7 @@ def tune(directory: Path) -> Path:
     return tuned
 
 
-def cue_window(window, tuned: str, cache: str) -> list[dict]:
+def cue_window(window, tuned: str, cache: str, overrides: dict | None = None) -> list[dict]:
     """All four cueings of one window: rows of :func:`mpc_flights.judge`."""
     from hexamodel import MotionCueing, Platform, WashoutParameters
     from hexamodel.cueing.mpc import MpcCueing, MpcParameters
@@ -72,7 +74,9 @@ def cue_window(window, tuned: str, cache: str) -> list[dict]:
             result = MotionCueing(platform, washout, dt=motion.step).run(force, rate)
         else:
             prediction = "preview" if cueing.endswith("preview") else "decay"
-            mpc = MpcParameters(compiled=True, budget=None, prediction=prediction)
+            tracking = "perceived" if cueing.endswith("perceived tracking") else "physical"
+            mpc = MpcParameters(**dict(overrides or {}, compiled=True, budget=None,
+                                       prediction=prediction, tracking=tracking))
             result = MpcCueing(platform, dt=motion.step, mpc=mpc).run(force, rate)
         rows.append(dict(judge(platform, motion, result), window=name, cueing=cueing,
                          held_out=window in HELD_OUT))
@@ -114,7 +118,7 @@ def targets(rows: list[dict]) -> str:
 
     lines = []
     tuned = sum(r["total"] for r in of("classical, tuned"))
-    for cueing in ("MPC, piloted (decay)", "MPC, preview"):
+    for cueing in ("MPC, piloted (decay)", "MPC, preview", "MPC, piloted, perceived tracking"):
         mpc = of(cueing)
         total = sum(r["total"] for r in mpc)
         change = 100 * (total / tuned - 1)
@@ -142,6 +146,8 @@ def main() -> None:
                         help="the classical tuning's directory (tuned first if empty)")
     parser.add_argument("--cache", type=Path, default=Path("mpc-flights"),
                         help="the flown windows are kept here")
+    parser.add_argument("--mpc", nargs="*", default=[], metavar="FIELD=VALUE",
+                        help="MpcParameters fields (Python literals) instead of the defaults")
     parser.add_argument("--table", type=Path)
     parser.add_argument("--json", type=Path)
     parser.add_argument("--png", type=Path, help="perceived signals of the first held-out "
@@ -151,8 +157,13 @@ def main() -> None:
     windows = TRAINING + HELD_OUT
     for _, variant, start, duration in windows:
         flight(variant, start, duration, args.cache)
+    import ast
+
+    overrides = {key: ast.literal_eval(value) for key, value in
+                 (item.split("=", 1) for item in args.mpc)}
     with ProcessPoolExecutor(max_workers=2) as pool:
-        futures = [pool.submit(cue_window, w, str(tuned), str(args.cache)) for w in windows]
+        futures = [pool.submit(cue_window, w, str(tuned), str(args.cache), overrides)
+                   for w in windows]
         rows = []
         for window, future in zip(windows, futures, strict=True):
             rows += future.result()

@@ -1,7 +1,7 @@
 """The OMCT of the MPC against the classical washout's (commanded chain): cost and Bode plot.
 
     PYTHONPATH=src python3 benchmarks/omct_mpc.py --dir /tmp/omct_mpc [--frequencies K ...]
-        [--workers 2] [--scale 1] [--png docs/omct_mpc.png]
+        [--tests N ...] [--workers 2] [--scale 1] [--png docs/omct_mpc.png]
 
 Runs :func:`hexamodel.cueing.omct.run_omct` with ``algorithm="mpc"`` (compiled, no time
 budget) one frequency at a time, in ``--workers`` processes, and keeps each frequency's
@@ -30,12 +30,13 @@ from hexamodel import Platform, WashoutParameters  # noqa: E402
 from hexamodel.cueing import omct  # noqa: E402
 
 
-def one(k: int, scale: float) -> tuple[int, dict, float]:
+def one(k: int, scale: float, tests: tuple[int, ...] | None = None
+        ) -> tuple[int, dict, float]:
     options = omct.OmctOptions(chain="commanded", algorithm="mpc")
     start = time.perf_counter()
     result = omct.run_omct(Platform.default(), WashoutParameters(),
                            omct.read_amplitudes() * scale, options, workers=1,
-                           frequencies=(k,))
+                           frequencies=(k,), tests=tests)
     return k, result.to_dict(), time.perf_counter() - start
 
 
@@ -62,6 +63,7 @@ def main() -> None:
     parser.add_argument("--frequencies", type=int, nargs="+", default=list(range(12)))
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--scale", type=float, default=1.0)
+    parser.add_argument("--tests", type=int, nargs="+", help="only these tests (1-10)")
     parser.add_argument("--png", type=Path)
     parser.add_argument("--plot-only", action="store_true")
     args = parser.parse_args()
@@ -76,31 +78,37 @@ def main() -> None:
               f"{args.workers} workers", flush=True)
         start = time.perf_counter()
         with concurrent.futures.ProcessPoolExecutor(args.workers) as pool:
-            futures = [pool.submit(one, k, args.scale) for k in todo]
+            tests = None if args.tests is None else tuple(args.tests)
+            futures = [pool.submit(one, k, args.scale, tests) for k in todo]
             for future in concurrent.futures.as_completed(futures):
                 k, data, seconds = future.result()
                 data["wall_time_s"] = seconds
                 (args.dir / f"mpc{tag}_{k}.json").write_text(json.dumps(data),
                                                               encoding="utf-8")
-                samples = 10 * (options.timing(omct.FREQUENCIES[k])[3] + 2)
+                runs = 10 if args.tests is None else len(args.tests)
+                samples = runs * (options.timing(omct.FREQUENCIES[k])[3] + 2)
                 print(f"k={k:2d} ({omct.FREQUENCIES[k]:.3g} rad/s): {seconds:7.1f} s for "
                       f"{samples} samples ({1e3 * seconds / samples:.2f} ms/sample); "
                       f"{time.perf_counter() - start:.0f} s so far", flush=True)
     parts = [json.loads(path.read_text(encoding="utf-8"))
              for path in sorted(args.dir.glob(f"mpc{tag}_*.json"))]
-    ran = sorted({k for p in parts for k, g in enumerate(p["tests"][0]["gain"])
+    ran = sorted({k for p in parts for t in p["tests"] for k, g in enumerate(t["gain"])
                   if g is not None})
     total = sum(p["wall_time_s"] for p in parts)
-    samples = sum(10 * (options.timing(omct.FREQUENCIES[k])[3] + 2) for k in ran)
+    runs = 10 if args.tests is None else len(args.tests)
+    samples = sum(runs * (options.timing(omct.FREQUENCIES[k])[3] + 2) for k in ran)
     print(f"MPC OMCT: frequencies {ran}, {samples} samples, {total:.0f} s of worker time "
           f"({1e3 * total / max(samples, 1):.2f} ms/sample)")
     mpc = merge(parts)
     start = time.perf_counter()
     classical = omct.run_omct(Platform.default(), WashoutParameters(),
                               omct.read_amplitudes() * args.scale, options,
-                              frequencies=tuple(ran))
+                              frequencies=tuple(ran),
+                              tests=None if args.tests is None else tuple(args.tests))
     print(f"classical OMCT at the same frequencies: {time.perf_counter() - start:.1f} s")
     for i, test in enumerate(omct.TESTS):
+        if np.all(np.isnan(mpc.gain[i])):
+            continue
         print(f"{test.number:2d} {test.input:>5}->{test.output:<5} "
               + " ".join(f"{classical.gain[i, k]:.3g}/{mpc.gain[i, k]:.3g}"
                          f"{'*' if mpc.limited[i, k] else ''}" for k in ran))
