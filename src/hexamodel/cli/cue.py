@@ -140,7 +140,8 @@ def run(args: argparse.Namespace) -> int:
         if solve.size:
             print(f"mpc solves: median {np.median(solve):.2f} ms, 99th percentile "
                   f"{np.percentile(solve, 99):.2f} ms, max {solve.max():.2f} ms")
-        print(f"mpc fallback to the classical washout: {int(result.fallback.sum())} of "
+        print(f"mpc fallback (previous plan, then blended into the classical washout): "
+              f"{int(result.fallback.sum())} of "
               f"{result.fallback.size} samples")
     if args.score:
         print(f"perceived cueing score (total, lower is better): {score.total:.3f}")
