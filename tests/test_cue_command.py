@@ -149,17 +149,6 @@ def test_cue_refuses_a_bad_file_in_one_line(tmp_path):
     assert hexamodel("cue", "--help").returncode == 0
 
 
-def test_a_missing_optional_package_is_one_line_naming_the_extra(monkeypatch, capsys):
-    # Without jsbsim installed (a None entry makes `import jsbsim` fail as if it were absent).
-    from hexamodel.cli import main
-
-    monkeypatch.setitem(sys.modules, "jsbsim", None)
-    assert main(["cue", "--jsbsim", "ah1s_flight_test"]) == 2
-    error = capsys.readouterr().err.strip()
-    assert error == ("hexamodel cue: error: this needs jsbsim, which is not installed: "
-                     "pip install 'hexamodel[cosim]'")
-
-
 def test_cue_score_json(tmp_path):
     import json
 

@@ -101,9 +101,13 @@ def check_order(name: str, low: float, high: float) -> None:
         raise ValueError(f"[{name!r}]: max ({high}) must be greater than min ({low})")
 
 
-def local_cluster(workers: int) -> Any:
+def local_cluster(workers: int, dashboard: str | None = None) -> Any:
     """A ``dask.distributed`` client on a new local cluster of ``workers`` processes, one
-    thread each (numpy runs single-threaded in Dask's workers)."""
+    thread each (numpy runs single-threaded in Dask's workers).
+
+    No dashboard unless ``dashboard`` gives its address (``":8787"``; it needs bokeh), so
+    clusters side by side neither compete for its port nor warn about it.
+    """
     import logging
 
     from distributed import Client, LocalCluster
@@ -111,20 +115,22 @@ def local_cluster(workers: int) -> Any:
     if int(workers) < 1:
         raise ValueError(f"workers must be at least 1, got {workers}")
     cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+                           dashboard_address=dashboard, silence_logs=logging.ERROR)
     return Client(cluster)
 
 
 @contextlib.contextmanager
-def open_client(scheduler: str | None = None, workers: int = 2) -> Iterator[Any]:
+def open_client(scheduler: str | None = None, workers: int = 2,
+                dashboard: str | None = None) -> Iterator[Any]:
     """A client on the running scheduler ``scheduler`` (``tcp://HOST:PORT``), or else on a
-    new local cluster of ``workers`` processes; closed (the local cluster too) on exit."""
+    new local cluster of ``workers`` processes (with a dashboard at ``dashboard``, if
+    given); closed (the local cluster too) on exit."""
     if scheduler is not None:
         from distributed import Client
 
         client = Client(scheduler, timeout="30s")
     else:
-        client = local_cluster(workers)
+        client = local_cluster(workers, dashboard)
     try:
         yield client
     finally:

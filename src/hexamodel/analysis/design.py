@@ -684,6 +684,8 @@ def design_file(k: int) -> str:
 
 
 CHECKPOINT = "checkpoint.pkl"
+#: The smallest population :func:`optimise` runs (NSGA-II's tournament needs four).
+MIN_POPULATION = 4
 
 
 def _write_checkpoint(path: Path, state: dict[str, Any]) -> None:
@@ -722,7 +724,7 @@ def optimise(problem: DesignProblem, evaluator: Callable[..., list[DesignEvaluat
     generations : int
         Generations in all (the first is the initial population), >= 1.
     population : int
-        Designs per generation, >= 4.
+        Designs per generation, >= :data:`MIN_POPULATION`.
     seed : int
         Seeds the initial designs and the algorithm: the same seed gives the same run.
     checkpoint : path-like, optional
@@ -742,8 +744,8 @@ def optimise(problem: DesignProblem, evaluator: Callable[..., list[DesignEvaluat
     generations, population = int(generations), int(population)
     if generations < 1:
         raise ValueError(f"generations must be at least 1, got {generations}")
-    if population < 4:
-        raise ValueError(f"population must be at least 4, got {population}")
+    if population < MIN_POPULATION:
+        raise ValueError(f"population must be at least {MIN_POPULATION}, got {population}")
     fingerprint = [problem.fingerprint(), population, int(seed)]
     path = None if checkpoint is None else Path(checkpoint) / CHECKPOINT
     state: dict[str, Any]

@@ -11,12 +11,9 @@ import argparse
 import importlib
 import sys
 
+from hexamodel import __version__
+from hexamodel.cli.common import MissingExtra, extra_of, missing_message
 from hexamodel.errors import ConvergenceError, FmuStepError
-
-#: Optional packages the commands import when they need them, and the extra that installs each.
-EXTRAS = {"jsbsim": "cosim", "libcosimpy": "cosim", "fmpy": "fmu", "pythonfmu": "fmu",
-          "matplotlib": "fmu", "PySide6": "gui", "pyqtgraph": "gui", "OpenGL": "gui",
-          "pymoo": "design", "dask": "design", "distributed": "design", "optuna": "tune"}
 
 #: Sub-command modules, in the order ``--help`` lists them.
 COMMAND_MODULES = ("demo", "info", "simulate", "cue", "omct", "envelope", "workspace",
@@ -30,6 +27,7 @@ def build_parser() -> argparse.ArgumentParser:
         "With no command, prints the platform's neutral state and limits (as 'info', which "
         "takes --config).",
     )
+    parser.add_argument("--version", action="version", version=f"hexamodel {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMAND_MODULES:
         importlib.import_module(f"hexamodel.cli.{name}").add_parser(subparsers)
@@ -39,7 +37,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else list(argv)
-    if not argv or (argv[0].startswith("-") and argv[0] not in ("-h", "--help")):
+    if not argv or (argv[0].startswith("-") and argv[0] not in ("-h", "--help", "--version")):
         argv = ["info", *argv]  # no command: 'info', with its options (hexamodel --config X)
     args = parser.parse_args(argv)
     try:
@@ -47,12 +45,16 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, OSError, ConvergenceError, FmuStepError) as error:
         print(f"hexamodel {args.command}: error: {error}", file=sys.stderr)
         return 2
-    except ModuleNotFoundError as error:
+    except MissingExtra as error:
+        print(f"hexamodel {args.command}: error: {error}", file=sys.stderr)
+        return 2
+    except ModuleNotFoundError as error:  # one a command did not check for with require()
         package = (error.name or "").split(".")[0]
-        if package not in EXTRAS:
+        extra = extra_of(package, args.command)
+        if extra is None:
             raise  # not an optional dependency: a real bug, keep the traceback
-        print(f"hexamodel {args.command}: error: this needs {package}, which is not installed: "
-              f"pip install 'hexamodel[{EXTRAS[package]}]'", file=sys.stderr)
+        print(f"hexamodel {args.command}: error: {missing_message(package, extra)}",
+              file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"hexamodel {args.command}: interrupted", file=sys.stderr)

@@ -11,6 +11,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from hexamodel.cli import common
+
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
@@ -23,7 +25,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "where x86_64-w64-mingw32-gcc is found, win64.",
     )
     parser.add_argument("--out", type=Path, default=Path("dist"), metavar="DIR",
-                        help="folder to write the FMUs into (default: %(default)s)")
+                        help="folder to write the FMUs into; they replace their namesakes "
+                        "there, the folder's other files stay (default: %(default)s)")
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--native", action="store_true", default=None,
                        help="require the compiled step in HexaPlatform.fmu (fail without a "
@@ -45,22 +48,32 @@ def run(args: argparse.Namespace) -> int:
     if not (args.pythonfmu or args.standalone):
         raise ValueError("--no-pythonfmu and --no-standalone: nothing to build")
     if args.pythonfmu:
-        from hexamodel.fmi.build import FMU_NAME, build_fmu, bundled_kernel
-
-        path = build_fmu(args.out / FMU_NAME, native=args.native)
-        kernel = bundled_kernel(path)
-        print(f"built {path} (FMI 2.0, pythonfmu)")
-        print(f"  compiled step: {kernel.rsplit('/', 1)[1]}" if kernel else
-              "  compiled step: none (no working C compiler, or --no-native): the FMU steps "
-              "in Python")
+        common.require("fmu", "pythonfmu", purpose="HexaPlatform.fmu (or give --no-pythonfmu)")
     if args.standalone:
-        from hexamodel.fmi.standalone import build_fmus, platforms_of
+        common.require("fmu", "fmpy", purpose="the standalone C FMUs' FMI headers (or give "
+                       "--no-standalone)")
+    outputs = common.Outputs()
+    stage = outputs.folder(args.out, "--out", merge=True)
+    lines = []
+    with outputs:
+        if args.pythonfmu:
+            from hexamodel.fmi.build import FMU_NAME, build_fmu, bundled_kernel
 
-        try:
-            built = build_fmus(args.out, args.platform)
-        except (OSError, ImportError) as error:
-            raise ValueError(f"the standalone C FMUs cannot be built: {error}") from error
-        for version, path in built.items():
-            print(f"built {path} (FMI {version}, standalone C; binaries: "
-                  f"{', '.join(platforms_of(path))})")
+            path = build_fmu(stage / FMU_NAME, native=args.native)
+            kernel = bundled_kernel(path)
+            lines.append(f"built {args.out / path.name} (FMI 2.0, pythonfmu)")
+            lines.append(f"  compiled step: {kernel.rsplit('/', 1)[1]}" if kernel else
+                         "  compiled step: none (no working C compiler, or --no-native): the "
+                         "FMU steps in Python")
+        if args.standalone:
+            from hexamodel.fmi.standalone import build_fmus, platforms_of
+
+            try:
+                built = build_fmus(stage, args.platform)
+            except (OSError, ImportError) as error:
+                raise ValueError(f"the standalone C FMUs cannot be built: {error}") from error
+            for version, path in built.items():
+                lines.append(f"built {args.out / path.name} (FMI {version}, standalone C; "
+                             f"binaries: {', '.join(platforms_of(path))})")
+    print("\n".join(lines))
     return 0

@@ -1,14 +1,84 @@
-"""Sub-commands of the ``hexamodel`` command line (see :mod:`hexamodel.cli`)."""
+"""What the sub-commands of the ``hexamodel`` command line share (see :mod:`hexamodel.cli`):
+``--config``, the optional extras, the output files and folders, the Dask cluster options.
+
+A command checks everything before it starts any work: its arguments, the extras it will
+need (:func:`require`) and every output path (:class:`Outputs`). Its outputs are written
+under temporary names beside their targets and put in place only when the whole command has
+succeeded, so an error leaves no half-written output.
+"""
 
 from __future__ import annotations
 
 import argparse
 import contextlib
-from collections.abc import Iterator
+import importlib
+import os
+import secrets
+import shutil
+import sys
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
 from hexamodel.model.platform import Platform
+
+#: The packages of each optional extra, as imported (``[project.optional-dependencies]`` of
+#: pyproject.toml names their distributions; a test keeps the two in step).
+EXTRAS = {
+    "fmu": ("pythonfmu", "fmpy", "matplotlib"),
+    "cosim": ("libcosimpy", "jsbsim"),
+    "mpc": ("casadi",),
+    "gui": ("PySide6", "pyqtgraph", "OpenGL"),
+    "design": ("pymoo", "dask", "distributed"),
+    "tune": ("optuna", "dask", "distributed"),
+    "dashboard": ("bokeh",),
+}
+
+
+class MissingExtra(Exception):
+    """An optional package a command needs is not installed (the message names the extra
+    that installs it); the command line reports it in one line, exit status 2."""
+
+
+def install_hint(extra: str) -> str:
+    """``pip install 'hexamodel[extra]'``."""
+    return f"pip install 'hexamodel[{extra}]'"
+
+
+def missing_message(package: str, extra: str, purpose: str | None = None) -> str:
+    """The one line for a missing ``package`` of ``extra``."""
+    what = f"{purpose} needs" if purpose else "this needs"
+    return f"{what} {package}, which is not installed: {install_hint(extra)}"
+
+
+def require(extra: str, *packages: str, purpose: str | None = None) -> None:
+    """Import the ``packages`` of ``extra`` (default: all of them) now, before any work, so a
+    missing one is a :class:`MissingExtra` naming the extra and not a traceback halfway
+    through the command (or from its worker processes).
+
+    ``purpose`` says what needs them, e.g. ``"--plot"``.
+    """
+    for package in packages or EXTRAS[extra]:
+        try:
+            importlib.import_module(package)
+        except ModuleNotFoundError as error:
+            if (error.name or "").split(".")[0] != package:
+                raise  # the package is there but one of its own imports is not: a real bug
+            raise MissingExtra(missing_message(package, extra, purpose)) from None
+
+
+def extra_of(package: str, command: str | None = None) -> str | None:
+    """The extra that installs ``package``: the command's own extra when it is one of
+    several (``dask`` is in ``design`` and ``tune``), else the first; None if none does."""
+    extras = [name for name, packages in EXTRAS.items() if package in packages]
+    if command in extras:
+        return command
+    return extras[0] if extras else None
+
+
+def plural(count: int, word: str, many: str | None = None) -> str:
+    """``1 flight``, ``2 flights`` (``many``: the plural where it is not ``word + 's'``)."""
+    return f"{count} {word if count == 1 else (many or word + 's')}"
 
 
 def add_config_argument(parser: argparse.ArgumentParser) -> None:
@@ -28,34 +98,289 @@ def load_config(args: argparse.Namespace) -> Platform:
     return Platform.from_file(args.config)
 
 
+def check_at_least(option: str, value: float, low: float) -> None:
+    """``ValueError`` naming ``option`` (``--generations``) unless ``value >= low``."""
+    if not value >= low:
+        raise ValueError(f"{option} must be at least {low:g}, got {value:g}")
+
+
+def check_input_file(option: str, path: Path | None) -> None:
+    """``ValueError`` naming ``option`` when ``path`` is given and is not a file."""
+    if path is not None and not Path(path).is_file():
+        raise ValueError(f"{option}: no such file: {path}")
+
+
+def check_jsbsim(option: str, script: str, variant: int | None,
+                 variant_option: str | None = None) -> None:
+    """``ValueError`` naming ``option`` unless JSBSim has ``script`` and, for the AH-1S flight
+    test, ``variant`` is one of its variants (:data:`hexamodel.io.jsbsim.AH1S_VARIANTS`);
+    ``variant_option`` names the variant's own option, if it has one (``--variant``).
+    Needs the ``cosim`` extra (:func:`require` it first)."""
+    from hexamodel.io.jsbsim import AH1S_SCRIPT, AH1S_VARIANTS, script_path
+
+    spec = script if variant is None or variant_option else f"{script}:{variant}"
+    try:
+        script_path(script)
+    except ValueError as error:
+        raise ValueError(f"{option} {spec}: {error}") from None
+    if variant is not None and Path(script).stem == AH1S_SCRIPT and variant not in AH1S_VARIANTS:
+        listed = ", ".join(f"{k} {name}" for k, name in AH1S_VARIANTS.items())
+        where = f"{variant_option} {variant}" if variant_option else f"{option} {spec}"
+        raise ValueError(f"{where}: the AH-1S flight test has variants {min(AH1S_VARIANTS)} to "
+                         f"{max(AH1S_VARIANTS)} ({listed})")
+
+
+# --- Output files and folders ----------------------------------------------------------------
+
+
+class _Target:
+    """One output: its final path, the temporary one written meanwhile, how it is kept."""
+
+    def __init__(self, option: str, path: Path, stage: Path, folder: bool = False,
+                 merge: bool = False, checkpoint: str | None = None, resume: bool = False,
+                 previous: Path | None = None):
+        self.option = option
+        self.path = path
+        self.stage = stage
+        self.folder = folder
+        self.merge = merge            # the folder's other files stay
+        self.checkpoint = checkpoint  # a resumable folder: what makes it worth keeping
+        self.resume = resume
+        self.previous = previous      # a finished folder a resumed run starts from
+
+
+class Outputs:
+    """Every file and folder a command writes: checked when declared, before any work, and
+    put in place together at the end.
+
+    Declare each output with :meth:`file` or :meth:`folder` (they raise ``ValueError``
+    naming the option for a path that cannot be written), then do the work inside
+    ``with outputs:``, writing to the paths those methods return. When the block ends without
+    an error every output is renamed into place (a file replaces an existing one; a folder
+    replaces its old self only with ``overwrite``); on an error none is left behind, except a
+    resumable folder's checkpoint, which a run given ``resume`` continues.
+    """
+
+    def __init__(self) -> None:
+        self._targets: list[_Target] = []
+        self._discarded = False
+
+    def discard(self) -> None:
+        """Leave every output out at the end, as after an error (the command failed without
+        raising, e.g. returned a non-zero exit status)."""
+        self._discarded = True
+
+    def _claim(self, option: str, path: Path) -> Path:
+        path = Path(path)
+        resolved = path.resolve()
+        for target in self._targets:
+            if target.path.resolve() == resolved:
+                raise ValueError(f"{option} and {target.option} name the same path: {path}")
+        parent = path.parent
+        if not parent.is_dir():
+            raise ValueError(f"{option}: no such directory: {parent}")
+        if not os.access(parent, os.W_OK | os.X_OK):
+            raise ValueError(f"{option}: cannot write into {parent}")
+        return path
+
+    def file(self, path: Path | None, option: str, suffixes: tuple[str, ...] = ()
+             ) -> Path | None:
+        """A file to write (``None`` stays ``None``): returns the temporary path to write it
+        to, beside ``path`` and with its suffix (a plot's format follows it). An existing
+        file is replaced at the end."""
+        if path is None:
+            return None
+        path = self._claim(option, path)
+        if suffixes and path.suffix.lower() not in suffixes:
+            raise ValueError(f"{option}: give a {' or '.join(suffixes)} file, got {path}")
+        if path.is_dir():
+            raise ValueError(f"{option}: {path} is a directory; give a file")
+        stage = path.with_name(f".{path.stem}.partial-{secrets.token_hex(4)}{path.suffix}")
+        self._targets.append(_Target(option, path, stage))
+        return stage
+
+    def folder(self, path: Path, option: str, overwrite: bool = False, resume: bool = False,
+               checkpoint: str | None = None, merge: bool = False) -> Path:
+        """A result folder: returns the folder to write it in, beside ``path``.
+
+        An existing, non-empty ``path`` is refused unless ``overwrite`` (it is replaced at the
+        end, not before) or ``resume``. With ``checkpoint`` (a file name) the folder is
+        resumable: it is written in ``PATH.partial``, kept after an error or an interrupt
+        when it holds the checkpoint, and ``resume`` continues it, or a finished ``path``
+        (copied there first). With ``merge`` the folder may hold other files (``dist``): the
+        new files replace their namesakes in it at the end, and the others stay.
+        """
+        path = self._claim(option, path)
+        if path.exists() and not path.is_dir():
+            raise ValueError(f"{option}: {path} is a file; give a directory")
+        if overwrite and resume:
+            raise ValueError("--overwrite and --resume: give one of them")
+        held = path.is_dir() and any(path.iterdir())
+        if checkpoint is None:
+            if resume:
+                raise ValueError("--resume: this command has nothing to resume")
+            if held and not (overwrite or merge):
+                raise ValueError(f"{option}: {path} exists and is not empty: give --overwrite "
+                                 f"to replace it, or another folder")
+            stage = path.with_name(f".{path.name}.partial-{secrets.token_hex(4)}")
+            self._targets.append(_Target(option, path, stage, folder=True, merge=merge))
+            return stage
+        stage = path.with_name(path.name + ".partial")
+        interrupted = (stage / checkpoint).is_file()
+        previous = None
+        if resume and not interrupted:
+            if not (path / checkpoint).is_file():
+                raise ValueError(f"--resume: no checkpoint to continue: neither "
+                                 f"{path / checkpoint} nor {stage / checkpoint} exists")
+            previous = path
+        if not (resume or overwrite):
+            if interrupted:
+                raise ValueError(f"{option}: an interrupted run is in {stage}: give --resume "
+                                 f"to continue it or --overwrite to start afresh")
+            if held:
+                raise ValueError(f"{option}: {path} holds a run already: give --resume to "
+                                 f"continue it or --overwrite to replace it")
+        self._targets.append(_Target(option, path, stage, folder=True, checkpoint=checkpoint,
+                                     resume=resume, previous=previous))
+        return stage
+
+    def __enter__(self) -> Outputs:
+        for target in self._targets:
+            if not target.folder or (target.resume and target.previous is None):
+                continue  # a file is written when its time comes; an interrupted run goes on
+            _remove(target.stage)  # stale, or given --overwrite
+            if target.previous is not None:
+                shutil.copytree(target.previous, target.stage)
+            target.stage.mkdir(exist_ok=True)
+        return self
+
+    def __exit__(self, kind: object, error: object, trace: object) -> None:
+        if kind is None and not self._discarded:
+            self._commit()
+            return
+        for target in self._targets:
+            if target.checkpoint is not None and (target.stage / target.checkpoint).is_file():
+                print(f"hexamodel: the run so far is kept in {target.stage}: give --resume to "
+                      f"continue it", file=sys.stderr)
+            else:
+                _remove(target.stage)
+
+    def _commit(self) -> None:
+        for target in self._targets:
+            if not target.stage.exists():  # a bug of the command: then nothing is moved
+                raise RuntimeError(f"{target.option}: {target.stage} was not written")
+        for target in self._targets:
+            if not target.folder:
+                os.replace(target.stage, target.path)
+            elif target.merge:
+                target.path.mkdir(exist_ok=True)
+                for item in target.stage.iterdir():
+                    _remove(target.path / item.name)
+                    os.replace(item, target.path / item.name)
+                target.stage.rmdir()
+            else:
+                old = None
+                if target.path.exists():
+                    old = target.path.with_name(f".{target.path.name}.old-"
+                                                f"{secrets.token_hex(4)}")
+                    os.replace(target.path, old)
+                os.replace(target.stage, target.path)
+                if old is not None:
+                    shutil.rmtree(old)
+
+
+def _remove(path: Path) -> None:
+    if path.is_dir():
+        shutil.rmtree(path, ignore_errors=True)
+    elif path.exists():
+        path.unlink()
+
+
+def add_output_arguments(parser: argparse.ArgumentParser, resume: str | None = None) -> None:
+    """``--overwrite`` (replace an existing result folder) and, with ``resume`` (its help),
+    ``--resume``; one or the other."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--overwrite", action="store_true",
+                       help="replace the results in --out if it holds some (at the end: "
+                       "until the run succeeds, they stay)")
+    if resume is not None:
+        group.add_argument("--resume", action="store_true", help=resume)
+
+
+# --- Dask clusters ---------------------------------------------------------------------------
+
+
 def add_cluster_arguments(parser: argparse.ArgumentParser) -> None:
     """The ``--workers N`` / ``--scheduler tcp://HOST:PORT`` options of the commands that
-    evaluate on Dask (one or the other)."""
+    evaluate on Dask (one or the other), and ``--dashboard``."""
     cluster = parser.add_mutually_exclusive_group()
     cluster.add_argument("--workers", type=int, default=2, metavar="N",
                          help="worker processes of a local Dask cluster (default: 2)")
     cluster.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                          help="use a running Dask scheduler instead of a local cluster")
+    parser.add_argument("--dashboard", nargs="?", const=":8787", metavar="ADDRESS",
+                        help="start the local cluster's Dask dashboard (default address "
+                        "%(const)s; needs bokeh: pip install 'hexamodel[dashboard]'); "
+                        "none without it")
 
 
 def check_workers(args: argparse.Namespace) -> None:
-    """``ValueError`` when ``--workers`` is less than 1."""
-    if args.workers < 1:
-        raise ValueError(f"--workers must be at least 1, got {args.workers}")
+    """``ValueError`` when ``--workers`` is less than 1 (or ``--dashboard`` is given with
+    ``--scheduler``); :class:`MissingExtra` when ``--dashboard`` lacks bokeh."""
+    check_at_least("--workers", args.workers, 1)
+    if getattr(args, "dashboard", None) is not None:
+        if args.scheduler is not None:
+            raise ValueError("--dashboard: only for a local cluster, not with --scheduler "
+                             "(a running scheduler has its own)")
+        require("dashboard", purpose="--dashboard")
 
 
 def cluster_description(args: argparse.Namespace) -> str:
     """Where the evaluations run, for the command's first line: the scheduler's address or
     ``a local cluster of N workers``."""
     return (args.scheduler if args.scheduler is not None
-            else f"a local cluster of {args.workers} workers")
+            else f"a local cluster of {plural(args.workers, 'worker')}")
 
 
 @contextlib.contextmanager
 def open_cluster(args: argparse.Namespace) -> Iterator[Any]:
     """A Dask client on ``--scheduler`` or a local cluster of ``--workers`` processes
-    (:func:`hexamodel.analysis.cluster.open_client`), closed on exit."""
+    (:func:`hexamodel.analysis.cluster.open_client`), closed on exit; with ``--dashboard``
+    the local cluster's dashboard, whose address it prints."""
     from hexamodel.analysis.cluster import open_client
 
-    with open_client(args.scheduler, args.workers) as client:
+    dashboard = getattr(args, "dashboard", None)
+    with open_client(args.scheduler, args.workers, dashboard=dashboard) as client:
+        if dashboard is not None:
+            print(f"dashboard: {client.dashboard_link}")
         yield client
+
+
+class LazyEvaluator:
+    """An evaluator that opens the cluster (:func:`open_cluster`) and makes the real one,
+    ``make(client)``, at its first call: what the search checks before it evaluates anything
+    (a checkpoint that does not fit, a finished run) is refused before a cluster starts, and
+    a run with nothing left to do starts none. ``announce()`` is called as it opens. Use it
+    as a context manager: the cluster closes on exit."""
+
+    def __init__(self, args: argparse.Namespace, make: Callable[[Any], Callable[..., Any]],
+                 announce: Callable[[], None] | None = None):
+        self._args = args
+        self._make = make
+        self._announce = announce
+        self._stack = contextlib.ExitStack()
+        self._evaluator: Callable[..., Any] | None = None
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        if self._evaluator is None:
+            if self._announce is not None:
+                self._announce()
+            client = self._stack.enter_context(open_cluster(self._args))
+            self._evaluator = self._make(client)
+        return self._evaluator(*args, **kwargs)
+
+    def __enter__(self) -> LazyEvaluator:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stack.close()

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 import numpy as np
 
+from hexamodel.cli import common
 from hexamodel.cli.common import add_config_argument, load_config
+from hexamodel.cli.progress import ProgressBar
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -28,8 +31,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     source.add_argument("--jsbsim", metavar="SCRIPT",
                         help="fly a JSBSim script (e.g. ah1s_flight_test) instead")
     parser.add_argument("--variant", type=int, metavar="N",
-                        help="JSBSim simulation/test-variant (AH-1S: 1 fast flight, 2 trimmed, "
-                        "3 autorotation, 4 hover ceiling)")
+                        help="with --jsbsim: simulation/test-variant (AH-1S: 1 fast flight, "
+                        "2 trimmed, 3 autorotation, 4 hover ceiling)")
     parser.add_argument("--duration", type=float, default=60.0, metavar="S",
                         help="JSBSim flight time (default: 60)")
     parser.add_argument("--step", type=float, default=0.01, metavar="H",
@@ -59,30 +62,61 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from hexamodel.model.washout_parameters import WashoutParameters
+
+    check_arguments(args)
+    platform = load_config(args)
+    parameters = (WashoutParameters() if args.config is None
+                  else WashoutParameters.from_file(args.config))
+    outputs = common.Outputs()
+    out = outputs.file(args.out, "--out")
+    plot = outputs.file(args.plot, "--plot")
+    with outputs:
+        return cue(args, platform, parameters, out, plot)
+
+
+def check_arguments(args: argparse.Namespace) -> None:
+    """Refuse what cannot run, and name the extra a missing package is in, before any
+    work."""
+    if args.json and not args.score:
+        raise ValueError("--json needs --score")
+    if args.motion is not None:
+        common.check_input_file("--motion", args.motion)
+        if args.variant is not None:
+            raise ValueError("--variant: only with --jsbsim")
+    else:
+        for option in ("duration", "step"):
+            value = getattr(args, option)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"--{option} must be finite and positive, got {value:g}")
+        common.require("cosim", "jsbsim", purpose="--jsbsim")
+        common.check_jsbsim("--jsbsim", args.jsbsim, args.variant, "--variant")
+    if args.algorithm == "mpc":
+        common.require("mpc", purpose="--algorithm mpc")
+    elif args.budget is not None:
+        raise ValueError("--budget: only with --algorithm mpc")
+    if args.plot is not None:
+        common.require("fmu", "matplotlib", purpose="--plot")
+
+
+def cue(args: argparse.Namespace, platform, parameters, out: Path | None,
+        plot: Path | None) -> int:
+    """The command's work, its outputs written to ``out`` and ``plot`` (staged)."""
     from hexamodel.analysis.simulation import simulate
     from hexamodel.cueing.pipeline import MotionCueing
     from hexamodel.io.aircraft_files import read_aircraft_motion
     from hexamodel.io.results import write_results
-    from hexamodel.model.washout_parameters import WashoutParameters
     from hexamodel.trajectories.trajectory import Trajectory
 
-    if args.json and not args.score:
-        raise ValueError("--json needs --score")
-    for option, path in (("--out", args.out), ("--plot", args.plot)):
-        if path is not None and not path.parent.is_dir():
-            raise ValueError(f"{option}: no such directory: {path.parent}")
-    platform = load_config(args)
-    parameters = (WashoutParameters() if args.config is None
-                  else WashoutParameters.from_file(args.config))
     if args.motion is not None:
-        if not args.motion.is_file():
-            raise ValueError(f"--motion: no such file: {args.motion}")
         motion, name = read_aircraft_motion(args.motion), args.motion.stem
     else:
         from hexamodel.io.jsbsim import fly
 
         properties = {} if args.variant is None else {"simulation/test-variant": args.variant}
-        motion = fly(args.jsbsim, args.duration, args.step, properties).motion
+        with ProgressBar(f"fly {args.jsbsim} {args.duration:g} s") as bar:
+            motion = fly(args.jsbsim, args.duration, args.step, properties,
+                         progress=bar).motion
         name = args.jsbsim + ("" if args.variant is None else f" variant {args.variant}")
     if args.algorithm == "mpc":
         import dataclasses
@@ -94,8 +128,6 @@ def run(args: argparse.Namespace) -> int:
             mpc = dataclasses.replace(mpc, budget=args.budget)
         cueing = MpcCueing(platform, parameters, dt=motion.step, mpc=mpc)
     else:
-        if args.budget is not None:
-            raise ValueError("--budget: only with --algorithm mpc")
         cueing = MotionCueing(platform, parameters, dt=motion.step)
     result = cueing.run(motion.specific_force, motion.angular_rate)
     perceived = None
@@ -115,7 +147,8 @@ def run(args: argparse.Namespace) -> int:
             return 0
     trajectory = Trajectory.from_relative(motion.time, result.pose, result.velocity,
                                           result.acceleration, platform.neutral_pose, name)
-    legs = simulate(platform, trajectory)
+    with ProgressBar(f"legs {motion.time.size} samples") as bar:
+        legs = simulate(platform, trajectory, progress=bar)
     print(f"{name}: {motion.time.size} samples over {motion.time[-1] - motion.time[0]:g} s, "
           f"washout {'with' if args.config else 'default'} parameters")
     print(legs.summary().to_text())
@@ -134,13 +167,13 @@ def run(args: argparse.Namespace) -> int:
             unit = "m/s2 " if name.startswith("f") else "rad/s"
             print(f"{name:<5}  {axis.rms:9.4f} {unit}  {axis.correlation:10.3f}  "
                   f"{axis.delay_s:9.2f}  {axis.false_cue_s:13.2f}")
-    if args.out is not None:
-        write_results(legs, args.out, cueing=result, motion=motion)
+    if out is not None:
+        write_results(legs, out, cueing=result, motion=motion)
         print(f"results: {args.out}")
-    if args.plot is not None:
+    if plot is not None:
         from hexamodel.plotting.cueing import plot_cueing
 
-        plot_cueing(args.plot, motion.time, motion.specific_force, motion.angular_rate,
+        plot_cueing(plot, motion.time, motion.specific_force, motion.angular_rate,
                     result.cue_specific_force, result.cue_angular_rate, legs.forces,
                     legs.lengths, result.limited, platform, title=name, perceived=perceived)
         print(f"plot: {args.plot}")

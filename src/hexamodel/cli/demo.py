@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hexamodel.cli import common
 from hexamodel.cli.common import add_config_argument, load_config
 from hexamodel.model.platform import PARAMETERS, Platform
 from hexamodel.trajectories.manoeuvres import DEFAULT_MANOEUVRE, manoeuvre
@@ -88,13 +89,28 @@ def _demo_fmu(args: argparse.Namespace, ensure_fmu, fmu_name: str) -> tuple[Path
 
 
 def run(args: argparse.Namespace) -> int:
+    common.require("fmu", "fmpy", purpose="the demo")
+    if not args.no_plot:
+        common.require("fmu", "matplotlib", purpose="the demo's plot (or give --no-plot)")
+    outputs = common.Outputs()
+    results = outputs.folder(args.output, "--output", merge=True)
+    platform = load_config(args)
+    start_values = _start_values(args, platform)
+    with outputs:
+        return demo(args, platform, start_values, results)
+
+
+def demo(args: argparse.Namespace, platform: Platform, start_values: dict[str, float],
+         results: Path) -> int:
+    """The demo's work, its CSV and plot written into ``results`` (staged); the FMU is
+    built into the output folder itself, where the next demo finds it."""
     from hexamodel.analysis.simulation import simulate
     from hexamodel.fmi.build import FMU_NAME, ensure_fmu
     from hexamodel.fmi.host import co_simulate
 
-    platform = load_config(args)
-    start_values = _start_values(args, platform)
     trajectory = demo_trajectory(platform)
+    if args.fmu is None:
+        args.output.mkdir(exist_ok=True)
     fmu, built, kind = _demo_fmu(args, ensure_fmu, FMU_NAME)
     print(f"hexamodel demo: {'built' if built else 'using'} {fmu} ({kind})")
     print(f"co-simulating '{trajectory.name}' ({trajectory.duration:g} s, "
@@ -114,12 +130,9 @@ def run(args: argparse.Namespace) -> int:
     error = float(np.max(np.abs(result.forces - exact)[trajectory.time >= 0.1]))
     print(f"forces from the FMU's estimated rates vs the exact ones: within {error:.2f} N "
           f"({error / np.max(np.abs(exact)):.1e} of the peak) after the first 0.1 s")
-    args.output.mkdir(parents=True, exist_ok=True)
-    csv_path = args.output / RESULTS_CSV
-    result.to_csv(csv_path)
-    print(f"wrote {csv_path}")
+    result.to_csv(results / RESULTS_CSV)
+    print(f"wrote {args.output / RESULTS_CSV}")
     if not args.no_plot:
-        png_path = args.output / PLOT_PNG
-        result.plot(png_path)
-        print(f"wrote {png_path}")
+        result.plot(results / PLOT_PNG)
+        print(f"wrote {args.output / PLOT_PNG}")
     return 0

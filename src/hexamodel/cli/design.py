@@ -49,24 +49,30 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--seed", type=int, default=1, metavar="S",
                         help="seed of the initial designs and the algorithm (default: 1)")
     parser.add_argument("--out", type=Path, required=True, metavar="DIR",
-                        help="directory for the results and the checkpoint")
-    parser.add_argument("--resume", action="store_true",
-                        help="continue the run checkpointed in DIR (same options)")
+                        help="directory for the results and the checkpoint (a new folder; "
+                        "DIR.partial while the run is on)")
+    common.add_output_arguments(parser, resume="continue the run checkpointed in DIR, or "
+                                "in DIR.partial when it was interrupted (same options)")
     parser.add_argument("--no-plot", action="store_true", help="do not draw DIR/pareto.png")
     parser.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    common.require("design")
     from hexamodel.analysis import design
     from hexamodel.trajectories.manoeuvres import list_manoeuvres
 
     if not (math.isfinite(args.sample_rate) and args.sample_rate > 0):
         raise ValueError(f"--sample-rate must be finite and positive, got {args.sample_rate}")
-    if args.variables is not None and not args.variables.is_file():
-        raise ValueError(f"--variables: no such file: {args.variables}")
-    if args.out.exists() and not args.out.is_dir():
-        raise ValueError(f"--out: not a directory: {args.out}")
+    common.check_input_file("--variables", args.variables)
+    common.check_at_least("--generations", args.generations, 1)
+    common.check_at_least("--population", args.population, design.MIN_POPULATION)
     common.check_workers(args)
+    if not args.no_plot:
+        common.require("fmu", "matplotlib", purpose="pareto.png (or give --no-plot)")
+    outputs = common.Outputs()
+    stage = outputs.folder(args.out, "--out", overwrite=args.overwrite, resume=args.resume,
+                           checkpoint=design.CHECKPOINT)
     platform = load_config(args)
     variables = (design.default_variables(platform) if args.variables is None
                  else design.read_variables(args.variables))
@@ -75,24 +81,20 @@ def run(args: argparse.Namespace) -> int:
              else [spec.strip() for spec in args.manoeuvres.split(",") if spec.strip()])
     problem = design.DesignProblem(platform, variables, objectives,
                                    design.load_motions(specs, args.sample_rate))
-    if not args.no_plot:
-        from hexamodel.plotting.base import new_figure
-
-        new_figure()  # refuse now, not after the run, when matplotlib is missing
-
-    with common.open_cluster(args) as client:
-        cluster = common.cluster_description(args)
-        print(f"design: {len(variables)} variables ({', '.join(problem.names)}), objectives "
-              f"{', '.join(objectives)}, {len(specs)} manoeuvres, {args.population} designs x "
-              f"{args.generations} generations on {cluster}")
-        evaluator = design.DaskEvaluator(client, problem)
-        label = f"design {args.population} x {args.generations}"
-        with ProgressBar(label) as bar:
-            result = design.optimise(problem, evaluator, generations=args.generations,
-                                     population=args.population, seed=args.seed,
-                                     checkpoint=args.out, resume=args.resume, progress=bar)
-    paths = result.save(args.out, plot=not args.no_plot)
+    print(f"design: {common.plural(len(variables), 'variable')} ({', '.join(problem.names)}), "
+          f"objectives {', '.join(objectives)}, {common.plural(len(specs), 'manoeuvre')}, "
+          f"{common.plural(args.population, 'design')} x "
+          f"{common.plural(args.generations, 'generation')} on "
+          f"{common.cluster_description(args)}")
+    # The cluster starts with the first evaluation: a checkpoint that does not fit is refused
+    # before it, and a finished run resumed with nothing left to do starts none.
+    evaluator = common.LazyEvaluator(args, lambda client: design.DaskEvaluator(client, problem))
+    with outputs, evaluator, ProgressBar(f"design {args.population} x {args.generations}") as bar:
+        result = design.optimise(problem, evaluator, generations=args.generations,
+                                 population=args.population, seed=args.seed,
+                                 checkpoint=stage, resume=args.resume, progress=bar)
+        paths = result.save(stage, plot=not args.no_plot)
     print(result.to_text())
     for kind, path in paths.items():
-        print(f"{kind}: {path}")
+        print(f"{kind}: {args.out / path.relative_to(stage)}")
     return 0

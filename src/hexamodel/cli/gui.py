@@ -5,10 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from hexamodel.cli import common
 from hexamodel.cli.common import add_config_argument, load_config
-
-#: What to install when the GUI cannot be imported.
-INSTALL_HINT = "install the GUI with: pip install 'hexamodel[gui]'"
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -49,18 +47,34 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from hexamodel.model.washout_parameters import WashoutParameters
 
-    platform = load_config(args)
-    washout = None if args.config is None else WashoutParameters.from_file(args.config)
     if args.trajectory is not None and args.aircraft is not None:
         raise ValueError("--trajectory and --aircraft: give one of them")
     if not args.duration > 0:
-        raise ValueError(f"--duration: must be positive, got {args.duration}")
+        raise ValueError(f"--duration must be positive, got {args.duration:g}")
+    common.require("gui")
+    if args.aircraft is not None and args.aircraft.startswith("jsbsim:"):
+        from hexamodel.analysis.tuning import parse_jsbsim
+
+        common.require("cosim", "jsbsim", purpose="--aircraft jsbsim:SCRIPT")
+        try:
+            script, variant = parse_jsbsim(args.aircraft.removeprefix("jsbsim:"))
+        except ValueError as error:
+            raise ValueError(str(error).replace("--jsbsim", "--aircraft", 1)) from None
+        common.check_jsbsim("--aircraft", script, variant)
+    elif args.aircraft is not None:
+        common.check_input_file("--aircraft", Path(args.aircraft))
     try:
         from hexamodel_gui.app import run as run_gui
-    except ImportError as error:
-        missing = getattr(error, "name", None) or str(error)
-        raise ValueError(f"the GUI cannot start: missing {missing}; {INSTALL_HINT}") from None
-    if args.screenshot is not None and args.screenshot.suffix.lower() != ".png":
-        raise ValueError(f"--screenshot: expected a .png file, got {args.screenshot}")
-    return run_gui(platform, args.trajectory, args.screenshot, args.aircraft, washout,
-                   args.duration, args.tab)
+    except ImportError as error:  # the packages are there (above): a system library is not
+        raise ValueError(f"the GUI cannot start: {error}; the system libraries it needs are "
+                         f"listed in docs/gui.md (Install and start)") from None
+    outputs = common.Outputs()
+    screenshot = outputs.file(args.screenshot, "--screenshot", suffixes=(".png",))
+    platform = load_config(args)
+    washout = None if args.config is None else WashoutParameters.from_file(args.config)
+    with outputs:
+        code = run_gui(platform, args.trajectory, screenshot, args.aircraft, washout,
+                       args.duration, args.tab)
+        if code != 0:
+            outputs.discard()
+    return code

@@ -8,6 +8,7 @@ import html
 import json
 from pathlib import Path
 
+from hexamodel.cli import common
 from hexamodel.cli.common import add_config_argument, load_config
 
 
@@ -42,7 +43,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         help="processes (default 2)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--out", type=Path, metavar="DIR",
-                        help="write omct.json, omct.csv, omct.png and omct.html there")
+                        help="write omct.json, omct.csv, omct.png and omct.html there (a new "
+                        "folder, or an empty one)")
+    common.add_output_arguments(parser)
     parser.add_argument("--derive-amplitudes", type=Path, metavar="FILE.csv",
                         help="instead: derive an amplitude table for this platform and "
                         "washout by the documented rule and write it")
@@ -96,19 +99,21 @@ def run(args: argparse.Namespace) -> int:
     from hexamodel.cueing import omct
     from hexamodel.model.washout_parameters import WashoutParameters
 
+    common.check_at_least("--workers", args.workers, 1)
+    if args.algorithm == "mpc":  # here, not in each worker process
+        common.require("mpc", purpose="--algorithm mpc")
     platform = load_config(args)
     parameters = (WashoutParameters() if args.config is None
                   else WashoutParameters.from_file(args.config))
+    outputs = common.Outputs()
     if args.derive_amplitudes is not None:
-        if not args.derive_amplitudes.parent.is_dir():
-            raise ValueError(f"--derive-amplitudes: no such directory: "
-                             f"{args.derive_amplitudes.parent}")
-        with ProgressBar("amplitudes") as bar:
+        derived = outputs.file(args.derive_amplitudes, "--derive-amplitudes")
+        with outputs, ProgressBar("amplitudes") as bar:
             table = omct.derive_amplitudes(platform, parameters, workers=args.workers,
                                            progress=bar)
-        omct.write_amplitudes(args.derive_amplitudes, table,
-                              f"Computed for {args.config or 'Platform.default()'} and its "
-                              f"washout.")
+            omct.write_amplitudes(derived, table,
+                                  f"Computed for {args.config or 'Platform.default()'} and "
+                                  f"its washout.")
         print(f"amplitudes: {args.derive_amplitudes}")
         return 0
     if not args.scale > 0:
@@ -123,6 +128,24 @@ def run(args: argparse.Namespace) -> int:
     if frequencies is not None and not all(0 <= k < len(omct.FREQUENCIES)
                                            for k in frequencies):
         raise ValueError(f"--frequencies: indices 0 to 11, got {list(frequencies)}")
+    report = None
+    if args.out is not None:
+        report = outputs.folder(args.out, "--out", overwrite=args.overwrite)
+        common.require("fmu", "matplotlib", purpose="--out (omct.png)")
+    with outputs:
+        report_omct(args, platform, parameters, amplitudes, regions, options, frequencies,
+                    report)
+    if args.out is not None and not args.json:
+        print(f"report: {args.out / 'omct.html'}")
+    return 0
+
+
+def report_omct(args: argparse.Namespace, platform, parameters, amplitudes, regions, options,
+                frequencies, report: Path | None) -> None:
+    """Run the OMCT, print it, and write the report into ``report`` (staged)."""
+    from hexamodel.cli.progress import ProgressBar
+    from hexamodel.cueing import omct
+
     with ProgressBar(f"omct ({args.chain}, {args.algorithm})") as bar:
         result = omct.run_omct(platform, parameters, amplitudes, options,
                                workers=args.workers, progress=bar, frequencies=frequencies)
@@ -141,19 +164,15 @@ def run(args: argparse.Namespace) -> int:
                 for k in range(12)))
             print(f"{'':<16}" + "".join(f"{result.phase_deg[i, k]:>8.0f}°"
                                         for k in range(12)))
-    if args.out is not None:
+    if report is not None:
         from hexamodel.plotting.omct import omct_figure
 
-        args.out.mkdir(parents=True, exist_ok=True)
-        (args.out / "omct.json").write_text(json.dumps(data, indent=1), encoding="utf-8")
-        write_csv(args.out / "omct.csv", result)
+        (report / "omct.json").write_text(json.dumps(data, indent=1), encoding="utf-8")
+        write_csv(report / "omct.csv", result)
         source = (str(args.amplitudes) if args.amplitudes else "the shipped table "
                   "(this project's rule, not ICAO's)")
         title = (f"OMCT, {args.chain} chain, {args.algorithm} cueing | amplitudes x "
                  f"{args.scale:g}: {source}")
         omct_figure(result, regions, title=title.split(" | ")[0]).savefig(
-            args.out / "omct.png", dpi=80)
-        write_html(args.out / "omct.html", result, regions, title)
-        if not args.json:
-            print(f"report: {args.out / 'omct.html'}")
-    return 0
+            report / "omct.png", dpi=80)
+        write_html(report / "omct.html", result, regions, title)

@@ -6,6 +6,7 @@ import argparse
 import math
 from pathlib import Path
 
+from hexamodel.cli import common
 from hexamodel.cli.common import add_config_argument, load_config
 from hexamodel.cli.progress import ProgressBar
 
@@ -39,21 +40,26 @@ def run(args: argparse.Namespace) -> int:
 
     if not (math.isfinite(args.sample_rate) and args.sample_rate > 0):
         raise ValueError(f"--sample-rate must be finite and positive, got {args.sample_rate}")
-    for option, path in (("--out", args.out), ("--plot", args.plot)):
-        if path is not None and not path.parent.is_dir():
-            raise ValueError(f"{option}: no such directory: {path.parent}")
+    if args.plot is not None:
+        common.require("fmu", "matplotlib", purpose="--plot")
+    outputs = common.Outputs()
+    out = outputs.file(args.out, "--out")
+    plot = outputs.file(args.plot, "--plot")
     platform = load_config(args)
     trajectory = load_trajectory(args.trajectory, platform, sample_rate=args.sample_rate)
-    with ProgressBar(f"simulate {len(trajectory)} samples") as bar:
-        result = simulate(platform, trajectory, progress=bar)
-    print(f"{trajectory.name}: {len(trajectory)} samples over {trajectory.duration:g} s")
-    summary = result.summary()
-    print(summary.to_text())  # with the drive's sizing when the platform has a [drive]
+    with outputs:
+        with ProgressBar(f"simulate {len(trajectory)} samples") as bar:
+            result = simulate(platform, trajectory, progress=bar)
+        print(f"{trajectory.name}: {len(trajectory)} samples over {trajectory.duration:g} s")
+        summary = result.summary()
+        print(summary.to_text())  # with the drive's sizing when the platform has a [drive]
+        if out is not None:
+            result.to_csv(out)
+        if plot is not None:
+            result.plot(plot)
     if args.out is not None:
-        result.to_csv(args.out)
         print(f"results: {args.out}")
     if args.plot is not None:
-        result.plot(args.plot)
         print(f"plot: {args.plot}")
     drive_ok = summary.drive is None or summary.drive.sized
     return 1 if args.strict and not (result.feasible and drive_ok) else 0

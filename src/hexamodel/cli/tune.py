@@ -81,65 +81,119 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--seed", type=int, default=1, metavar="S",
                         help="seed of the sampler (default: 1)")
     parser.add_argument("--out", type=Path, required=True, metavar="DIR",
-                        help="directory for the results, the flights and the study")
-    parser.add_argument("--resume", action="store_true",
-                        help="continue the study in DIR/study.db (same options)")
+                        help="directory for the results, the flights and the study (a new "
+                        "folder; DIR.partial while the run is on)")
+    common.add_output_arguments(parser, resume="continue the study in DIR/study.db, or in "
+                                "DIR.partial/study.db when it was interrupted (same options)")
     parser.add_argument("--no-plot", action="store_true",
                         help="do not draw DIR/convergence.png")
     parser.set_defaults(run=run)
 
 
-def run(args: argparse.Namespace) -> int:
-    from hexamodel.analysis import tuning
-    from hexamodel.model.washout_parameters import WashoutParameters
-
+def check_flights(args: argparse.Namespace) -> None:
+    """Refuse a flight that cannot be had (a script JSBSim does not ship, a variant the AH-1S
+    has not, a missing file) or a window that holds none, before anything is flown."""
     if not (args.jsbsim or args.motion):
         raise ValueError("give at least one training flight: --jsbsim NAME[:VARIANT] or "
                          "--motion FILE.csv")
-    for option in ("start", "duration", "step"):
-        if not math.isfinite(getattr(args, option)):
-            raise ValueError(f"--{option} must be finite")
-    if args.variables is not None and not args.variables.is_file():
-        raise ValueError(f"--variables: no such file: {args.variables}")
-    if args.out.exists() and not args.out.is_dir():
-        raise ValueError(f"--out: not a directory: {args.out}")
+    if not (math.isfinite(args.start) and args.start >= 0):
+        raise ValueError(f"--start must be finite and at least 0, got {args.start:g}")
+    for option in ("duration", "step"):
+        value = getattr(args, option)
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"--{option} must be finite and positive, got {value:g}")
+    specs = {"--jsbsim": args.jsbsim, "--held-out": args.held_out}
+    if args.jsbsim or args.held_out:
+        common.require("cosim", "jsbsim", purpose="a JSBSim flight")
+    from hexamodel.analysis.tuning import parse_jsbsim
+
+    for option, given in specs.items():
+        for spec in given:
+            try:
+                script, variant = parse_jsbsim(spec)
+            except ValueError as error:
+                raise ValueError(str(error).replace("--jsbsim", option, 1)) from None
+            common.check_jsbsim(option, script, variant)
+    for option, paths in (("--motion", args.motion), ("--held-out-motion",
+                                                      args.held_out_motion)):
+        for path in paths:
+            common.check_input_file(option, path)
+
+
+def check_problem(args: argparse.Namespace, platform, start, variables,
+                  weights: dict[str, float], axis_weights: dict[str, float]) -> None:
+    """The tuning problem's own checks (free parameters, weights, axes, --max-limited) on
+    stand-in flights of the names given, so a mistake is refused before anything is
+    flown."""
+    import numpy as np
+
+    from hexamodel.analysis import tuning
+    from hexamodel.cueing.aircraft import AircraftMotion
+
+    names = [*map(str, args.jsbsim), *(Path(path).stem for path in args.motion)]
+    unknown = sorted(set(weights) - set(names))
+    if unknown:
+        raise ValueError(f"--weight: no flight {', '.join(unknown)} (flights: "
+                         f"{', '.join(names)})")
+    still = AircraftMotion(np.array([0.0, args.step]), np.zeros((2, 3)), np.zeros((2, 3)))
+    stand_ins = tuple(tuning.Flight(name, still, weights.get(name, 1.0)) for name in names)
+    tuning.TuningProblem(platform, start, variables, stand_ins, axis_weights=axis_weights,
+                         max_limited=args.max_limited)
+
+
+def run(args: argparse.Namespace) -> int:
+    common.require("tune")
+    from hexamodel.analysis import tuning
+    from hexamodel.model.washout_parameters import WashoutParameters
+
+    check_flights(args)
+    common.check_input_file("--variables", args.variables)
+    common.check_at_least("--trials", args.trials, 1)
+    common.check_at_least("--batch", args.batch, 1)
     common.check_workers(args)
+    if not args.no_plot:
+        common.require("fmu", "matplotlib", purpose="convergence.png (or give --no-plot)")
     options = tuning.SearchOptions(trials=args.trials, seed=args.seed, batch=args.batch)
+    outputs = common.Outputs()
+    stage = outputs.folder(args.out, "--out", overwrite=args.overwrite, resume=args.resume,
+                           checkpoint=tuning.STUDY_FILE)
     platform = load_config(args)
     start = (WashoutParameters() if args.config is None
              else WashoutParameters.from_file(args.config))
     variables = (tuning.default_variables(start) if args.variables is None
                  else tuning.read_variables(args.variables))
-    cache = args.out / "flights"
-    window = {"start": args.start, "duration": args.duration, "step": args.step,
-              "cache": cache}
-    flights = tuning.load_flights(args.jsbsim, args.motion, weights=_pairs(args.weight,
-                                                                           "--weight"),
-                                  **window)
-    held = (tuning.load_flights(args.held_out, args.held_out_motion, **window)
-            if args.held_out or args.held_out_motion else ())
-    problem = tuning.TuningProblem(platform, start, variables, flights,
-                                   axis_weights=_pairs(args.axis_weight, "--axis-weight"),
-                                   max_limited=args.max_limited)
-    if not args.no_plot:
-        from hexamodel.plotting.base import new_figure
-
-        new_figure()  # refuse now, not after the run, when matplotlib is missing
-    where = common.cluster_description(args)
-    print(f"tune: {len(variables)} parameters ({', '.join(problem.names)}), "
-          f"{len(flights)} flights ({', '.join(f.name for f in flights)}), {options.trials} "
-          f"trials in batches of {options.batch} on {where}, seed {options.seed}")
-    with common.open_cluster(args) as client:
-        evaluator = tuning.DaskEvaluator(client, problem)
-        with ProgressBar(f"tune {options.trials} trials", eta=True) as bar:
+    weights = _pairs(args.weight, "--weight")
+    axis_weights = _pairs(args.axis_weight, "--axis-weight")
+    check_problem(args, platform, start, variables, weights, axis_weights)
+    with outputs:
+        cache = stage / "flights"
+        window = {"start": args.start, "duration": args.duration, "step": args.step,
+                  "cache": cache}
+        flights = tuning.load_flights(args.jsbsim, args.motion, weights=weights, **window)
+        held = (tuning.load_flights(args.held_out, args.held_out_motion, **window)
+                if args.held_out or args.held_out_motion else ())
+        problem = tuning.TuningProblem(platform, start, variables, flights,
+                                       axis_weights=axis_weights, max_limited=args.max_limited)
+        where = common.cluster_description(args)
+        print(f"tune: {common.plural(len(variables), 'parameter')} "
+              f"({', '.join(problem.names)}), {common.plural(len(flights), 'flight')} "
+              f"({', '.join(f.name for f in flights)}), "
+              f"{common.plural(options.trials, 'trial')} in batches of {options.batch} on "
+              f"{where}, seed {options.seed}")
+        # The cluster starts with the first evaluation: a study that does not fit is refused
+        # before it, and a finished run resumed with nothing left to do starts none.
+        evaluator = common.LazyEvaluator(args, lambda client: tuning.DaskEvaluator(client,
+                                                                                   problem))
+        with evaluator, ProgressBar(f"tune {common.plural(options.trials, 'trial')}",
+                                    eta=True) as bar:
             def progress(done: int, total: int, best: float) -> None:
                 bar(done / total if total else 1.0, f"{done}/{total} sets, best {best:.4f}")
 
-            result = tuning.optimise(problem, evaluator, options, storage=args.out,
+            result = tuning.optimise(problem, evaluator, options, storage=stage,
                                      resume=args.resume, progress=progress)
-    validation = tuning.held_out(result, held) if held else None
-    paths = result.save(args.out, validation, plot=not args.no_plot)
+        validation = tuning.held_out(result, held) if held else None
+        paths = result.save(stage, validation, plot=not args.no_plot)
     print(result.to_text(validation))
-    for kind, path in {**paths, "flights": cache, "study": args.out / tuning.STUDY_FILE}.items():
-        print(f"{kind}: {path}")
+    for kind, path in {**paths, "flights": cache, "study": stage / tuning.STUDY_FILE}.items():
+        print(f"{kind}: {args.out / path.relative_to(stage)}")
     return 0

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hexamodel.cli import common
 from hexamodel.cli.common import add_config_argument, load_config
 from hexamodel.cli.progress import ProgressBar
 
@@ -48,22 +49,35 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from hexamodel.analysis import workspace as ws
-
     suffix = args.out.suffix.lower()
-    if suffix not in (".csv", ".png"):
-        raise ValueError(f"--out: give a .csv or .png file, got {args.out}")
-    if not args.out.parent.is_dir():
-        raise ValueError(f"--out: no such directory: {args.out.parent}")
+    outputs = common.Outputs()
+    out = outputs.file(args.out, "--out", suffixes=(".csv", ".png"))
+    if suffix == ".png":
+        common.require("fmu", "matplotlib", purpose="a .png --out")
     if not 2 <= args.points <= 400:
         raise ValueError(f"--points must be between 2 and 400, got {args.points}")
     platform = load_config(args)
     interference = not args.no_interference
     orientation = np.radians(_triple(args.orientation, "--orientation"))
+    position = None
     if args.position is not None:
         if np.any(orientation != 0):
             raise ValueError("give --orientation or --position, not both")
         position = _triple(args.position, "--position")
+    with outputs:
+        write_workspace(args, platform, orientation, position, interference, out)
+    print(f"written: {args.out}")
+    return 0
+
+
+def write_workspace(args: argparse.Namespace, platform, orientation: np.ndarray,
+                    position: np.ndarray | None, interference: bool, out: Path) -> None:
+    """Compute the workspace, print its volume, write the points or the slices to ``out``
+    (staged)."""
+    from hexamodel.analysis import workspace as ws
+
+    suffix = out.suffix.lower()
+    if position is not None:
         with ProgressBar(f"orientation workspace {args.points}^3") as bar:
             space = ws.orientation_workspace(platform, position, args.points,
                                              interference=interference, condition=True,
@@ -84,7 +98,7 @@ def run(args: argparse.Namespace) -> int:
     if suffix == ".csv":
         points = space.points()
         header = ",".join([*space.axes, "condition"])
-        np.savetxt(args.out, np.column_stack([points, space.condition[space.reachable]]),
+        np.savetxt(out, np.column_stack([points, space.condition[space.reachable]]),
                    delimiter=",", header=header, comments="", fmt="%.9g")
     else:
         from hexamodel.plotting.workspace import plot_workspace
@@ -101,7 +115,4 @@ def run(args: argparse.Namespace) -> int:
                                            bounds=box[[space.axes.index(a) for a in plane]],
                                            interference=interference)
                       for plane in ws.ORIENTATION_PLANES]
-        plot_workspace(slices, title=f"{what}: volume {space.volume:.3g} {unit}",
-                       path=args.out)
-    print(f"written: {args.out}")
-    return 0
+        plot_workspace(slices, title=f"{what}: volume {space.volume:.3g} {unit}", path=out)
