@@ -105,8 +105,10 @@ def local_cluster(workers: int, dashboard: str | None = None) -> Any:
     """A ``dask.distributed`` client on a new local cluster of ``workers`` processes, one
     thread each (numpy runs single-threaded in Dask's workers).
 
-    No dashboard unless ``dashboard`` gives its address (``":8787"``; it needs bokeh), so
-    clusters side by side neither compete for its port nor warn about it.
+    No dashboard unless ``dashboard`` gives its address (``":8787"``; it needs bokeh).
+    Without one, the scheduler's plain HTTP server (health, metrics) listens on a free
+    loopback port, not on the dashboard's 8787: clusters side by side neither compete for
+    that port nor warn about it.
     """
     import logging
 
@@ -114,8 +116,10 @@ def local_cluster(workers: int, dashboard: str | None = None) -> Any:
 
     if int(workers) < 1:
         raise ValueError(f"workers must be at least 1, got {workers}")
+    quiet = {} if dashboard is not None else {"dashboard_address": "127.0.0.1:0"}
     cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True,
-                           dashboard_address=dashboard, silence_logs=logging.ERROR)
+                           dashboard_address=dashboard, scheduler_kwargs=quiet,
+                           silence_logs=logging.ERROR)
     return Client(cluster)
 
 

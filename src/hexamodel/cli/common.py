@@ -147,6 +147,15 @@ class _Target:
         self.checkpoint = checkpoint  # a resumable folder: what makes it worth keeping
         self.resume = resume
         self.previous = previous      # a finished folder a resumed run starts from
+        self.copied: int | None = None  # the copied checkpoint's mtime: unchanged, no news
+
+    def worth_keeping(self) -> bool:
+        """After an error: the folder holds a checkpoint that the folder at ``path`` does not
+        have (a fresh run's, or one that went on after the copy of a finished run)."""
+        if self.checkpoint is None or not (self.stage / self.checkpoint).is_file():
+            return False
+        return self.copied is None or (self.stage / self.checkpoint).stat().st_mtime_ns \
+            != self.copied
 
 
 class Outputs:
@@ -251,6 +260,7 @@ class Outputs:
             _remove(target.stage)  # stale, or given --overwrite
             if target.previous is not None:
                 shutil.copytree(target.previous, target.stage)
+                target.copied = (target.stage / target.checkpoint).stat().st_mtime_ns
             target.stage.mkdir(exist_ok=True)
         return self
 
@@ -259,7 +269,7 @@ class Outputs:
             self._commit()
             return
         for target in self._targets:
-            if target.checkpoint is not None and (target.stage / target.checkpoint).is_file():
+            if target.worth_keeping():
                 print(f"hexamodel: the run so far is kept in {target.stage}: give --resume to "
                       f"continue it", file=sys.stderr)
             else:

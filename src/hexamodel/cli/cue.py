@@ -72,7 +72,11 @@ def run(args: argparse.Namespace) -> int:
     out = outputs.file(args.out, "--out")
     plot = outputs.file(args.plot, "--plot")
     with outputs:
-        return cue(args, platform, parameters, out, plot)
+        code = cue(args, platform, parameters, out, plot)
+    for kind, path in (("results", args.out), ("plot", args.plot)):
+        if path is not None and code == 0:
+            print(f"{kind}: {path}")
+    return code
 
 
 def check_arguments(args: argparse.Namespace) -> None:
@@ -80,6 +84,8 @@ def check_arguments(args: argparse.Namespace) -> None:
     work."""
     if args.json and not args.score:
         raise ValueError("--json needs --score")
+    if args.json and (args.out or args.plot):
+        raise ValueError("--json prints the score alone: give --out and --plot without it")
     if args.motion is not None:
         common.check_input_file("--motion", args.motion)
         if args.variant is not None:
@@ -169,13 +175,11 @@ def cue(args: argparse.Namespace, platform, parameters, out: Path | None,
                   f"{axis.delay_s:9.2f}  {axis.false_cue_s:13.2f}")
     if out is not None:
         write_results(legs, out, cueing=result, motion=motion)
-        print(f"results: {args.out}")
     if plot is not None:
         from hexamodel.plotting.cueing import plot_cueing
 
         plot_cueing(plot, motion.time, motion.specific_force, motion.angular_rate,
                     result.cue_specific_force, result.cue_angular_rate, legs.forces,
                     legs.lengths, result.limited, platform, title=name, perceived=perceived)
-        print(f"plot: {args.plot}")
     return 0
 

@@ -1,0 +1,337 @@
+"""Every command checks its arguments and output paths before any work, and never leaves half
+an output: cli.common.Outputs on a real file system, then the commands in a subprocess."""
+
+from __future__ import annotations
+
+import urllib.error
+import urllib.request
+import warnings
+
+import numpy as np
+import pytest
+from cli_support import error_line, hexamodel
+
+from hexamodel import AircraftMotion, __version__
+from hexamodel.cli.common import Outputs
+from hexamodel.io.aircraft_files import write_aircraft_motion
+
+CHECKPOINT = "checkpoint.pkl"
+
+
+def listing(folder) -> dict[str, bytes]:
+    """Every file under ``folder`` (hidden ones too) by relative path, with its content."""
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))
+            if p.is_file()}
+
+
+# -- Outputs ---------------------------------------------------------------------------------
+
+
+def test_a_file_is_put_in_place_at_the_end_and_an_error_leaves_the_old_one(tmp_path):
+    target = tmp_path / "results.csv"
+    target.write_text("old")
+    outputs = Outputs()
+    stage = outputs.file(target, "--out")
+    assert stage.parent == tmp_path and stage.suffix == ".csv" and stage != target
+    with pytest.raises(RuntimeError, match="halfway"), outputs:
+        stage.write_text("half")
+        raise RuntimeError("halfway")
+    assert listing(tmp_path) == {"results.csv": b"old"}
+    outputs = Outputs()
+    stage = outputs.file(target, "--out")
+    with outputs:
+        stage.write_text("new")
+        assert target.read_text() == "old"  # until the end
+    assert listing(tmp_path) == {"results.csv": b"new"}
+
+
+def test_paths_are_checked_when_declared(tmp_path):
+    (tmp_path / "folder").mkdir()
+    (tmp_path / "file").write_text("x")
+    outputs = Outputs()
+    with pytest.raises(ValueError, match="--out: no such directory: .*missing"):
+        outputs.file(tmp_path / "missing" / "a.csv", "--out")
+    with pytest.raises(ValueError, match="--out: .*folder is a directory; give a file"):
+        outputs.file(tmp_path / "folder", "--out")
+    with pytest.raises(ValueError, match=r"--shot: give a \.png file"):
+        outputs.file(tmp_path / "a.jpg", "--shot", suffixes=(".png",))
+    with pytest.raises(ValueError, match="--out: .*file is a file; give a directory"):
+        outputs.folder(tmp_path / "file", "--out")
+    outputs.file(tmp_path / "a.csv", "--out")
+    with pytest.raises(ValueError, match="--plot and --out name the same path"):
+        outputs.file(tmp_path / "a.csv", "--plot")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file", "folder"]
+
+
+def test_a_result_folder_is_refused_unless_overwrite_and_replaced_only_at_the_end(tmp_path):
+    out = tmp_path / "report"
+    out.mkdir()
+    Outputs().folder(out, "--out")  # empty: as good as new
+    (out / "old.json").write_text("old")
+    with pytest.raises(ValueError, match="--out: .*report exists and is not empty: give "
+                       "--overwrite"):
+        Outputs().folder(out, "--out")
+    outputs = Outputs()
+    stage = outputs.folder(out, "--out", overwrite=True)
+    with pytest.raises(KeyboardInterrupt), outputs:
+        (stage / "new.json").write_text("half")
+        raise KeyboardInterrupt
+    assert listing(tmp_path) == {"report/old.json": b"old"}
+    outputs = Outputs()
+    stage = outputs.folder(out, "--out", overwrite=True)
+    with outputs:
+        (stage / "new.json").write_text("new")
+    assert listing(tmp_path) == {"report/new.json": b"new"}
+
+
+def test_a_merged_folder_keeps_its_other_files(tmp_path):
+    dist = tmp_path / "dist"
+    dist.mkdir()
+    (dist / "other.whl").write_text("wheel")
+    (dist / "A.fmu").write_text("old")
+    outputs = Outputs()
+    stage = outputs.folder(dist, "--out", merge=True)
+    with outputs:
+        (stage / "A.fmu").write_text("new")
+        (stage / "B.fmu").write_text("new")
+    assert listing(tmp_path) == {"dist/A.fmu": b"new", "dist/B.fmu": b"new",
+                                 "dist/other.whl": b"wheel"}
+
+
+def test_a_resumable_run_keeps_its_checkpoint_after_an_error_and_resume_continues_it(
+        tmp_path, capsys):
+    out = tmp_path / "run"
+    outputs = Outputs()
+    stage = outputs.folder(out, "--out", checkpoint=CHECKPOINT)
+    assert stage == tmp_path / "run.partial"
+    with pytest.raises(KeyboardInterrupt), outputs:
+        (stage / CHECKPOINT).write_text("generation 1")
+        raise KeyboardInterrupt
+    assert "kept in" in capsys.readouterr().err and not out.exists()
+    with pytest.raises(ValueError, match="an interrupted run is in .*run.partial: give "
+                       "--resume"):
+        Outputs().folder(out, "--out", checkpoint=CHECKPOINT)
+    outputs = Outputs()
+    stage = outputs.folder(out, "--out", resume=True, checkpoint=CHECKPOINT)
+    with outputs:
+        assert (stage / CHECKPOINT).read_text() == "generation 1"
+        (stage / CHECKPOINT).write_text("generation 2")
+        (stage / "pareto.csv").write_text("front")
+    assert listing(tmp_path) == {"run/checkpoint.pkl": b"generation 2",
+                                 "run/pareto.csv": b"front"}
+    with pytest.raises(ValueError, match="--out: .*run holds a run already: give --resume"):
+        Outputs().folder(out, "--out", checkpoint=CHECKPOINT)
+
+
+def test_resuming_a_finished_run_replaces_it_only_when_it_succeeds(tmp_path, capsys):
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / CHECKPOINT).write_text("generation 2")
+    # refused before any progress (e.g. a checkpoint of another problem): the copy goes
+    outputs = Outputs()
+    outputs.folder(out, "--out", resume=True, checkpoint=CHECKPOINT)
+    with pytest.raises(ValueError, match="another problem"), outputs:
+        raise ValueError("another problem")
+    assert "kept" not in capsys.readouterr().err
+    assert listing(tmp_path) == {"run/checkpoint.pkl": b"generation 2"}
+    # interrupted after some progress: that is kept, the finished run too
+    outputs = Outputs()
+    stage = outputs.folder(out, "--out", resume=True, checkpoint=CHECKPOINT)
+    with pytest.raises(KeyboardInterrupt), outputs:
+        (stage / CHECKPOINT).write_text("generation 3")
+        raise KeyboardInterrupt
+    assert listing(tmp_path) == {"run/checkpoint.pkl": b"generation 2",
+                                 "run.partial/checkpoint.pkl": b"generation 3"}
+    outputs = Outputs()
+    stage = outputs.folder(out, "--out", overwrite=True, checkpoint=CHECKPOINT)
+    with outputs:  # afresh: the interrupted run is dropped first
+        assert not (stage / CHECKPOINT).exists()
+        (stage / CHECKPOINT).write_text("generation 1")
+    assert listing(tmp_path) == {"run/checkpoint.pkl": b"generation 1"}
+
+
+def test_resume_needs_a_checkpoint(tmp_path):
+    (tmp_path / "run").mkdir()
+    (tmp_path / "run" / "pareto.csv").write_text("a run without its checkpoint")
+    with pytest.raises(ValueError, match="--resume: no checkpoint to continue"):
+        Outputs().folder(tmp_path / "run", "--out", resume=True, checkpoint=CHECKPOINT)
+    with pytest.raises(ValueError, match="--overwrite and --resume: give one"):
+        Outputs().folder(tmp_path / "run", "--out", overwrite=True, resume=True,
+                         checkpoint=CHECKPOINT)
+
+
+# -- the commands ----------------------------------------------------------------------------
+
+
+def flight_csv(folder, seconds: float = 2.0):
+    t = np.arange(int(seconds / 0.01)) * 0.01
+    path = folder / "flight.csv"
+    write_aircraft_motion(path, AircraftMotion(
+        t, np.column_stack([2 * np.sin(t), 0.5 * np.sin(2 * t), -9.80665 + 0 * t]),
+        np.column_stack([0.1 * np.sin(t), 0 * t, 0.05 + 0 * t])))
+    return path
+
+
+REFUSED = [
+    (["omct", "--out", "a-file"], "--out: a-file is a file; give a directory"),
+    (["omct", "--out", "full"], "--out: full exists and is not empty: give --overwrite"),
+    (["tune", "--jsbsim", "ah1s_flight_test:1", "--held-out", "ah1s_flight_tst:3", "--out",
+      "run"], "--held-out ah1s_flight_tst:3: script: no JSBSim script 'ah1s_flight_tst'"),
+    (["tune", "--jsbsim", "ah1s_flight_test:9", "--out", "run"],
+     "--jsbsim ah1s_flight_test:9: the AH-1S flight test has variants 1 to 4"),
+    (["tune", "--motion", "flight.csv", "--weight", "other=2", "--out", "run"],
+     "--weight: no flight other (flights: flight)"),
+    (["tune", "--motion", "flight.csv", "--out", "full"], "--out: full holds a run already: "
+     "give --resume to continue it or --overwrite to replace it"),
+    (["tune", "--motion", "flight.csv", "--out", "run", "--resume"],
+     "--resume: no checkpoint to continue"),
+    (["design", "--out", "full"], "--out: full holds a run already: give --resume"),
+    (["design", "--out", "run", "--generations", "0"], "--generations must be at least 1"),
+    (["design", "--out", "run", "--population", "3"], "--population must be at least 4"),
+    (["design", "--out", "run", "--resume"], "--resume: no checkpoint to continue"),
+    (["design", "--out", "full", "--resume"], "--resume: no checkpoint to continue"),
+    (["cue", "--jsbsim", "ah1s_flight_test", "--variant", "9"],
+     "--variant 9: the AH-1S flight test has variants 1 to 4"),
+    (["cue", "--jsbsim", "ah1s_flight_test", "--variant", "0"], "--variant 0: the AH-1S"),
+    (["cue", "--jsbsim", "ah1s_flight_test", "--variant", "-1"], "--variant -1: the AH-1S"),
+    (["cue", "--motion", "flight.csv", "--variant", "2"], "--variant: only with --jsbsim"),
+    (["simulate", "--trajectory", "hover_sequence", "--out", "a-file/r.csv"],
+     "--out: no such directory: a-file"),
+    (["simulate", "--trajectory", "hover_sequence", "--out", "r.csv", "--plot", "r.csv"],
+     "--plot and --out name the same path"),
+    (["workspace", "--out", "w.txt"], "--out: give a .csv or .png file"),
+    (["build-fmu", "--out", "a-file"], "--out: a-file is a file; give a directory"),
+    (["gui", "--screenshot", "g.jpg"], "--screenshot: give a .png file"),
+    # every option named as it is written
+    (["design", "--out", "run", "--workers", "0"], "--workers must be at least 1"),
+    (["tune", "--motion", "flight.csv", "--out", "run", "--workers", "0"],
+     "--workers must be at least 1"),
+    (["omct", "--workers", "0"], "--workers must be at least 1"),
+    (["tune", "--motion", "flight.csv", "--out", "run", "--trials", "0"],
+     "--trials must be at least 1"),
+    (["tune", "--motion", "flight.csv", "--out", "run", "--batch", "0"],
+     "--batch must be at least 1"),
+    (["tune", "--jsbsim", "ah1s_flight_test", "--out", "run", "--start", "-1"],
+     "--start must be finite and at least 0"),
+    (["tune", "--jsbsim", "ah1s_flight_test", "--out", "run", "--duration", "0"],
+     "--duration must be finite and positive"),
+    (["cue", "--jsbsim", "ah1s_flight_test", "--step", "0"], "--step must be finite and "
+     "positive"),
+    (["design", "--out", "run", "--scheduler", "tcp://127.0.0.1:1", "--dashboard"],
+     "--dashboard: only for a local cluster"),
+    (["gui", "--duration", "0", "--screenshot", "g.png"], "--duration must be positive"),
+]
+
+
+@pytest.mark.parametrize("args, message", REFUSED, ids=[" ".join(a) for a, _ in REFUSED])
+def test_refused_before_any_work_in_one_line(args, message, tmp_path):
+    (tmp_path / "a-file").write_text("x")
+    (tmp_path / "full").mkdir()
+    (tmp_path / "full" / "comparison.json").write_text("{}")
+    flight_csv(tmp_path)
+    before = listing(tmp_path)
+    run = hexamodel(*args, cwd=tmp_path)
+    line = error_line(run)
+    assert line.startswith(f"hexamodel {args[0]}: error: {message}"), line
+    assert run.stdout == ""  # no header, no table: nothing began
+    assert listing(tmp_path) == before
+
+
+def test_a_failure_halfway_leaves_neither_output(tmp_path):
+    """The plot fails after the results CSV was written (matplotlib knows no .xyz): neither
+    is left, nor a temporary file."""
+    flight_csv(tmp_path)
+    before = listing(tmp_path)
+    run = hexamodel("cue", "--motion", "flight.csv", "--out", "r.csv", "--plot", "p.xyz",
+                    cwd=tmp_path)
+    assert run.returncode == 2 and "Traceback" not in run.stderr
+    assert run.stderr.splitlines()[-1].startswith("hexamodel cue: error: Format 'xyz'")
+    assert "results: " not in run.stdout
+    assert listing(tmp_path) == before
+
+
+def test_omct_overwrite_replaces_the_report_at_the_end(tmp_path):
+    (tmp_path / "report").mkdir()
+    (tmp_path / "report" / "old.txt").write_text("old")
+    run = hexamodel("omct", "--chain", "commanded", "--frequencies", "6", "--workers", "1",
+                    "--out", "report", "--overwrite", cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    assert sorted(p.name for p in (tmp_path / "report").iterdir()) == [
+        "omct.csv", "omct.html", "omct.json", "omct.png"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["report"]
+
+
+def test_version():
+    run = hexamodel("--version")
+    assert run.returncode == 0 and run.stdout.strip() == f"hexamodel {__version__}"
+
+
+def _status(link: str) -> int:
+    """The HTTP status of a GET of ``link`` (loopback, no proxy)."""
+    direct = urllib.request.build_opener(urllib.request.ProxyHandler({}))
+    try:
+        with direct.open(link, timeout=30) as reply:
+            return reply.status
+    except urllib.error.HTTPError as error:
+        return error.code
+
+
+def test_local_clusters_start_no_dashboard_and_do_not_warn_side_by_side():
+    pytest.importorskip("distributed")
+    from hexamodel.analysis.cluster import open_client
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        with open_client(workers=1) as first, open_client(workers=1) as second:
+            for client in (first, second):
+                http = client.scheduler_info()["services"]["dashboard"]  # the plain server
+                assert http != 8787
+                base = f"http://127.0.0.1:{http}"
+                assert _status(base + "/health") == 200 and _status(base + "/status") == 404
+    assert not [w for w in caught if "already in use" in str(w.message)], [
+        str(w.message) for w in caught]
+
+
+def test_the_dashboard_serves_when_asked():
+    pytest.importorskip("bokeh")
+    from hexamodel.analysis.cluster import open_client
+
+    with open_client(workers=1, dashboard="127.0.0.1:0") as client:
+        link = client.dashboard_link
+        assert link.startswith("http://127.0.0.1:") and link.endswith("/status")
+        assert _status(link) == 200
+
+
+@pytest.mark.xdist_group("dask-commands")
+def test_design_header_plurals_and_the_dashboard_when_asked(tmp_path):
+    pytest.importorskip("bokeh")
+    run = hexamodel("design", "--manoeuvres", "pedal_turn", "--sample-rate", "10",
+                    "--population", "4", "--generations", "1", "--workers", "1", "--no-plot",
+                    "--dashboard", "127.0.0.1:0", "--out", "run", cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    header = run.stdout.splitlines()[0]
+    assert "1 manoeuvre, 4 designs x 1 generation on a local cluster of 1 worker" in header
+    link = next(line for line in run.stdout.splitlines() if line.startswith("dashboard: "))
+    assert link.startswith("dashboard: http://127.0.0.1:")
+    assert not (tmp_path / "run.partial").exists() and (tmp_path / "run" / CHECKPOINT).is_file()
+
+
+@pytest.mark.xdist_group("dask-commands")
+def test_tune_header_plurals_and_no_dashboard(tmp_path):
+    flight_csv(tmp_path)
+    run = hexamodel("tune", "--motion", "flight.csv", "--trials", "2", "--batch", "2",
+                    "--workers", "1", "--no-plot", "--out", "run", cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    assert "1 flight (flight), 2 trials in batches of 2 on a local cluster of 1 worker" in (
+        run.stdout.splitlines()[0])
+    assert "dashboard" not in run.stdout + run.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["flight.csv", "run"]
+
+
+def test_cue_shows_the_flight_and_the_legs_progress(tmp_path):
+    pytest.importorskip("jsbsim")
+    run = hexamodel("cue", "--jsbsim", "ah1s_flight_test", "--duration", "2", cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    bars = run.stderr.splitlines()  # not a terminal: each bar once, finished
+    assert any(line.startswith("fly ah1s_flight_test 2 s [") and "100%" in line for line in bars)
+    assert any(line.startswith("legs 201 samples [") and "100%" in line for line in bars)
