@@ -4,6 +4,8 @@ checkout, from the installed package alone (the slave ships as package data)."""
 from __future__ import annotations
 
 import os
+import shutil
+import site
 import subprocess
 import sys
 import zipfile
@@ -14,33 +16,67 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
+#: What a build of the package reads from the checkout (pyproject.toml's package data, its
+#: readme and licence); the rest (tests, docs, caches, a venv) stays out of the copy.
+BUILD_INPUTS = ("pyproject.toml", "README.md", "LICENSE", "src", "gui")
+
+
+def outer_site_packages() -> list[str]:
+    """The site-packages of the interpreter running the tests: a venv's own (and, with
+    --system-site-packages, the base's after it), or the system's."""
+    return [path for path in site.getsitepackages() if Path(path).is_dir()]
+
+
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory) -> Path:
-    """A venv holding hexamodel installed from this checkout, not editable (its dependencies
-    from the machine's site-packages)."""
+    """A venv holding hexamodel installed, not editable, from a copy of this checkout; its
+    dependencies are those of the interpreter running the tests.
+
+    The venv sees them through a ``.pth`` file naming that interpreter's site-packages: from
+    inside a venv, ``--system-site-packages`` would give the *base* interpreter's instead,
+    which need not have them. Its own site-packages come first, so ``hexamodel`` is the
+    installed copy, never the checkout's editable install (whose ``.pth`` hooks are in the
+    named folders but not run: only a site folder's own ``.pth`` files are)."""
     pytest.importorskip("pythonfmu")
     pytest.importorskip("fmpy")
-    venv = tmp_path_factory.mktemp("venv")
-    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(venv)],
-                   check=True)
+    base = tmp_path_factory.mktemp("installed")
+    source = base / "source"  # a copy: the build's build/ and egg-info stay out of the checkout
+    source.mkdir()
+    for name in BUILD_INPUTS:
+        if (ROOT / name).is_dir():
+            shutil.copytree(ROOT / name, source / name, ignore=shutil.ignore_patterns(
+                "__pycache__", "*.egg-info", "_hexastep-*"))
+        else:
+            shutil.copy2(ROOT / name, source / name)
+    venv = base / "venv"
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
     python = venv / "bin" / "python"
+    own = subprocess.run([str(python), "-c", "import site; print(site.getsitepackages()[0])"],
+                         capture_output=True, text=True, check=True).stdout.strip()
+    (Path(own) / "outer-site-packages.pth").write_text(
+        "".join(f"{path}\n" for path in outer_site_packages()), encoding="utf-8")
     # The build runs isolated (pyproject's setuptools), the dependencies are the machine's.
-    subprocess.run([str(python), "-m", "pip", "install", "-q", "--no-deps", str(ROOT)],
+    subprocess.run([str(python), "-m", "pip", "install", "-q", "--no-deps", str(source)],
                    check=True, timeout=600,
-                   env={**os.environ, "PIP_DISABLE_PIP_VERSION_CHECK": "1"})
+                   env={**without_pythonpath(), "PIP_DISABLE_PIP_VERSION_CHECK": "1"})
     return venv
 
 
+def without_pythonpath() -> dict[str, str]:
+    """The environment less ``PYTHONPATH`` (which would put a checkout first)."""
+    return {key: value for key, value in os.environ.items() if key != "PYTHONPATH"}
+
+
 def run(venv: Path, cwd: Path, *args: str) -> subprocess.CompletedProcess:
-    env = {key: value for key, value in os.environ.items() if key != "PYTHONPATH"}
-    return subprocess.run([str(venv / "bin" / "hexamodel"), *args], cwd=cwd, env=env,
-                          capture_output=True, text=True, timeout=600)
+    return subprocess.run([str(venv / "bin" / "hexamodel"), *args], cwd=cwd,
+                          env=without_pythonpath(), capture_output=True, text=True, timeout=600)
 
 
 def test_the_installed_package_is_not_the_checkout(installed, tmp_path):
     out = subprocess.run([str(installed / "bin" / "python"), "-c",
                           "import hexamodel; print(hexamodel.__file__)"], cwd=tmp_path,
-                         capture_output=True, text=True, check=True).stdout.strip()
+                         env=without_pythonpath(), capture_output=True, text=True,
+                         check=True).stdout.strip()
     assert Path(out).is_relative_to(installed) and not Path(out).is_relative_to(ROOT)
 
 
