@@ -11,6 +11,17 @@ from standalone_support import standalone_fmus  # noqa: F401 - the standalone C 
 from hexamodel import Platform
 
 
+def pytest_collection_modifyitems(config, items):
+    """Under pytest-xdist (``--dist loadgroup``, pyproject.toml), the tests of a module that
+    share a module-scoped fixture (a Dask cluster, flights, a build) run on one worker, so
+    the fixture is made once, not once per worker. Session-scoped builds are shared across
+    the workers by tests/shared_builds.py."""
+    for item in items:
+        definitions = getattr(getattr(item, "_fixtureinfo", None), "name2fixturedefs", {})
+        if any(defs and defs[-1].scope == "module" for defs in definitions.values()):
+            item.add_marker(pytest.mark.xdist_group(f"module:{item.module.__name__}"))
+
+
 @pytest.fixture(scope="session")
 def platform() -> Platform:
     """The default platform in the seed's model (massless legs, no friction)."""

@@ -10,6 +10,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from shared_builds import build_once
 
 ROOT = Path(__file__).resolve().parents[1]
 #: On CI (CI=true) every tool the tests need is installed: a missing one fails the test.
@@ -62,12 +63,14 @@ def slave_class():
 
 @pytest.fixture(scope="session")
 def built_fmu(tmp_path_factory) -> Path:
-    """HexaPlatform.fmu built from this checkout into a temporary folder."""
+    """HexaPlatform.fmu built from this checkout into a temporary folder (once per run:
+    tests/shared_builds.py). A test that changes it works on a copy."""
     pytest.importorskip("pythonfmu")
     pytest.importorskip("fmpy")
     from hexamodel.fmi.build import build_fmu
 
-    return build_fmu(tmp_path_factory.mktemp("fmu") / "HexaPlatform.fmu")
+    return build_once(tmp_path_factory, "fmu",
+                      lambda folder: build_fmu(folder / "HexaPlatform.fmu"))
 
 
 @pytest.fixture(scope="session")
@@ -77,4 +80,5 @@ def python_step_fmu(tmp_path_factory) -> Path:
     pytest.importorskip("fmpy")
     from hexamodel.fmi.build import build_fmu
 
-    return build_fmu(tmp_path_factory.mktemp("fmu_python") / "HexaPlatform.fmu", native=False)
+    return build_once(tmp_path_factory, "fmu_python",
+                      lambda folder: build_fmu(folder / "HexaPlatform.fmu", native=False))

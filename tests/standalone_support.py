@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from shared_builds import build_once
 
 from hexamodel.fmi import standalone
 from hexamodel.fmi import variables as TABLE
@@ -188,4 +189,4 @@ def standalone_fmus(tmp_path_factory):
     from fmu_support import require_compiler
 
     require_compiler()
-    return standalone.build_fmus(tmp_path_factory.mktemp("standalone"))
+    return build_once(tmp_path_factory, "standalone", standalone.build_fmus)
