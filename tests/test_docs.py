@@ -48,3 +48,57 @@ def test_every_relative_link_points_to_an_existing_file(page):
 def test_the_link_finder_finds_links():
     text = "see [a](docs/a.md#x), ![b\nc](b.png) and [c](https://e.org) `[d](d.md)`\n[e]: e.md\n"
     assert relative_links(text) == ["docs/a.md#x", "b.png", "e.md"]
+
+
+def _command_names() -> list[str]:
+    from hexamodel.cli import COMMAND_MODULES
+
+    return [name.replace("_", "-") for name in COMMAND_MODULES]
+
+
+@pytest.mark.parametrize("page", ["README.md", "docs/index.md"])
+def test_the_front_pages_list_every_command_and_every_page(page):
+    """README.md and docs/index.md name every sub-command (in the order of --help) and link
+    every page of the site."""
+    text = (ROOT / page).read_text(encoding="utf-8")
+    listing = re.search(r"`hexamodel (demo \|[^`]*)`", text, re.DOTALL).group(1)
+    assert [name.strip() for name in listing.split("|")] == _command_names()
+    linked = {Path(target.split("#")[0]).name for target in relative_links(text)}
+    pages = {path.name for path in (ROOT / "docs").glob("*.md")} - {"index.md"}
+    assert pages <= linked, f"{page} does not link {sorted(pages - linked)}"
+
+
+def test_the_site_navigation_has_every_page():
+    text = (ROOT / "mkdocs.yml").read_text(encoding="utf-8")
+    nav = set(re.findall(r"^\s+- [^:]+: (\S+\.md)\s*$", text, re.MULTILINE))
+    assert nav == {path.name for path in (ROOT / "docs").glob("*.md")}
+
+
+DOTTED = re.compile(r"`(hexamodel(?:_gui)?(?:\.[A-Za-z_][A-Za-z0-9_]*)+)(?:\(|`)")
+
+
+def resolves(dotted: str) -> bool:
+    """Whether ``hexamodel.a.b.name`` is a module or an attribute of one."""
+    import importlib
+
+    parts = dotted.split(".")
+    for cut in range(len(parts), 0, -1):
+        try:
+            target = importlib.import_module(".".join(parts[:cut]))
+        except ImportError:
+            continue
+        for name in parts[cut:]:
+            if not hasattr(target, name):
+                return False
+            target = getattr(target, name)
+        return True
+    return False
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda page: str(page.relative_to(ROOT)))
+def test_every_dotted_name_in_the_text_exists(page):
+    """`hexamodel.x.y.name` in a page's text (a function, class, constant or module) is one
+    of the package's: a rename fails here, not for a reader."""
+    missing = sorted({name for name in DOTTED.findall(page.read_text(encoding="utf-8"))
+                      if not resolves(name)})
+    assert not missing, f"{page.relative_to(ROOT)} names what does not exist: {missing}"
