@@ -12,10 +12,10 @@ import os
 import shutil
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
+from fmu_support import skip_or_fail
 
 os.environ["QT_QPA_PLATFORM"] = "offscreen"
 ROOT = Path(__file__).resolve().parents[2]
@@ -76,22 +76,21 @@ def xvfb_display():
     """A display of an ``Xvfb`` started for the tests (skips if there is no Xvfb)."""
     binary = shutil.which("Xvfb")
     if binary is None:
-        pytest.skip("no Xvfb on this machine: the OpenGL view cannot be tested "
-                    "(apt-get install xvfb libgl1-mesa-dri)")
-    number = next(n for n in range(90, 200)
-                  if not Path(f"/tmp/.X{n}-lock").exists()
-                  and not Path(f"/tmp/.X11-unix/X{n}").exists())
+        skip_or_fail("no Xvfb on this machine: the OpenGL view cannot be tested "
+                     "(apt-get install xvfb libgl1-mesa-dri)")
+    # Xvfb picks a free display itself and writes its number to the pipe when it is ready
+    # (-displayfd): no race with another worker or run choosing the same number.
+    read, write = os.pipe()
     server = subprocess.Popen(
-        [binary, f":{number}", "-screen", "0", "1920x1200x24", "-nolisten", "tcp"],
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    socket = Path(f"/tmp/.X11-unix/X{number}")
-    deadline = time.monotonic() + 10.0
-    while not socket.exists() and server.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.05)
-    if not socket.exists():
+        [binary, "-displayfd", str(write), "-screen", "0", "1920x1200x24", "-nolisten", "tcp"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, pass_fds=(write,))
+    os.close(write)
+    with os.fdopen(read) as answer:  # at EOF (Xvfb died) it is empty
+        number = answer.readline().strip()
+    if not number.isdigit():
         server.kill()
         server.wait()
-        pytest.skip(f"Xvfb did not start on display :{number}")
+        skip_or_fail("Xvfb did not start")
     yield f":{number}"
     server.terminate()
     server.wait(timeout=10)
