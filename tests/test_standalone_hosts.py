@@ -228,8 +228,13 @@ assert result["time"][-1] > 0.049
 """
 
 
-def test_200_processes(fmu2):
-    """200 consecutive Python processes simulating the FMU all exit 0 (two at a time)."""
+#: Processes of test_many_processes: enough for an exit-time fault of a few per cent to show
+#: (1 - 0.95**40 = 87 %), few enough for the suite (each is a Python start and FMPy's import).
+PROCESSES = 40
+
+
+def test_many_processes(fmu2):
+    """Consecutive Python processes simulating the FMU all exit 0 (two at a time)."""
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
 
     def one(_):
@@ -237,7 +242,7 @@ def test_200_processes(fmu2):
                               capture_output=True, text=True, timeout=120)
 
     with ThreadPoolExecutor(max_workers=2) as pool:
-        results = list(pool.map(one, range(200)))
+        results = list(pool.map(one, range(PROCESSES)))
     failed = [r for r in results if r.returncode != 0]
     assert not failed, f"{len(failed)} failed; first: rc {failed[0].returncode} " \
                        f"{failed[0].stderr[-2000:]}"
