@@ -39,8 +39,9 @@ LANGUAGES = {"python": "python", "bash": "bash", "sh": "bash", "shell": "bash"}
 LINKED = ("examples", "tests", "build_fmu.py")
 TIMEOUT = 900  # s, one block
 
-FENCE = re.compile(r"^(?P<fence>```|~~~)(?P<info>[^\n`]*)\n(?P<code>.*?)^(?P=fence)[ \t]*$",
-                   re.MULTILINE | re.DOTALL)
+# A fenced block, also indented (in a list item): its code is dedented by the fence's indent.
+FENCE = re.compile(r"^(?P<indent>[ \t]*)(?P<fence>```|~~~)(?P<info>[^\n`]*)\n(?P<code>.*?)"
+                   r"^(?P=indent)(?P=fence)[ \t]*$", re.MULTILINE | re.DOTALL)
 COMMENT = re.compile(r"<!--(.*?)-->", re.DOTALL)
 MARKER = re.compile(r"\s*example(?P<files> files)?\s*:?\s*(?P<rest>.*)", re.DOTALL)
 
@@ -111,7 +112,10 @@ def collect(page: Path) -> tuple[list[Example], list[str]]:
                 raise AssertionError(f"{page.name}:{line}: an example marker before a block "
                                      f"that is not python or bash")
             continue
-        example = Example(page, line, language, fence.group("code"))
+        indent = len(fence.group("indent"))
+        code = "".join(line_[indent:] if line_[:indent].isspace() else line_
+                       for line_ in fence.group("code").splitlines(keepends=True))
+        example = Example(page, line, language, code)
         for kind, argument in own:
             if kind == "not run":
                 if not argument:
@@ -269,12 +273,14 @@ def test_the_collector_reads_blocks_and_markers(tmp_path):
         "<!-- example: smaller: --trials 120 => --trials 4 -->\n"
         "<!-- example: smaller: --duration 60 => --duration 5 -->\n"
         "```bash\nhexamodel tune --trials 120 --duration 60\n```\n\n"
-        "```toml\n[base]\n```\n\n```text\nhexamodel [--x]\n```\n",
+        "```toml\n[base]\n```\n\n```text\nhexamodel [--x]\n```\n\n"
+        "- a list item:\n\n    ```bash\n    hexamodel info\n    ```\n",
         encoding="utf-8")
     examples, files = collect(page)
     assert files == ["platform.toml"]
     assert [(e.language, e.run, e.line) for e in examples] == [
-        ("python", True, 4), ("bash", False, 9), ("bash", True, 15)]
+        ("python", True, 4), ("bash", False, 9), ("bash", True, 15), ("bash", True, 29)]
+    assert examples[3].code == "hexamodel info\n"
     assert examples[1].reason == "opens a window"
     assert examples[2].runnable_code() == "hexamodel tune --trials 4 --duration 5\n"
 
@@ -306,5 +312,5 @@ def test_every_page_has_examples_or_none_to_run():
     silently escape the test): as many as the page has opening fences of those languages."""
     for page in PAGES:
         text = page.read_text(encoding="utf-8")
-        opening = len(re.findall(r"^```(?:python|bash|sh|shell)\b", text, re.MULTILINE))
+        opening = len(re.findall(r"^[ \t]*```(?:python|bash|sh|shell)\b", text, re.MULTILINE))
         assert len(collect(page)[0]) == opening, page
