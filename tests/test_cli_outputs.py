@@ -207,6 +207,8 @@ REFUSED = [
     (["tune", "--motion", "flight.csv", "--out", "run", "--workers", "0"],
      "--workers must be at least 1"),
     (["omct", "--workers", "0"], "--workers must be at least 1"),
+    (["omct", "--tests", "0", "3"], "--tests: numbers 1 to 10, got [0, 3]"),
+    (["omct", "--frequencies", "12"], "--frequencies: indices 0 to 11, got [12]"),
     (["tune", "--motion", "flight.csv", "--out", "run", "--trials", "0"],
      "--trials must be at least 1"),
     (["tune", "--motion", "flight.csv", "--out", "run", "--batch", "0"],

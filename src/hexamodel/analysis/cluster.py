@@ -117,9 +117,12 @@ def local_cluster(workers: int, dashboard: str | None = None) -> Any:
     if int(workers) < 1:
         raise ValueError(f"workers must be at least 1, got {workers}")
     quiet = {} if dashboard is not None else {"dashboard_address": "127.0.0.1:0"}
+    # Logs only what is critical: a task's error reaches the caller as its exception, a dead
+    # worker as KilledWorker; the rest (a heartbeat lost while the cluster closes on a loaded
+    # machine) would print tracebacks after a run that went well.
     cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True,
                            dashboard_address=dashboard, scheduler_kwargs=quiet,
-                           silence_logs=logging.ERROR)
+                           silence_logs=logging.CRITICAL)
     return Client(cluster)
 
 

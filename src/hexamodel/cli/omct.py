@@ -31,6 +31,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--frequencies", type=int, nargs="+", metavar="K",
                         help="run only these frequency indices 0 .. 11 (omega = "
                         "10**(0.2 K - 1) rad/s); the others are left empty")
+    parser.add_argument("--tests", type=int, nargs="+", metavar="N",
+                        help="run only these tests 1 .. 10; the others are left empty")
     parser.add_argument("--scale", type=float, default=1.0, metavar="S",
                         help="multiply every input amplitude (default 1)")
     parser.add_argument("--amplitudes", type=Path, metavar="FILE.csv",
@@ -128,6 +130,8 @@ def run(args: argparse.Namespace) -> int:
     if frequencies is not None and not all(0 <= k < len(omct.FREQUENCIES)
                                            for k in frequencies):
         raise ValueError(f"--frequencies: indices 0 to 11, got {list(frequencies)}")
+    if args.tests is not None and not set(args.tests) <= {test.number for test in omct.TESTS}:
+        raise ValueError(f"--tests: numbers 1 to {len(omct.TESTS)}, got {args.tests}")
     report = None
     if args.out is not None:
         report = outputs.folder(args.out, "--out", overwrite=args.overwrite)
@@ -148,7 +152,8 @@ def report_omct(args: argparse.Namespace, platform, parameters, amplitudes, regi
 
     with ProgressBar(f"omct ({args.chain}, {args.algorithm})") as bar:
         result = omct.run_omct(platform, parameters, amplitudes, options,
-                               workers=args.workers, progress=bar, frequencies=frequencies)
+                               workers=args.workers, progress=bar, frequencies=frequencies,
+                               tests=None if args.tests is None else tuple(args.tests))
     data = result.to_dict()
     if args.json:
         print(json.dumps(data))
