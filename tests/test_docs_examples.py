@@ -185,8 +185,6 @@ FILES = {
     "flight.csv": _flight(1),            # aircraft-motion files: 20 s of gentle motion
     "flight1.csv": _flight(2),
     "flight2.csv": _flight(3),
-    "f1.csv": _flight(4),
-    "f2.csv": _flight(5),
     "bounds.toml": _washout_bounds,      # free washout parameters (docs/tuning.md)
     "variables.toml": _design_bounds,    # design variables (docs/design.md)
 }
