@@ -3,6 +3,7 @@ an output: cli.common.Outputs on a real file system, then the commands in a subp
 
 from __future__ import annotations
 
+import subprocess
 import urllib.error
 import urllib.request
 import warnings
@@ -337,3 +338,37 @@ def test_cue_shows_the_flight_and_the_legs_progress(tmp_path):
     bars = run.stderr.splitlines()  # not a terminal: each bar once, finished
     assert any(line.startswith("fly ah1s_flight_test 2 s [") and "100%" in line for line in bars)
     assert any(line.startswith("legs 201 samples [") and "100%" in line for line in bars)
+
+
+@pytest.mark.xdist_group("dask-commands")
+def test_an_interrupted_design_is_kept_and_resumed(tmp_path):
+    """Ctrl-C (SIGINT) during a design run on a real cluster: exit 130, no DIR, the
+    checkpoint kept in DIR.partial; --resume finishes it into DIR."""
+    import signal
+    import sys
+    import time
+
+    from cli_support import hiding_env
+
+    args = [sys.executable, "-m", "hexamodel", "design", "--manoeuvres", "pedal_turn",
+            "--sample-rate", "10", "--objectives", "peak_force,condition", "--population", "4",
+            "--generations", "20", "--workers", "1", "--no-plot", "--out", "run"]
+    env = hiding_env(tmp_path)
+    run = subprocess.Popen(args, cwd=tmp_path, env=env, stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True)
+    checkpoint = tmp_path / "run.partial" / CHECKPOINT
+    deadline = time.monotonic() + 300
+    while not checkpoint.exists() and run.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    run.send_signal(signal.SIGINT)
+    _, err = run.communicate(timeout=300)
+    assert run.returncode == 130, err
+    assert "kept in run.partial: give --resume" in err and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.partial"]
+    refused = subprocess.run(args, cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert refused.returncode == 2 and "an interrupted run is in run.partial" in refused.stderr
+    resumed = subprocess.run([*args, "--resume"], cwd=tmp_path, env=env, capture_output=True,
+                             text=True, timeout=600)
+    assert resumed.returncode == 0, resumed.stderr
+    assert "over 20 generations" in resumed.stdout
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
