@@ -97,7 +97,7 @@ def resolves(dotted: str) -> bool:
 
 @pytest.mark.parametrize("page", PAGES, ids=lambda page: str(page.relative_to(ROOT)))
 def test_every_dotted_name_in_the_text_exists(page):
-    """`hexamodel.x.y.name` in a page's text (a function, class, constant or module) is one
+    """A dotted name of the package in a page's text (a function, class, constant or module) is one
     of the package's: a rename fails here, not for a reader."""
     missing = sorted({name for name in DOTTED.findall(page.read_text(encoding="utf-8"))
                       if not resolves(name)})
