@@ -101,30 +101,43 @@ def check_order(name: str, low: float, high: float) -> None:
         raise ValueError(f"[{name!r}]: max ({high}) must be greater than min ({low})")
 
 
-def local_cluster(workers: int) -> Any:
+def local_cluster(workers: int, dashboard: str | None = None) -> Any:
     """A ``dask.distributed`` client on a new local cluster of ``workers`` processes, one
-    thread each (numpy runs single-threaded in Dask's workers)."""
+    thread each (numpy runs single-threaded in Dask's workers).
+
+    No dashboard unless ``dashboard`` gives its address (``":8787"``; it needs bokeh).
+    Without one, the scheduler's plain HTTP server (health, metrics) listens on a free
+    loopback port, not on the dashboard's 8787: clusters side by side neither compete for
+    that port nor warn about it.
+    """
     import logging
 
     from distributed import Client, LocalCluster
 
     if int(workers) < 1:
         raise ValueError(f"workers must be at least 1, got {workers}")
+    quiet = {} if dashboard is not None else {"dashboard_address": "127.0.0.1:0"}
+    # Logs only what is critical: a task's error reaches the caller as its exception, a dead
+    # worker as KilledWorker; the rest (a heartbeat lost while the cluster closes on a loaded
+    # machine) would print tracebacks after a run that went well.
     cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+                           dashboard_address=dashboard, scheduler_kwargs=quiet,
+                           silence_logs=logging.CRITICAL)
     return Client(cluster)
 
 
 @contextlib.contextmanager
-def open_client(scheduler: str | None = None, workers: int = 2) -> Iterator[Any]:
+def open_client(scheduler: str | None = None, workers: int = 2,
+                dashboard: str | None = None) -> Iterator[Any]:
     """A client on the running scheduler ``scheduler`` (``tcp://HOST:PORT``), or else on a
-    new local cluster of ``workers`` processes; closed (the local cluster too) on exit."""
+    new local cluster of ``workers`` processes (with a dashboard at ``dashboard``, if
+    given); closed (the local cluster too) on exit."""
     if scheduler is not None:
         from distributed import Client
 
         client = Client(scheduler, timeout="30s")
     else:
-        client = local_cluster(workers)
+        client = local_cluster(workers, dashboard)
     try:
         yield client
     finally:
