@@ -145,8 +145,6 @@ def cue(args: argparse.Namespace, platform, parameters, out: Path | None,
     else:
         cueing = MotionCueing(platform, parameters, dt=motion.step)
     if args.algorithm == "mpc":
-        from hexamodel.cli.progress import ProgressBar
-
         with ProgressBar("mpc cueing", eta=True) as bar:
             result = cueing.run(motion.specific_force, motion.angular_rate,
                                 progress=lambda done, total: bar(done / max(total, 1)))
