@@ -4,9 +4,10 @@ real in the command's process and in every process it would start (tests/cli_sup
 
 from __future__ import annotations
 
+import contextlib
 import re
 import sys
-from importlib.metadata import packages_distributions, requires
+from importlib.metadata import PackageNotFoundError, distribution, packages_distributions, requires
 
 import numpy as np
 import pytest
@@ -107,11 +108,25 @@ def test_the_extras_table_is_pyprojects():
     extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"][
         "optional-dependencies"]
     runtime = {name: reqs for name, reqs in extras.items() if name not in ("all", "test", "docs")}
+
+    def expanded(requirements: list[str]) -> list[str]:  # hexamodel[dask] -> dask's own
+        out = []
+        for requirement in requirements:
+            inner = re.fullmatch(r"hexamodel\[(.*)\]", requirement)
+            out += expanded(extras[inner.group(1)]) if inner else [requirement]
+        return out
+
     assert set(runtime) == set(EXTRAS)
     (everything,) = extras["all"]
     assert set(re.fullmatch(r"hexamodel\[(.*)\]", everything).group(1).split(",")) == set(runtime)
     installed = packages_distributions()
+    # A package installed outside site-packages' top level (proxsuite: a cmeel prefix reached
+    # through a .pth) is not in that map: its distribution has the package's own name.
+    for package in {p for packages in EXTRAS.values() for p in packages} - set(installed):
+        with contextlib.suppress(PackageNotFoundError):
+            installed[package] = [distribution(package).metadata["Name"]]
     for extra, requirements in runtime.items():
+        requirements = expanded(requirements)
         for package in EXTRAS[extra]:
             if package not in installed:
                 pytest.fail(f"{package} (extra {extra}) is not installed here")

@@ -27,7 +27,7 @@ from hexamodel.model.platform import Platform
 EXTRAS = {
     "fmu": ("pythonfmu", "fmpy", "matplotlib"),
     "cosim": ("libcosimpy", "jsbsim"),
-    "mpc": ("casadi",),
+    "mpc": ("casadi", "daqp", "proxsuite", "piqp", "threadpoolctl"),
     "gui": ("PySide6", "pyqtgraph", "OpenGL"),
     "dask": ("dask", "distributed"),
     "design": ("pymoo", "dask", "distributed"),
