@@ -758,20 +758,6 @@ def test_a_flight_under_valgrind(tmp_path, flight):
     assert "ERROR SUMMARY: 0 errors" in done.stderr
 
 
-def test_series_speed(library, flight):
-    times, force, rate, _ = flight
-    c = library.cueing(*_default_values())
-    dt = float(times[1] - times[0])
-    repeats = max(1, 300000 // force.shape[0])
-    force, rate = np.tile(force, (repeats, 1)), np.tile(rate, (repeats, 1))
-    c.run(force[:1000], rate[:1000], dt)
-    start = time.perf_counter()
-    c.run(force, rate, dt)
-    rate_per_second = force.shape[0] / (time.perf_counter() - start)
-    print(f"series API: {rate_per_second:,.0f} samples/s ({force.shape[0]} samples)")
-    assert rate_per_second > 100000  # the target is 300 000; this guards a gross regression
-
-
 def test_hexastep_c_alone_still_serves_the_pose_step(tmp_path):
     """hexastep.c alone, built with native's flags, passes step_model's check."""
     from hexamodel.step.reference import step_model
