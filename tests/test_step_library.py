@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 import shutil
 import subprocess
-import time
 from pathlib import Path
 
 import numpy as np
