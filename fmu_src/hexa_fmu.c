@@ -522,7 +522,10 @@ static const char *state_problem(const hexa_fmu *fmu, const unsigned char *block
     memcpy(&data, payload, sizeof data);
     if (data.phase < HEXA_PHASE_INSTANTIATED || data.phase > HEXA_PHASE_TERMINATED)
         return "its life-cycle phase is invalid";
-    return NULL;
+    if (data.outputs_current != 0 && data.outputs_current != 1)
+        return "its outputs flag is out of range";
+    /* A state crafted with a right checksum must not lead a step outside the model. */
+    return hexa_model_state_problem(payload + sizeof data);
 }
 
 hexa_status hexa_fmu_get_state(hexa_fmu *fmu, const char *function, void **state)

@@ -340,6 +340,12 @@ def fmu2_sources(standalone_fmus, tmp_path_factory):
     return folder
 
 
+def _guid(fmu2_sources) -> str:
+    """The FMU's instantiation token, from the rules plan's first line."""
+    first = (fmu2_sources / "plan.txt").read_text().splitlines()[0]
+    return first.removeprefix("guid ")
+
+
 def test_c_hosts_under_valgrind(fmu2_sources, tmp_path):
     if shutil.which("valgrind") is None:
         skip_or_fail("valgrind is not installed")
@@ -348,15 +354,18 @@ def test_c_hosts_under_valgrind(fmu2_sources, tmp_path):
     sources, folder = _step_library_sources()
     counter = _compile(compiler, [SCRIPTS / "counter_check.c", *sources], tmp_path / "counter",
                        f"-I{folder}", "-fno-fast-math", "-ffp-contract=off")
+    state = _compile(compiler, [SCRIPTS / "state_check.c"], tmp_path / "state_check",
+                     f"-I{fmu2_sources / 'sources'}")
     binary = fmu2_sources / "binaries" / "linux64" / "HexaPlatformC.so"
-    for command in ([str(rules), str(binary), str(fmu2_sources / "plan.txt")], [str(counter)]):
+    for command in ([str(rules), str(binary), str(fmu2_sources / "plan.txt")], [str(counter)],
+                    [str(state), str(binary), _guid(fmu2_sources)]):
         done = subprocess.run(["valgrind", "--error-exitcode=99", "--leak-check=full",
                                "--errors-for-leak-kinds=definite,indirect", *command],
                               capture_output=True, text=True, env=_clean_env(), timeout=900)
         assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
         assert "ERROR SUMMARY: 0 errors" in done.stderr
         assert "FAIL" not in done.stdout
-        assert command[0] != str(rules) or "failures 0" in done.stdout
+        assert command[0] == str(counter) or "failures 0" in done.stdout
 
 
 def test_c_hosts_under_address_and_undefined_behaviour_sanitizers(fmu2_sources, tmp_path):
@@ -372,9 +381,12 @@ def test_c_hosts_under_address_and_undefined_behaviour_sanitizers(fmu2_sources, 
     library, folder = _step_library_sources()
     counter = _compile(compiler, [SCRIPTS / "counter_check.c", *library], tmp_path / "counter",
                        *SANITIZE, f"-I{folder}", "-fno-fast-math", "-ffp-contract=off")
+    state = _compile(compiler, [SCRIPTS / "state_check.c"], tmp_path / "state_check",
+                     *SANITIZE, f"-I{fmu2_sources / 'sources'}")
     env = _clean_env() | {"ASAN_OPTIONS": "abort_on_error=0:exitcode=98",
                           "UBSAN_OPTIONS": "print_stacktrace=1:exitcode=97"}
     commands = [[str(rules), str(binary), str(fmu2_sources / "plan.txt")], [str(counter)],
+                [str(state), str(binary), _guid(fmu2_sources)],
                 *([str(host), *host_args(binary, mode, steps=2000)] for mode in (0, 1))]
     for command in commands:
         done = subprocess.run(command, capture_output=True, text=True, env=env, timeout=900)

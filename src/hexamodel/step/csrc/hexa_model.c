@@ -1,9 +1,10 @@
-/* The FMU's step (hexamodel/fmi/slave/HexaPlatform.py's exit_initialization_mode and do_step) in C. */
+/* The FMU's step (fmu_src/HexaPlatform.py's exit_initialization_mode and do_step) in C. */
 #include "hexa_model.h"
 
 #include <limits.h>
 #include <math.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "hexa_config.h"
@@ -23,6 +24,33 @@ static const char *const aircraft_names[HEXA_AIRCRAFT_INPUTS] = {
 size_t hexa_model_size(void)
 {
     return sizeof(hexa_model);
+}
+
+static int is_flag(int value)
+{
+    return value == 0 || value == 1;
+}
+
+const char *hexa_model_state_problem(const unsigned char *bytes)
+{
+    hexa_model *model = malloc(sizeof *model); /* a copy: the bytes need not be aligned */
+    if (model == NULL)
+        return "out of memory";
+    memcpy(model, bytes, sizeof *model);
+    const hexa_estimator *e = &model->estimator;
+    const char *problem = NULL;
+    if (!is_flag(model->ready) || !is_flag(model->derivatives_from_inputs)
+        || !is_flag(model->input_mode))
+        problem = "its model's mode or flags are out of range";
+    else if (memchr(model->failure, '\0', sizeof model->failure) == NULL)
+        problem = "its model's message is not terminated";
+    else if (e->count < 0 || e->count > HEXA_WINDOW || e->newest < -1
+             || e->newest >= HEXA_WINDOW || e->equal_steps < 0 || !is_flag(e->steady))
+        problem = "its estimator's ring index or count is out of range";
+    else if (model->cueing.foh_next < 0 || model->cueing.foh_next >= HEXA_FOH_CACHE)
+        problem = "its washout's discretisation cache index is out of range";
+    free(model);
+    return problem;
 }
 
 static void set_message(char *message, size_t size, const char *text)

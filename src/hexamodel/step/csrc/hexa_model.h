@@ -49,6 +49,12 @@ typedef struct {
 typedef struct hexa_model hexa_model;
 size_t hexa_model_size(void);
 
+/* Why the hexa_model_size() bytes at `bytes` (a restored state's, say) are no state this
+   library could have made, or NULL if they could be one: every index and count inside its
+   range, every flag 0 or 1, the message NUL-terminated, so a crafted state (one whose checksum
+   is right) can make no step read or write outside the model. */
+const char *hexa_model_state_problem(const unsigned char *bytes);
+
 /* Validate `config` (every check the Python core makes, the washout's in both modes, the
    message naming the parameter and why, e.g. "actuator.max_length = 1.5 m is below
    actuator.min_length = 1.606 m") and the inputs this mode uses (finite, as a step checks
