@@ -16,9 +16,10 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
-#: What a build of the package reads from the checkout (pyproject.toml's package data, its
-#: readme and licence); the rest (tests, docs, caches, a venv) stays out of the copy.
-BUILD_INPUTS = ("pyproject.toml", "README.md", "LICENSE", "src", "gui")
+#: What a build of the package reads from the checkout (pyproject.toml and setup.py, the
+#: packages and fmu_src/ mapped into them, the readme and licence); the rest (tests, docs,
+#: caches, a venv) stays out of the copy.
+BUILD_INPUTS = ("pyproject.toml", "setup.py", "README.md", "LICENSE", "src", "gui", "fmu_src")
 
 
 def outer_site_packages() -> list[str]:
