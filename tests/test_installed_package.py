@@ -65,3 +65,14 @@ def test_demo_from_the_installed_package(installed, tmp_path):
     assert "HexaPlatformC.fmu (the standalone C FMU" in completed.stdout
     for name in ("HexaPlatformC.fmu", "demo_results.csv", "demo_plot.png"):
         assert (tmp_path / "demo" / name).is_file(), name
+
+
+def test_the_installed_gui_carries_its_tuned_washout(installed, tmp_path):
+    env = {key: value for key, value in os.environ.items() if key != "PYTHONPATH"}
+    code = ("from hexamodel_gui import tuned; from hexamodel import Platform; "
+            "s = tuned.shipped(); print(tuned.SHIPPED); "
+            "assert s.differences(Platform.default()) == []")
+    done = subprocess.run([str(installed / "bin" / "python"), "-c", code], cwd=tmp_path,
+                          env=env, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert Path(done.stdout.strip()).is_relative_to(installed)

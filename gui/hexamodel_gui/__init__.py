@@ -8,7 +8,9 @@ Start it with ``hexamodel gui`` or :func:`hexamodel_gui.app.run`. The pieces:
 - :mod:`.sources`: the built-in trajectories and CSV files the session can load, and
   aircraft motion (flight CSV, JSBSim) cued by the core's :class:`hexamodel.MotionCueing`;
 - :mod:`.jobs`: long computations on a worker thread, with progress and cancel
-  (:mod:`.flights` flies JSBSim with it);
+  (:mod:`.flights` flies JSBSim with it, :mod:`.mpc_runner` runs the MPC cueing);
+- :mod:`.tuned`: the tuned classical washout the Motion cues tab scores (shipped as
+  ``data/tuned_washout.toml``, or opened from a ``hexamodel tune`` folder);
 - widget modules (:mod:`.parameter_panel`, :mod:`.view3d`, :mod:`.plots`, :mod:`.cue_plots`,
   :mod:`.transport`, :mod:`.analysis`) composed by :mod:`.window`.
 """

@@ -54,13 +54,16 @@ def application() -> QApplication:
 def build_window(platform: Platform | None = None, trajectory: str | None = None,
                  aircraft: str | None = None, washout: WashoutParameters | None = None,
                  duration: float = 60.0, tab: str | None = None,
-                 design: str | Path | None = None) -> MainWindow:
+                 design: str | Path | None = None, algorithm: str = "classical",
+                 prediction: str | None = None, tracking: str | None = None) -> MainWindow:
     """A window over ``platform`` (default: the default platform) and ``washout`` playing
     ``trajectory`` (a built-in name or a CSV path; default: the default built-in) or cueing
     ``aircraft`` (a flight CSV, or ``jsbsim:SCRIPT[:VARIANT]`` flown for ``duration`` seconds
     on a worker: see :attr:`MainWindow.flight_pending`), with the design result ``design``
     (a ``hexamodel design --out`` folder) in the *Design* tab, and the tab ``tab`` in front
-    (:meth:`MainWindow.show_tab`; the *Design* tab when ``design`` is given)."""
+    (:meth:`MainWindow.show_tab`; the *Design* tab when ``design`` is given), playing the
+    Motion cues tab's ``algorithm`` (``"classical"`` or ``"mpc"``, with the MPC's
+    ``prediction`` and ``tracking``, default the core's)."""
     platform = Platform.default() if platform is None else platform
     if trajectory is not None and aircraft is not None:
         raise ValueError("--trajectory and --aircraft: give one of them")
@@ -75,6 +78,17 @@ def build_window(platform: Platform | None = None, trajectory: str | None = None
     else:
         source = sources.from_spec(trajectory, platform)
     window = MainWindow(Session(platform, source, washout))
+    cues = window.cues
+    for box, value, name in ((cues.prediction, prediction, "prediction"),
+                             (cues.tracking, tracking, "tracking"),
+                             (cues.algorithm, algorithm, "algorithm")):
+        if value is not None:
+            index = box.findData(value)
+            if index < 0:
+                window.close()
+                raise ValueError(f"{name}: {value!r} is not one of "
+                                 f"{[box.itemData(i) for i in range(box.count())]}")
+            box.setCurrentIndex(index)
     if design is not None and not window.open_design_result(design):
         window.close()
         raise ValueError(f"--design: {window.last_error}")
@@ -103,12 +117,12 @@ def play_once_and_save(window: MainWindow, path: str | Path,
     """Play the trajectory once (fast: ``frames`` frames), stop where the legs are most
     loaded (the most telling moment of the manoeuvre; for aircraft motion, where the command
     tilts the platform most), and save the window to ``path``.
-    A JSBSim flight being flown is waited for first."""
+    A JSBSim flight being flown, and then the MPC being computed, are waited for first."""
     app = application()
     session = window.session
     clock = QElapsedTimer()
     clock.start()
-    while window.flight_pending and clock.elapsed() < 120000:
+    while (window.flight_pending or window.mpc_pending) and clock.elapsed() < 600000:
         app.processEvents()
         QThread.msleep(10)
     if window.last_error:
@@ -132,7 +146,9 @@ def play_once_and_save(window: MainWindow, path: str | Path,
 def run(platform: Platform | None = None, trajectory: str | None = None,
         screenshot: str | Path | None = None, aircraft: str | None = None,
         washout: WashoutParameters | None = None, duration: float = 60.0,
-        tab: str | None = None, design: str | Path | None = None) -> int:
+        tab: str | None = None, design: str | Path | None = None,
+        algorithm: str = "classical", prediction: str | None = None,
+        tracking: str | None = None) -> int:
     """Open the window (until it is closed) or, with ``screenshot``, save it and return.
 
     Returns the exit status (0 on success). Without a display, a screenshot is made on Qt's
@@ -150,7 +166,8 @@ def run(platform: Platform | None = None, trajectory: str | None = None,
     elif reason is not None:
         os.environ["QT_QPA_PLATFORM"] = "offscreen"
     app = application()
-    window = build_window(platform, trajectory, aircraft, washout, duration, tab, design)
+    window = build_window(platform, trajectory, aircraft, washout, duration, tab, design,
+                          algorithm, prediction, tracking)
     window.show()
     if screenshot is not None:
         _settle(app, 200)

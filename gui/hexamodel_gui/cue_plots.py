@@ -12,9 +12,13 @@ Beside each plot, the same two signals as the pilot perceives them
 (:func:`hexamodel.cueing.perception.perceive`: otoliths and semicircular canals, on the
 deviation from rest), and below the plots the core's perception score of each algorithm the
 window has a cueing of (:func:`hexamodel.cueing.perception.score_cues`: per axis RMS error,
-correlation, delay and false-cue time, and the total). An *Algorithm* box above chooses
-between the classical washout and the MPC (computed by the window's
-:class:`~hexamodel_gui.mpc_runner.MpcRunner`, whose progress and cancel sit beside it).
+correlation, delay and false-cue time, and the total), algorithms side by side: the
+classical washout (the platform's ``[washout]``), the tuned classical washout
+(:mod:`hexamodel_gui.tuned`) and the MPC in its mode. An *Algorithm* box above chooses what is
+played, the classical washout or the MPC (computed by the window's
+:class:`~hexamodel_gui.mpc_runner.MpcRunner`, whose progress and cancel sit beside it), and two
+boxes the MPC's prediction and tracking; below them, which tuned set is scored and the button
+that opens another.
 """
 
 from __future__ import annotations
@@ -22,20 +26,57 @@ from __future__ import annotations
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt, Signal
-from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QSplitter, QVBoxLayout, QWidget
+from PySide6.QtWidgets import (
+    QComboBox,
+    QHBoxLayout,
+    QLabel,
+    QPushButton,
+    QSplitter,
+    QVBoxLayout,
+    QWidget,
+)
 
 from hexamodel.cueing.aircraft import AircraftMotion
+from hexamodel.cueing.mpc import MpcParameters
 from hexamodel.cueing.perception import AXES, CueScore, Perceived, perceive, score_cues
 from hexamodel.cueing.pipeline import CueingResult
 
 from . import reports
 from .analysis import TablePanel
 from .axes import fitting_title
-from .mpc_runner import MpcRunner
+from .mpc_runner import MpcRunner, fallback_text
 from .plots import CURSOR_PEN
 
-#: The algorithms the box offers: (shown name, key).
-ALGORITHMS = (("classical washout", "classical"), ("MPC", "mpc"))
+#: The algorithms the box offers: (shown name, key, tooltip).
+ALGORITHMS = (
+    ("classical washout", "classical", "Play the classical washout with the platform's "
+     "[washout] parameters (the tree's washout group)"),
+    ("MPC", "mpc", "Play the model-predictive cueing (hexamodel.cueing.mpc), in the mode "
+     "chosen on the right; it is computed in the background and the classical washout plays "
+     "meanwhile"),
+)
+_MPC = MpcParameters()
+#: The MPC's predictions of the aircraft's motion over its horizon: (shown, value, tooltip).
+PREDICTIONS = (
+    ("decay (piloted)", "decay", "The MPC assumes the aircraft's motion fades from what it "
+     f"is now back to rest (time constants {_MPC.prediction_time_force:g} s for the specific "
+     f"force, {_MPC.prediction_time_rate:g} s for the rates): all a live, piloted flight "
+     "allows"),
+    ("hold (piloted)", "hold", "The MPC assumes the aircraft's motion stays what it is now "
+     "over the whole horizon"),
+    ("preview (recorded)", "preview", "The MPC knows the recorded flight's future: the best "
+     "any prediction can do, possible only for a recorded or replayed flight"),
+)
+#: What the MPC's cost tracks: (shown, value, tooltip).
+TRACKINGS = (
+    ("physical cue", "physical", "The MPC makes the specific force and rates the pilot feels "
+     "on the platform match the aircraft's"),
+    ("perceived cue", "perceived", "The MPC makes what the pilot perceives of them (the "
+     "otolith and semicircular-canal models, as in the score below) match what the pilot "
+     "would perceive in the aircraft"),
+)
+#: The score table's names of the algorithms.
+CLASSICAL, TUNED = "classical", "tuned classical"
 
 #: (key, title, unit) of each plot, aircraft axes; rates are shown in degrees per second.
 LAYOUT = (
@@ -50,14 +91,16 @@ AIRCRAFT_PEN = pg.mkPen((110, 110, 110), width=1.2, style=Qt.PenStyle.DashLine)
 CUE_PEN = pg.mkPen((31, 119, 180), width=1.6)
 LIMITED_BRUSH = pg.mkBrush(220, 40, 40, 60)
 LIMITED_PEN = pg.mkPen((200, 30, 30), width=1.5)
+FALLBACK_BRUSH = pg.mkBrush(255, 150, 20, 70)
 #: Width of the value axes [px].
 AXIS_WIDTH = 42
 #: The key above the plots (rich text: dashed grey, solid blue, red).
-KEY = ("<span style='color:#6e6e6e'>- - - flight model</span> &nbsp; "
-       "<span style='color:#1f77b4'>&#9473;&#9473; cue (what the pilot feels on the "
-       "platform)</span> &nbsp; <span style='color:#c81e1e'>&#9660; / shaded: safety layer "
-       "acting</span> &nbsp; <i>perceived</i>: what otoliths and canals make of each "
-       "(deviation from rest)")
+KEY = ("&nbsp;&nbsp;<span style='color:#6e6e6e'>- - - flight model</span> &nbsp; "
+       "<span style='color:#1f77b4'>&#9473;&#9473; cue felt on the platform</span> &nbsp; "
+       "<span style='color:#c81e1e'>&#9660; / red: safety layer acting</span> &nbsp; "
+       "<span style='color:#d97800'>orange: the MPC fell back</span> &nbsp; "
+       "<i>perceived</i>: by otoliths and canals (from rest) &nbsp; axes: x forward, y "
+       "right, z down")
 
 
 def perceived_motion(force: np.ndarray, rate: np.ndarray, step: float,
@@ -71,17 +114,18 @@ MEASURES = (("RMS error", "{:.3f}"), ("correlation", "{:+.2f}"), ("delay [s]", "
             ("false cue [s]", "{:.1f}"))
 
 
-def score_table(scores: dict[str, CueScore]) -> reports.Table:
-    """Per algorithm four rows, one per measure (RMS error of the perceived cue in m/s² or
-    deg/s, correlation, delay [s], false-cue time [s]), one column per axis, and the
-    algorithm's total beside its RMS errors: a further algorithm adds rows, not columns."""
-    headers = ["algorithm", "measure",
+def score_table(scores: dict[str, CueScore], notes: list[str] | tuple[str, ...] = ()
+                ) -> reports.Table:
+    """Per measure one row per algorithm, side by side (RMS error of the perceived cue in
+    m/s² or deg/s, correlation, delay [s], false-cue time [s]), one column per axis, and each
+    algorithm's total beside its RMS errors; ``notes`` end the verdict."""
+    headers = ["measure", "algorithm",
                *(axis + ("\n[m/s²]" if axis.startswith("f_") else "\n[deg/s]") for axis in AXES),
                "total\n(lower is better)"]
     rows = []
-    for name, score in scores.items():
-        for k, (measure, form) in enumerate(MEASURES):
-            row = [name if k == 0 else "", measure]
+    for k, (measure, form) in enumerate(MEASURES):
+        for i, (name, score) in enumerate(scores.items()):
+            row = [measure if i == 0 else "", name]
             for axis in AXES:
                 a = score.axes[axis]
                 value = (a.rms, a.correlation, a.delay_s, a.false_cue_s)[k]
@@ -93,9 +137,18 @@ def score_table(scores: dict[str, CueScore]) -> reports.Table:
     verdict = "Perception score: " + ", ".join(f"{name} {score.total:.3f}"
                                                for name, score in scores.items())
     if len(scores) > 1:
-        best = min(scores, key=lambda name: scores[name].total)
-        verdict += f" (better: {best})"
-    return reports.Table(headers, rows, verdict + ".")
+        verdict += f"; best: {min(scores, key=lambda name: scores[name].total)}"
+    return reports.Table(headers, rows, ". ".join([verdict, *notes]) + ".")
+
+
+def _choices(items, tooltip: str) -> QComboBox:
+    """A box of ``(shown, value, tooltip)`` items, each item with its own tooltip."""
+    box = QComboBox()
+    for index, (text, value, tip) in enumerate(items):
+        box.addItem(text, value)
+        box.setItemData(index, tip, Qt.ItemDataRole.ToolTipRole)
+    box.setToolTip(tooltip + ":\n" + "\n".join(f"• {text}: {tip}" for text, _, tip in items))
+    return box
 
 
 def limited_spans(time: np.ndarray, limited: np.ndarray) -> list[tuple[float, float]]:
@@ -115,9 +168,13 @@ def limited_starts(limited: np.ndarray) -> np.ndarray:
 
 
 class CuePanel(QWidget):
-    """Flight model vs cues. ``timeRequested(float)`` when a cursor is dragged."""
+    """Flight model vs cues. ``timeRequested(float)`` when a cursor is dragged;
+    ``mpcModeChanged()`` when the MPC's prediction or tracking is chosen;
+    ``tunedRequested()`` when *Open tuned washout…* is clicked."""
 
     timeRequested = Signal(float)
+    mpcModeChanged = Signal()
+    tunedRequested = Signal()
 
     def __init__(self, parent=None) -> None:
         super().__init__(parent)
@@ -127,33 +184,62 @@ class CuePanel(QWidget):
         self.info.setWordWrap(True)
         self.key = QLabel(KEY)
         self.key.setWordWrap(True)
-        self.algorithm = QComboBox()
-        for text, key in ALGORITHMS:
-            self.algorithm.addItem(text, key)
-        self.algorithm.setToolTip("The cueing algorithm played: the classical washout, or the "
-                                  "MPC (computed in the background; the classical washout "
-                                  "plays meanwhile)")
+        self.algorithm = _choices(ALGORITHMS, "The cueing algorithm played (its command is "
+                                  "simulated, drawn in 3D and in the plots)")
+        self.prediction = _choices(PREDICTIONS, "How the MPC predicts the aircraft's motion "
+                                   "over its horizon (the next "
+                                   f"{_MPC.horizon * _MPC.step:.1f} s)")
+        self.tracking = _choices(TRACKINGS, "What the MPC's cost makes match the aircraft")
+        for box, default in ((self.prediction, _MPC.prediction), (self.tracking, _MPC.tracking)):
+            box.setCurrentIndex(max(0, box.findData(default)))  # the core's defaults
         self.mpc = MpcRunner()
+        #: Which tuned set is scored, and how it was made (the table's row says it too).
+        self.tuned_text = ("", "")
+        #: Shown only when the tuned set is not for this platform, or cannot be cued.
+        self.tuned_warning = QLabel("")
+        self.tuned_warning.setWordWrap(True)
+        self.tuned_warning.setStyleSheet("color: #c0201e;")
+        self.tuned_warning.hide()
+        self.open_tuned = QPushButton("Open tuned washout…")
+        self.open_tuned.setToolTip("Score another tuned washout: a 'hexamodel tune --out' "
+                                   "folder's tuned.toml, or the [washout] table of any "
+                                   "platform TOML")
         self.scores = TablePanel()
         self.scores.setToolTip("The core's perception score (hexamodel.cueing.perception."
                                "score_cues) of each algorithm's cues against the aircraft's "
-                               "motion, both perceived")
+                               "motion, both perceived: the classical washout with the "
+                               "platform's [washout], the tuned classical washout, the MPC")
         controls = QHBoxLayout()
         controls.addWidget(QLabel("  Algorithm:"))
         controls.addWidget(self.algorithm)
-        controls.addWidget(self.mpc, stretch=1)
-        splitter = QSplitter(Qt.Orientation.Vertical)
+        controls.addSpacing(12)
+        controls.addWidget(QLabel("MPC prediction:"))
+        controls.addWidget(self.prediction)
+        controls.addWidget(QLabel("tracks the"))
+        controls.addWidget(self.tracking)
+        controls.addStretch(1)
+        status = QHBoxLayout()
+        status.addSpacing(6)
+        status.addWidget(self.mpc, stretch=1)
+        status.addSpacing(8)
+        status.addWidget(self.open_tuned)
+        self.splitter = splitter = QSplitter(Qt.Orientation.Vertical)
         splitter.addWidget(self.canvas)
         splitter.addWidget(self.scores)
         splitter.setStretchFactor(0, 3)
         splitter.setStretchFactor(1, 1)
-        splitter.setSizes([600, 215])  # the score table's header and eight rows fit
+        splitter.setSizes([560, 290])  # until the table says what it needs (_fit_scores)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addLayout(controls)
+        layout.addLayout(status)
+        layout.addWidget(self.tuned_warning)
         layout.addWidget(self.info)
         layout.addWidget(self.key)
         layout.addWidget(splitter, stretch=1)
+        self.prediction.currentIndexChanged.connect(lambda _: self.mpcModeChanged.emit())
+        self.tracking.currentIndexChanged.connect(lambda _: self.mpcModeChanged.emit())
+        self.open_tuned.clicked.connect(self.tunedRequested)
         self.items: dict[str, pg.PlotItem] = {}
         self.aircraft_curves: dict[str, pg.PlotDataItem] = {}
         self.cue_curves: dict[str, pg.PlotDataItem] = {}
@@ -166,6 +252,8 @@ class CuePanel(QWidget):
         self.cursors: dict[str, pg.InfiniteLine] = {}
         self.marks: dict[str, pg.ScatterPlotItem] = {}
         self.spans: list[tuple[float, float]] = []
+        #: ``(start, end)`` [s] of the stretches where the MPC played fell back.
+        self.fallback_spans: list[tuple[float, float]] = []
         self._bands: dict[str, list[pg.LinearRegionItem]] = {}
         for number, (key, title, unit) in enumerate(LAYOUT):
             row, column = divmod(number, 2)
@@ -180,6 +268,29 @@ class CuePanel(QWidget):
     def algorithm_key(self) -> str:
         """The chosen algorithm: ``"classical"`` or ``"mpc"``."""
         return self.algorithm.currentData()
+
+    @property
+    def mpc_mode(self) -> tuple[str, str]:
+        """The MPC's ``(prediction, tracking)`` chosen, as ``MpcParameters`` spells them."""
+        return self.prediction.currentData(), self.tracking.currentData()
+
+    def show_tuned(self, label: str, description: str, differences: list[str],
+                   problem: str = "") -> None:
+        """Say which tuned washout is scored (``label``; ``description``: how it was made, the
+        tooltip of its row in the table), and warn when the platform differs from the one it
+        was tuned for (the ``differences``' names) or it cannot be cued (``problem``)."""
+        self.tuned_text = (label, description)
+        warnings = []
+        if differences:
+            shown = ", ".join(differences[:4]) + (", …" if len(differences) > 4 else "")
+            warnings.append(f"The tuned classical washout ({label}) was tuned for another "
+                            f"platform: this one differs in {len(differences)} parameter(s) "
+                            f"({shown}).")
+        if problem:
+            warnings.append(f"The tuned classical washout ({label}) cannot be cued: {problem}")
+        self.tuned_warning.setText("  " + " ".join(warnings))
+        self.tuned_warning.setToolTip(description)
+        self.tuned_warning.setVisible(bool(warnings))
 
     def _make_plot(self, key: str, title: str, unit: str, row: int, column: int) -> None:
         item = self._plot_item(key, f"{title} [{unit}]", row, 2 * column)
@@ -221,19 +332,20 @@ class CuePanel(QWidget):
                     playing: str = "classical washout") -> None:
         """Plot ``motion`` (the flight model) against ``cueing`` (the core's result for it),
         both also as perceived, and score each cueing of ``compare`` (name: result, None
-        where not computed; default ``{"classical": cueing}``); with None, empty plots and a
-        hint."""
+        where not computed; default ``{"classical": cueing}``); an MPC's result (one with
+        ``fallback``) also says how many samples fell back, and the one played shades them.
+        With None, empty plots and a hint."""
         if motion is None or cueing is None:
             for key in self.items:
                 for curves in (self.aircraft_curves, self.cue_curves,
                                self.perceived_aircraft_curves, self.perceived_cue_curves):
                     curves[key].setData([], [])
                 self.marks[key].setData([], [])
-            self._show_spans(np.zeros(0), np.zeros(0, dtype=bool))
+            self._show_spans(np.zeros(0), np.zeros(0, dtype=bool), None)
             self._perceived.clear()
             self.score = {}
-            self.scores.show_table(reports.Table([], [], "No perception score: no aircraft "
-                                                 "motion."))
+            self._show_scores(reports.Table([], [], "No perception score: no aircraft "
+                                                "motion."))
             self.info.setText("  No aircraft motion: load a flight CSV or fly JSBSim "
                               "(Trajectory menu or Aircraft… below) to see the cues.")
             return
@@ -255,23 +367,61 @@ class CuePanel(QWidget):
             self.perceived_cue_curves[key].setData(time, felt_perceived[key])
             self.items[key].enableAutoRange(axis="y")
             self.perceived_items[key].enableAutoRange(axis="y")
-        compare = {"classical": cueing} if compare is None else compare
+        compare = {CLASSICAL: cueing} if compare is None else compare
         self.score = {}
+        notes = []
         for name, result in compare.items():
-            if result is not None:
-                perceived_cue = self._perceive(result, result.cue_specific_force,
-                                               result.cue_angular_rate, motion.step, gravity)
-                self.score[name] = score_cues(aircraft, perceived_cue, motion.step)
-        self.scores.show_table(score_table(self.score))
+            if result is None:
+                notes.append(f"{name}: not computed yet")
+                continue
+            perceived_cue = self._perceive(result, result.cue_specific_force,
+                                           result.cue_angular_rate, motion.step, gravity)
+            self.score[name] = score_cues(aircraft, perceived_cue, motion.step)
+            if hasattr(result, "fallback"):
+                notes.append(f"MPC: {fallback_text(result)}")
+        self._show_scores(score_table(self.score, notes))
         self._forget(motion, cueing, *compare.values())
         self.items["f_x"].setXRange(float(time[0]), float(time[-1]), padding=0.01)
-        self._show_spans(time, cueing.limited)
+        self._show_spans(time, cueing.limited, getattr(cueing, "fallback", None))
         share = 100.0 * float(np.mean(cueing.limited))
         acting = (f"safety layer acting on {share:.2f} % of the samples, in "
                   f"{len(self.spans)} stretch(es)" if self.spans else
                   "the safety layer never had to act")
-        self.info.setText(f"  Playing the {playing}'s command. {len(time)} samples, aircraft "
-                          f"body axes (x forward, y right, z down); {acting}.")
+        self.info.setText(f"  Playing the command of the {playing}: {len(time)} samples; "
+                          f"{acting}.")
+
+    def _show_scores(self, table: reports.Table) -> None:
+        """The score table, its algorithms' cells saying what each is, and every row in
+        view (the splitter gives the table the height it needs when its rows change)."""
+        rows_before = self.scores.table.rowCount()
+        self.scores.show_table(table)
+        grid = self.scores.table
+        what = {CLASSICAL: "The classical washout with the platform's [washout] parameters "
+                           "(the tree's washout group)",
+                TUNED: f"The tuned classical washout: {self.tuned_text[0]}\n\n"
+                       f"{self.tuned_text[1]}"}
+        for r in range(grid.rowCount()):
+            item = grid.item(r, 1)
+            item.setToolTip(what.get(item.text(), item.text()))
+        if grid.rowCount() != rows_before:
+            self._fit_scores()
+
+    def _fit_scores(self) -> None:
+        grid = self.scores.table
+        panel = self.scores
+        width = max(panel.width(), 400) - 8
+        needed = (panel.verdict.heightForWidth(width) + grid.horizontalHeader().sizeHint().height()
+                  + sum(grid.rowHeight(r) for r in range(grid.rowCount()))
+                  + 2 * grid.frameWidth() + 8 + panel.layout().spacing() + 2)
+        sizes = self.splitter.sizes()
+        total = sum(sizes)
+        if total > 0:
+            below = min(needed, total // 2)
+            self.splitter.setSizes([total - below, below])
+
+    def resizeEvent(self, event) -> None:  # noqa: N802 - Qt's name
+        super().resizeEvent(event)
+        self._fit_scores()
 
     def _perceive(self, owner, force, rate, step: float, gravity: float) -> Perceived:
         """The perceived motion of ``owner`` (a flight or a cueing result), computed once."""
@@ -294,18 +444,23 @@ class CuePanel(QWidget):
         values.update({axis: np.degrees(rate[:, k]) for k, axis in enumerate("pqr")})
         return values
 
-    def _show_spans(self, time: np.ndarray, limited: np.ndarray) -> None:
+    def _show_spans(self, time: np.ndarray, limited: np.ndarray,
+                    fallback: np.ndarray | None) -> None:
         self.spans = limited_spans(time, limited) if time.size else []
+        self.fallback_spans = (limited_spans(time, fallback)
+                               if time.size and fallback is not None else [])
         for key, item in self.items.items():
             for band in self._bands[key]:
                 item.removeItem(band)
             self._bands[key] = []
-            for span in self.spans:
-                band = pg.LinearRegionItem(span, movable=False, brush=LIMITED_BRUSH,
-                                           pen=pg.mkPen(None))
-                band.setZValue(-10)
-                item.addItem(band, ignoreBounds=True)
-                self._bands[key].append(band)
+            for spans, brush in ((self.fallback_spans, FALLBACK_BRUSH),
+                                 (self.spans, LIMITED_BRUSH)):
+                for span in spans:
+                    band = pg.LinearRegionItem(span, movable=False, brush=brush,
+                                               pen=pg.mkPen(None))
+                    band.setZValue(-10)
+                    item.addItem(band, ignoreBounds=True)
+                    self._bands[key].append(band)
 
     def show_time(self, time: float) -> None:
         """Put every cursor at ``time`` [s]."""

@@ -2,10 +2,11 @@
 
 A job is a function ``job(progress)`` that calls ``progress(fraction)`` (0 to 1) between
 chunks of its work and returns its result: the shape of the core's ``progress=`` callbacks
-(e.g. :func:`hexamodel.analysis.grid_workspace`). :class:`Worker` runs it on a ``QThread``;
-cancelling makes the next ``progress`` call raise :class:`Cancelled`, which ends the job.
-:class:`JobSlot` keeps a panel's one current job and the ones it replaced, until their
-threads end.
+(e.g. :func:`hexamodel.analysis.grid_workspace`); ``progress(fraction, "what now")`` also says
+which stage the job is in (e.g. building a solver before running it), for the panel to show.
+:class:`Worker` runs it on a ``QThread``; cancelling makes the next ``progress`` call raise
+:class:`Cancelled`, which ends the job. :class:`JobSlot` keeps a panel's one current job and
+the ones it replaced, until their threads end.
 """
 
 from __future__ import annotations
@@ -15,7 +16,8 @@ from typing import Any
 
 from PySide6.QtCore import QObject, QThread, Signal
 
-Progress = Callable[[float], None]
+#: ``progress(fraction)`` or ``progress(fraction, stage)``.
+Progress = Callable[..., None]
 JobFunction = Callable[[Progress], Any]
 
 
@@ -24,10 +26,11 @@ class Cancelled(Exception):
 
 
 class Worker(QThread):
-    """Runs one job. Signals: ``progress(float)``, ``done(object)``, ``failed(str)``,
-    ``cancelled()``; exactly one of the last three ends a run."""
+    """Runs one job. Signals: ``progress(float)``, ``stage(str)``, ``done(object)``,
+    ``failed(str)``, ``cancelled()``; exactly one of the last three ends a run."""
 
     progress = Signal(float)
+    stage = Signal(str)
     done = Signal(object)
     failed = Signal(str)
     cancelled = Signal()
@@ -36,9 +39,11 @@ class Worker(QThread):
         super().__init__(parent)
         self._job = job
 
-    def _report(self, fraction: float) -> None:
+    def _report(self, fraction: float, stage: str | None = None) -> None:
         if self.isInterruptionRequested():
             raise Cancelled
+        if stage is not None:
+            self.stage.emit(stage)
         self.progress.emit(float(fraction))
 
     def run(self) -> None:
@@ -66,11 +71,12 @@ class JobSlot(QObject):
     every thread, the retired ones included, so none outlives the window (a ``QThread``
     destroyed while it runs aborts the program).
 
-    Signals, only ever for the current job: ``progress(float)``, ``done(object)``,
-    ``failed(str)``, and ``ended()`` when its thread has finished (after ``done`` or
-    ``failed``, or cancelled)."""
+    Signals, only ever for the current job: ``progress(float)``, ``stage(str)``,
+    ``done(object)``, ``failed(str)``, and ``ended()`` when its thread has finished (after
+    ``done`` or ``failed``, or cancelled)."""
 
     progress = Signal(float)
+    stage = Signal(str)
     done = Signal(object)
     failed = Signal(str)
     ended = Signal()
@@ -97,6 +103,7 @@ class JobSlot(QObject):
         worker = Worker(job, self)
         # bound methods of this object: the signals cross from the worker's thread queued
         worker.progress.connect(self._progressed)
+        worker.stage.connect(self._staged)
         worker.done.connect(self._done)
         worker.failed.connect(self._failed)
         worker.finished.connect(self._finished)
@@ -124,6 +131,10 @@ class JobSlot(QObject):
     def _progressed(self, fraction: float) -> None:
         if self._current():
             self.progress.emit(fraction)
+
+    def _staged(self, text: str) -> None:
+        if self._current():
+            self.stage.emit(text)
 
     def _done(self, result) -> None:
         if self._current():

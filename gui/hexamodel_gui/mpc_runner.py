@@ -1,14 +1,17 @@
 """The MPC motion cueing of the current flight, on a worker, with progress and cancel.
 
-:class:`hexamodel.cueing.mpc.MpcCueing` solves an optimal control problem per sample (about
-10 ms each with CasADi's virtual machine on the development machine: a minute for a 60 s
-flight at 100 Hz), so it runs on a :class:`~hexamodel_gui.jobs.Worker`, in chunks of samples
-between which it reports progress and can be cancelled. It is built with the core's
-``MpcParameters`` defaults except two, because the GUI cues a recorded flight offline:
+:class:`hexamodel.cueing.mpc.MpcCueing` solves a QP per sample, so it runs through a
+:class:`~hexamodel_gui.jobs.JobSlot`: its ``run(..., progress=)`` reports how far it is
+(and is cancelled there). The GUI chooses the MPC's prediction and tracking (the tab's
+boxes) and keeps the core's ``MpcParameters`` defaults otherwise, except two, because it
+cues a recorded flight offline:
 
-- ``compiled=False``: the problem builds in a fraction of a second (the compiled build takes
-  about a minute the first time and cannot be interrupted; the solves are then about three
-  times faster);
+- ``compiled=True``: the stage linearisations are generated as C and compiled once, then
+  cached on disk for the user (``~/.cache/hexamodel/mpc``, or ``$HEXAMODEL_CACHE/mpc``); the
+  first build for a platform takes seconds (the tab says so while it waits; it cannot be
+  interrupted, so a cancel takes effect when it ends), later ones a fraction of a second, and
+  the solves are several times faster than with CasADi's virtual machine. Without a C
+  compiler (``$CC``, default ``gcc``) the virtual machine is used, and the tab says so;
 - ``budget=None``: no solve falls back to the classical washout for taking too long (on a
   machine busy with the GUI the wall-time budget would make the result depend on the load).
 """
@@ -17,21 +20,30 @@ from __future__ import annotations
 
 import dataclasses
 import importlib.util
+import os
+import shutil
 
 import numpy as np
 from PySide6.QtCore import QTimer, Signal
-from PySide6.QtWidgets import QHBoxLayout, QLabel, QProgressBar, QPushButton, QWidget
+from PySide6.QtWidgets import (
+    QHBoxLayout,
+    QLabel,
+    QProgressBar,
+    QPushButton,
+    QSizePolicy,
+    QWidget,
+)
 
 from hexamodel import Platform, WashoutParameters
 from hexamodel.cueing.aircraft import AircraftMotion
-from hexamodel.cueing.washout import WashoutOutput
+from hexamodel.cueing.mpc import MpcParameters
 
 from .jobs import JobSlot
 
-#: Samples solved between two progress reports (and chances to cancel).
-CHUNK = 50
 #: Quiet time after a change before the MPC is run again [ms].
 SETTLE_MS = 500
+#: Results kept (the last configurations and modes asked for).
+KEPT = 4
 
 
 def mpc_missing() -> str | None:
@@ -41,47 +53,84 @@ def mpc_missing() -> str | None:
     return None
 
 
-def concatenate(parts: list):
-    """One result from consecutive results of :meth:`MpcCueing.run` (time first)."""
-    first = parts[0]
-    values = {}
-    for field in dataclasses.fields(first):
-        if field.name == "demand":
-            values["demand"] = WashoutOutput(*(np.concatenate([getattr(p.demand, name)
-                                                               for p in parts])
-                                               for name in ("pose", "velocity",
-                                                            "acceleration")))
-        else:
-            values[field.name] = np.concatenate([getattr(p, field.name) for p in parts])
-    return type(first)(**values)
+def compiler_found() -> bool:
+    """Whether the C compiler the compiled MPC uses (``$CC``, default ``gcc``) is here."""
+    return shutil.which(os.environ.get("CC", "gcc")) is not None
+
+
+def gui_parameters(prediction: str, tracking: str, compiled: bool | None = None
+                   ) -> MpcParameters:
+    """The ``MpcParameters`` the GUI runs: the core's defaults with this ``prediction`` and
+    ``tracking``, ``budget=None`` and ``compiled`` (default: when a C compiler is found)."""
+    compiled = compiler_found() if compiled is None else compiled
+    return dataclasses.replace(MpcParameters(), prediction=prediction, tracking=tracking,
+                               budget=None, compiled=compiled)
+
+
+def describe(mpc: MpcParameters) -> str:
+    """The MPC's mode as the tab names it: ``MPC (decay, physical)``."""
+    return f"MPC ({mpc.prediction}, {mpc.tracking})"
+
+
+#: What the job says while it builds the solver.
+BUILDING = {True: "building the solver (compiling its C functions; the first time for a "
+                  "platform takes seconds)…",
+            False: "building the solver (no C compiler: CasADi's virtual machine, "
+                   "slower)…"}
+SOLVING = "solving…"
 
 
 def mpc_job(platform: Platform, washout: WashoutParameters, motion: AircraftMotion,
-            chunk: int = CHUNK):
-    """A :class:`Worker` job: the MPC cueing of ``motion`` from rest at neutral."""
+            mpc: MpcParameters):
+    """A :class:`~hexamodel_gui.jobs.Worker` job: the MPC cueing of ``motion`` from rest at
+    neutral, with the progress of ``MpcCueing.run``."""
     def job(progress):
-        from hexamodel.cueing.mpc import MpcCueing, MpcParameters
+        from hexamodel.cueing.mpc import MpcCueing
 
-        progress(0.0)
-        cueing = MpcCueing(platform, washout, dt=motion.step,
-                           mpc=MpcParameters(budget=None, compiled=False))
-        force, rate = motion.specific_force, motion.angular_rate
-        total, parts = len(force), []
-        for start in range(0, total, chunk):
-            parts.append(cueing.run(force[start:start + chunk], rate[start:start + chunk]))
-            progress(min(start + chunk, total) / total)
-        return concatenate(parts)
+        progress(0.0, BUILDING[mpc.compiled])
+        try:
+            cueing = MpcCueing(platform, washout, dt=motion.step, mpc=mpc)
+        except (RuntimeError, OSError) as error:  # the C compiler failed
+            raise ValueError(f"the MPC could not be built: {error}") from None
+        progress(0.0, SOLVING)
+        return cueing.run(motion.specific_force, motion.angular_rate,
+                          progress=lambda done, total: progress(done / total if total
+                                                                else 1.0))
     return job
 
 
+def fallback_counts(result) -> tuple[int, int, int]:
+    """``(fell back, blended, classical)``: samples without a fresh solution, those of them
+    whose command blends the MPC's plan and the classical one (0 < blend < 1), and those
+    that are the classical washout's alone (blend 1)."""
+    blend = np.asarray(result.blend)
+    return (int(np.count_nonzero(result.fallback)),
+            int(np.count_nonzero((blend > 0.0) & (blend < 1.0))),
+            int(np.count_nonzero(blend >= 1.0)))
+
+
+def fallback_text(result) -> str:
+    """How many samples fell back, in words."""
+    fell, blended, classical = fallback_counts(result)
+    total = len(result.fallback)
+    if not fell:
+        return f"no sample of {total} fell back"
+    return (f"{fell} of {total} samples fell back ({100.0 * fell / total:.1f} %: "
+            f"{fell - blended - classical} on the previous plan, {blended} blended, "
+            f"{classical} classical)")
+
+
 def _same(a: tuple | None, b: tuple | None) -> bool:
-    """The same flight, platform and washout objects (the core's are immutable)."""
-    return a is not None and b is not None and all(x is y for x, y in zip(a, b, strict=True))
+    """The same flight, platform and washout objects (the core's are immutable) and equal
+    MPC parameters."""
+    return (a is not None and b is not None and all(x is y for x, y in zip(a[:3], b[:3],
+                                                                            strict=True))
+            and a[3] == b[3])
 
 
 class MpcRunner(QWidget):
-    """Runs the MPC for one flight and configuration at a time and keeps the last result.
-    ``computed(result)`` when a run for the configuration last asked for is done,
+    """Runs the MPC for one flight, configuration and mode at a time and keeps the last
+    results. ``computed(result)`` when a run for the one last asked for is done,
     ``failed(str)`` when the core refused it."""
 
     computed = Signal(object)
@@ -90,55 +139,66 @@ class MpcRunner(QWidget):
     def __init__(self, parent=None) -> None:
         super().__init__(parent)
         self.label = QLabel("")
+        # long texts are cut, not allowed to widen the window (the tooltip has them whole)
+        self.label.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
         self.progress = QProgressBar()
         self.progress.setRange(0, 1000)
         self.progress.setTextVisible(False)
         self.progress.setMaximumWidth(120)
         self.cancel = QPushButton("Cancel")
+        self.cancel.setToolTip("Stop computing the MPC (the classical washout keeps playing)")
         layout = QHBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
-        layout.addWidget(self.label)
+        layout.addWidget(self.label, stretch=1)
         layout.addWidget(self.progress)
         layout.addWidget(self.cancel)
         self.cancel.clicked.connect(self._cancel_clicked)
         self.jobs = JobSlot(self)
         self.jobs.progress.connect(self._progressed)
+        self.jobs.stage.connect(self._staged)
         self.jobs.done.connect(self._finished_ok)
         self.jobs.failed.connect(self._failed)
         self.jobs.ended.connect(self._ended)
-        self._wanted: tuple | None = None      # (motion, platform, washout) asked for
+        self._wanted: tuple | None = None      # (motion, platform, washout, mpc) asked for
         self._running: tuple | None = None     # what the worker computes
-        self._done: tuple | None = None        # (key, result) of the last run
+        self._done: list[tuple[tuple, object]] = []  # (key, result), the newest last
         self._settle = QTimer(self)
         self._settle.setSingleShot(True)
         self._settle.setInterval(SETTLE_MS)
         self._settle.timeout.connect(self._start)
         self._show_idle("")
 
-    def result_for(self, motion, platform, washout):
-        """The MPC's result for exactly this flight and configuration, or None."""
-        if self._done is not None and _same(self._done[0], (motion, platform, washout)):
-            return self._done[1]
+    def result_for(self, motion, platform, washout, mpc: MpcParameters):
+        """The MPC's result for exactly this flight, configuration and mode, or None."""
+        key = (motion, platform, washout, mpc)
+        for done, result in self._done:
+            if _same(done, key):
+                return result
         return None
 
+    @property
+    def running_parameters(self) -> MpcParameters | None:
+        """The ``MpcParameters`` of the run scheduled or running, or None."""
+        return self._wanted[3] if self.pending and self._wanted is not None else None
+
     def request(self, motion: AircraftMotion, platform: Platform,
-                washout: WashoutParameters) -> None:
-        """Compute the MPC for this flight and configuration (once the edits pause), unless
-        it is done or being done."""
-        key = (motion, platform, washout)
-        if self.result_for(*key) is not None or _same(self._running, key):
+                washout: WashoutParameters, mpc: MpcParameters) -> None:
+        """Compute the MPC for this flight, configuration and mode (once the edits pause),
+        unless it is done or being done; a run for anything else is dropped."""
+        key = (motion, platform, washout, mpc)
+        if self.result_for(*key) is not None or (self.pending and _same(self._wanted, key)):
             return
         self._retire()
         self._wanted = key
-        self._job = mpc_job(platform, washout, motion)
+        self._job = mpc_job(platform, washout, motion, mpc)
         self._settle.start()
-        self._show_busy("MPC: waiting for the edits to pause…")
+        self._show_busy(f"{describe(mpc)}: waiting for the edits to pause…")
 
     def _start(self) -> None:
         self.jobs.start(self._job)
         self._running = self._wanted
         self.progress.setValue(0)
-        self._show_busy("MPC: solving…")
+        self._show_busy(f"{describe(self._running[3])}: starting…")
 
     @property
     def pending(self) -> bool:
@@ -168,21 +228,28 @@ class MpcRunner(QWidget):
 
     def _show_busy(self, text: str) -> None:
         self.label.setText(text)
+        self.label.setToolTip(text)
         self.progress.show()
         self.cancel.show()
 
     def _show_idle(self, text: str) -> None:
         self.label.setText(text)
+        self.label.setToolTip(text)
         self.progress.hide()
         self.cancel.hide()
 
     def _progressed(self, fraction: float) -> None:
         self.progress.setValue(int(1000 * fraction))
 
+    def _staged(self, text: str) -> None:
+        if self._running is not None:
+            self._show_busy(f"{describe(self._running[3])}: {text}")
+            # a stage without a fraction of its own (the build): a busy bar
+            self.progress.setRange(0, 0 if text != SOLVING else 1000)
+
     def _finished_ok(self, result) -> None:
-        self._done = (self._running, result)
-        share = 100.0 * float(np.mean(result.fallback))
-        self._show_idle(f"MPC: {share:.1f} % of the samples fell back")
+        self._done = [*self._done, (self._running, result)][-KEPT:]
+        self._show_idle(f"{describe(self._running[3])}: {fallback_text(result)}")
         self.computed.emit(result)
 
     def _failed(self, message: str) -> None:
@@ -191,5 +258,6 @@ class MpcRunner(QWidget):
 
     def _ended(self) -> None:
         self._running = None
+        self.progress.setRange(0, 1000)
         if self.progress.isVisible():
             self._show_idle(self.label.text())

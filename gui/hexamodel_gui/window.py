@@ -25,12 +25,14 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from . import reports, sources
+from hexamodel.cueing.pipeline import cue
+
+from . import reports, sources, tuned
 from .analysis import TablePanel, WorkspacePanel
-from .cue_plots import CuePanel
+from .cue_plots import CLASSICAL, TUNED, CuePanel
 from .design_view import DesignPanel, read_design_folder
 from .flights import FlightDialog, FlightRunner, ah1s_flights, jsbsim_missing
-from .mpc_runner import mpc_missing
+from .mpc_runner import compiler_found, describe, gui_parameters, mpc_missing
 from .omct_panel import OmctPanel
 from .parameter_panel import ParameterPanel
 from .playback import Playback
@@ -50,6 +52,11 @@ class MainWindow(QMainWindow):
         self.last_error = ""
         self._kept_tab: str | None = None
         self._usage = np.zeros((1, 6))
+        #: The tuned classical washout scored beside the others (:mod:`hexamodel_gui.tuned`).
+        self.tuned = tuned.shipped()
+        self._tuned_cueing: tuple[tuple, object] | None = None  # (key, cueing or error)
+        #: Whether the MPC is compiled (a C compiler is here) or run on CasADi's VM.
+        self.mpc_compiled = compiler_found()
         self.setWindowTitle("hexamodel: Stewart-Gough motion platform")
 
         self.parameters = ParameterPanel(self.session)
@@ -88,6 +95,8 @@ class MainWindow(QMainWindow):
         self.plots.timeRequested.connect(session.set_time)
         self.cues.timeRequested.connect(session.set_time)
         self.cues.algorithm.currentIndexChanged.connect(self._algorithm_changed)
+        self.cues.mpcModeChanged.connect(lambda: self._algorithm_changed(0))
+        self.cues.tunedRequested.connect(self._ask_tuned)
         self.cues.mpc.computed.connect(self._mpc_computed)
         self.cues.mpc.failed.connect(self._mpc_failed)
         self.transport.builtinRequested.connect(self.load_builtin)
@@ -143,6 +152,7 @@ class MainWindow(QMainWindow):
         action(platform, "&Open configuration…", self._ask_open_config, QKeySequence.Open)
         action(platform, "&Save configuration…", self._ask_save_config, QKeySequence.Save)
         action(platform, "&Reset to default", self.reset_platform)
+        action(platform, "Open &tuned washout…", self._ask_tuned)
         platform.addSeparator()
         action(platform, "&Quit", self.close, QKeySequence.Quit)
         trajectory = self.menuBar().addMenu("&Trajectory")
@@ -189,52 +199,107 @@ class MainWindow(QMainWindow):
         self.drive.setVisible(drive is not None)
         self._show_time(self.session.index)
 
+    @property
+    def mpc_parameters(self):
+        """The ``MpcParameters`` the MPC runs with: the tab's prediction and tracking (see
+        :func:`hexamodel_gui.mpc_runner.gui_parameters`)."""
+        return gui_parameters(*self.cues.mpc_mode, compiled=self.mpc_compiled)
+
+    def tuned_cueing(self):
+        """The tuned classical washout's cueing of the current flight on the current platform
+        (with the platform washout's pilot station and stroke margin), computed once for
+        them; None without an aircraft motion. ``ValueError`` if the core refuses it."""
+        session = self.session
+        motion = session.aircraft
+        if motion is None:
+            return None
+        washout = self.tuned.on(session.washout)
+        key = (motion, session.platform, washout)
+        known = self._tuned_cueing
+        if known is None or known[0][0] is not motion or known[0][1] is not session.platform \
+                or known[0][2] != washout:
+            try:
+                known = (key, cue(session.platform, motion, washout))
+            except ValueError as error:
+                known = (key, error)
+            self._tuned_cueing = known
+        if isinstance(known[1], ValueError):
+            raise known[1]
+        return known[1]
+
     def _show_cues(self) -> None:
         session = self.session
         motion, classical = session.aircraft, session.classical_cueing
-        compare = {"classical": classical}
+        compare = {CLASSICAL: classical}
+        problem = ""
+        try:
+            tuned_result = self.tuned_cueing()
+        except ValueError as error:
+            tuned_result, problem = None, str(error)
+        if motion is not None and not problem:
+            compare[TUNED] = tuned_result
+        self.cues.show_tuned(self.tuned.label, self.tuned.description,
+                             self.tuned.differences(session.platform), problem)
         playing = "classical washout"
-        if self.cues.algorithm_key == "mpc" and motion is not None:
-            runner = self.cues.mpc
-            mpc = runner.result_for(motion, session.platform, session.washout)
-            if mpc is None:
-                runner.request(motion, session.platform, session.washout)
-                playing = "classical washout (the MPC is being computed)"
-            elif session.cueing is mpc:
-                playing = "MPC"
-            compare["MPC"] = mpc
+        if motion is not None:
+            runner, mpc = self.cues.mpc, self.mpc_parameters
+            result = runner.result_for(motion, session.platform, session.washout, mpc)
+            if self.cues.algorithm_key == "mpc":
+                if result is None:
+                    runner.request(motion, session.platform, session.washout, mpc)
+                    playing = "classical washout (the MPC is being computed)"
+                elif session.cueing is result:
+                    playing = describe(mpc)
+            if result is not None or self.cues.algorithm_key == "mpc":
+                compare[describe(mpc)] = result
         self.cues.show_cueing(motion, session.cueing, session.platform.gravity, compare,
                               playing)
 
     def _algorithm_changed(self, _index: int) -> None:
+        """Play what the tab chooses: the classical washout, or the MPC in its mode (its
+        result if there is one for the configuration, else the classical washout until it
+        is computed)."""
         session = self.session
+        motion = session.aircraft
+        wanted = None  # the classical washout's cueing
         if self.cues.algorithm_key == "mpc":
             reason = mpc_missing()
             if reason is not None:
                 self.cues.algorithm.setCurrentIndex(0)
                 self.show_error("Cannot cue with the MPC", reason)
                 return
-            motion = session.aircraft
-            cached = (None if motion is None else
-                      self.cues.mpc.result_for(motion, session.platform, session.washout))
-            if cached is not None:
-                session.use_cueing(cached)
-                return
+            if motion is not None:
+                wanted = self.cues.mpc.result_for(motion, session.platform, session.washout,
+                                                  self.mpc_parameters)
         else:
             self.cues.mpc.stop()
-            if session.aircraft is not None and session.cueing is not session.classical_cueing:
-                session.use_cueing(None)
-                return
+        if motion is not None and session.cueing is not (wanted or session.classical_cueing):
+            session.use_cueing(wanted)  # resultChanged: shows the cues (and asks for the MPC)
+            return
         self._show_cues()
 
     def _mpc_computed(self, result) -> None:
-        """The MPC's cueing of the current flight and configuration: play it."""
+        """The MPC's cueing of the current flight, configuration and mode: play it."""
         session = self.session
         if (self.cues.algorithm_key == "mpc" and session.aircraft is not None
                 and self.cues.mpc.result_for(session.aircraft, session.platform,
-                                             session.washout) is result):
+                                             session.washout, self.mpc_parameters) is result):
             self._try("Cannot play the MPC's cueing", lambda: session.use_cueing(result),
                       "playing the MPC's cueing")
+
+    def open_tuned_washout(self, path: str | Path) -> bool:
+        """Score the tuned washout of a ``hexamodel tune --out`` folder (or its
+        ``tuned.toml``) or of a platform TOML's ``[washout]`` instead of the one before."""
+        try:
+            chosen = tuned.read_tuned(path)
+        except (ValueError, OSError) as error:
+            self.show_error("Cannot open the tuned washout", str(error))
+            return False
+        self.tuned, self._tuned_cueing = chosen, None
+        self.last_error = ""
+        self.status.setText(f"tuned washout: {chosen.label}")
+        self._show_cues()
+        return True
 
     def _mpc_failed(self, message: str) -> None:
         self.show_error("The MPC failed", message)
@@ -432,6 +497,12 @@ class MainWindow(QMainWindow):
         dialog = FlightDialog(self)
         if dialog.exec() == QDialog.DialogCode.Accepted:
             self.fly_jsbsim(*dialog.choice())
+
+    def _ask_tuned(self) -> None:
+        path = self._ask(False, "Open tuned washout (a 'hexamodel tune --out' folder's "
+                         "tuned.toml, or a platform TOML)", "TOML (*.toml);;All files (*)")
+        if path:
+            self.open_tuned_washout(path)
 
     def _ask_design_result(self) -> None:
         folder = QFileDialog.getExistingDirectory(self, "Open design result (hexamodel design "

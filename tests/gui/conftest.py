@@ -28,6 +28,35 @@ pytest.importorskip("pyqtgraph", reason="the GUI extra (pyqtgraph) is not instal
 pytest.importorskip("pytestqt", reason="pytest-qt is not installed")
 
 
+@pytest.fixture(scope="session", autouse=True)
+def mpc_cache(tmp_path_factory):
+    """The compiled MPC's libraries of these tests: not the user's cache, but one for the
+    run, shared by pytest-xdist's workers (the core writes a library under a temporary name
+    and renames it, so workers building the same one at once are safe); child processes
+    inherit it."""
+    base = tmp_path_factory.getbasetemp()
+    folder = (base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base) / "mpc-cache"
+    before = os.environ.get("HEXAMODEL_CACHE")
+    os.environ["HEXAMODEL_CACHE"] = str(folder)
+    yield folder
+    if before is None:
+        del os.environ["HEXAMODEL_CACHE"]
+    else:
+        os.environ["HEXAMODEL_CACHE"] = before
+
+
+def require(module: str, extra: str) -> None:
+    """Skip the test without ``module`` (the ``extra``), but fail on CI (``CI=true``), where
+    every extra is installed."""
+    from importlib.util import find_spec
+
+    if find_spec(module) is None:
+        reason = f"{module} is not installed (pip install 'hexamodel[{extra}]')"
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"CI=true, but {reason}")
+        pytest.skip(reason)
+
+
 @pytest.fixture
 def child_env():
     """``child_env(**extra)``: the environment for a child Python that runs this checkout's

@@ -44,6 +44,34 @@ def test_a_replaced_job_reports_nothing_and_stop_waits_for_every_thread(qtbot):
     assert done == ["new"]  # the retired job's result was dropped
 
 
+def test_a_jobs_stages_are_passed_on_only_while_it_is_current(qtbot):
+    from hexamodel_gui.jobs import JobSlot
+
+    slot = JobSlot()
+    stages, progress = [], []
+    slot.stage.connect(stages.append)
+    slot.progress.connect(progress.append)
+    release = threading.Event()
+
+    def staged(name):
+        def job(report):
+            report(0.0, f"{name}: building")
+            release.wait(5)
+            report(0.5, f"{name}: running")
+            return name
+        return job
+
+    slot.start(staged("old"))
+    qtbot.waitUntil(lambda: stages == ["old: building"], timeout=5000)
+    slot.start(staged("new"))  # the old one is retired: its next stage is dropped
+    release.set()
+    with qtbot.waitSignal(slot.ended, timeout=5000):
+        pass
+    assert stages == ["old: building", "new: building", "new: running"]
+    assert progress == [0.0, 0.0, 0.5]
+    slot.stop()
+
+
 def test_cancelled_by_stop_ends_without_a_result(qtbot):
     from hexamodel_gui.jobs import JobSlot
 

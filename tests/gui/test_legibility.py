@@ -150,7 +150,8 @@ def test_the_cues_tab_shows_its_four_columns_and_a_row_per_measure(window, tmp_p
     for plot in plots:
         assert plot.titleLabel.item.scale() >= 0.9  # at most a little smaller
     assert_cells_fit(cues.scores.table)
-    assert cues.scores.table.rowCount() == 4  # a further algorithm adds four rows
+    # the classical and the tuned classical washout: per measure a row each
+    assert cues.scores.table.rowCount() == 8
 
 
 def assert_cells_fit(table) -> None:

@@ -1,21 +1,31 @@
 """The Motion cues tab: the perceived signals and the perception score (the core's
-``perceive`` and ``score_cues``), and the MPC cueing on a worker, played and scored beside the
-classical washout."""
+``perceive`` and ``score_cues``) of the classical washout, the tuned classical washout and the
+MPC side by side; the MPC's modes, run on a worker with progress, replaced, cancelled, its
+fallbacks counted and shaded; the tuned set shipped, opened from a tune folder, and the
+warning when the platform is not the one it was tuned for."""
 
-from importlib.util import find_spec
+import dataclasses
+import json
+import shutil
+import subprocess
+import sys
 
 import numpy as np
 import pytest
+from PySide6.QtCore import Qt
 
+from hexamodel import MotionCueing, Platform, WashoutParameters
 from hexamodel.cueing.aircraft import AircraftMotion
 from hexamodel.cueing.mpc import MpcCueing, MpcParameters
-from hexamodel.cueing.perception import perceive, score_cues
+from hexamodel.cueing.perception import AXES, perceive, score_cues
 from hexamodel.io.aircraft_files import write_aircraft_motion
+from hexamodel_gui import tuned
 
+from .conftest import require
 from .test_cueing import STEP, G, core_cueing, gentle_flight
+from .test_legibility import assert_cells_fit
 
-needs_casadi = pytest.mark.skipif(find_spec("casadi") is None,
-                                  reason="the MPC needs CasADi (the mpc extra)")
+MEASURES = ("RMS error", "correlation", "delay [s]", "false cue [s]")
 
 
 def short_flight(seconds: float = 1.5) -> AircraftMotion:
@@ -34,7 +44,51 @@ def flight(window, tmp_path):
     return load
 
 
-def test_the_perceived_signals_and_the_score_are_the_cores(window, flight):
+def offline(**changes) -> MpcParameters:
+    """What the GUI runs, built here from the core's defaults (not by the GUI's code)."""
+    return dataclasses.replace(MpcParameters(), budget=None, compiled=True, **changes)
+
+
+def independent_mpc(session, motion, mpc):
+    return MpcCueing(session.platform, session.washout, dt=motion.step, mpc=mpc).run(
+        motion.specific_force, motion.angular_rate)
+
+
+def shipped_washout() -> WashoutParameters:
+    """The shipped set as the core reads the file (its pilot station and stroke margin are
+    the default washout's, which the default platform's window uses)."""
+    return WashoutParameters.from_file(tuned.SHIPPED)
+
+
+def expected_scores(motion, cueings: dict) -> dict:
+    aircraft = perceive(motion.specific_force, motion.angular_rate, STEP, G)
+    return {name: score_cues(aircraft, perceive(c.cue_specific_force, c.cue_angular_rate,
+                                                STEP, G), STEP)
+            for name, c in cueings.items()}
+
+
+def assert_table_shows(table, expected: dict) -> None:
+    """Per measure one row per algorithm, in order, with the numbers of ``expected``."""
+    names = list(expected)
+    assert table.table.rowCount() == 4 * len(names)
+    assert table.table.columnCount() == 9  # measure, algorithm, six axes, total
+    for k, measure in enumerate(MEASURES):
+        for i, name in enumerate(names):
+            row = k * len(names) + i
+            assert table.cell(row, 0) == (measure if i == 0 else "")
+            assert table.cell(row, 1) == name
+            score = expected[name]
+            for c, axis in enumerate(AXES, start=2):
+                a = score.axes[axis]
+                value = (a.rms, a.correlation, a.delay_s, a.false_cue_s)[k]
+                if k == 0 and not axis.startswith("f_"):
+                    value = np.degrees(value)
+                form = ("{:.3f}", "{:+.2f}", "{:+.2f}", "{:.1f}")[k]
+                assert table.cell(row, c) == form.format(value), (name, measure, axis)
+            assert table.cell(row, 8) == (f"{score.total:.3f}" if k == 0 else "")
+
+
+def test_the_perceived_signals_and_both_washouts_scores_are_the_cores(window, flight):
     motion = flight(gentle_flight())
     cueing = core_cueing(window.session.platform, motion)
     aircraft = perceive(motion.specific_force, motion.angular_rate, STEP, G)
@@ -48,84 +102,249 @@ def test_the_perceived_signals_and_the_score_are_the_cores(window, flight):
     for k, axis in enumerate("pqr"):
         np.testing.assert_allclose(cues.perceived_cue_curves[axis].yData,
                                    np.degrees(cue.angular_rate[:, k]), atol=1e-9)
-    expected = score_cues(aircraft, cue, STEP)
-    score = cues.score["classical"]
-    assert score.total == pytest.approx(expected.total, rel=1e-9)
-    table = cues.scores
-    # one row per measure of the algorithm, one column per axis, the total beside the RMS
-    assert table.table.rowCount() == 4
-    headers = [table.table.horizontalHeaderItem(c).text() for c in range(9)]
+    # the classical washout (the platform's) and the shipped tuned set, side by side
+    tuned_cueing = MotionCueing(window.session.platform, shipped_washout(),
+                                dt=motion.step).run(motion.specific_force, motion.angular_rate)
+    expected = expected_scores(motion, {"classical": cueing, "tuned classical": tuned_cueing})
+    assert expected["classical"].total != pytest.approx(expected["tuned classical"].total)
+    assert_table_shows(cues.scores, expected)
+    headers = [cues.scores.table.horizontalHeaderItem(c).text() for c in range(9)]
     assert headers[2] == "f_x\n[m/s²]" and headers[7] == "r\n[deg/s]"
-    assert [table.cell(r, 1) for r in range(4)] == ["RMS error", "correlation", "delay [s]",
-                                                    "false cue [s]"]
-    assert table.cell(0, 0) == "classical" and table.cell(1, 0) == ""
-    assert table.cell(0, 2) == f"{expected.axes['f_x'].rms:.3f}"
-    assert table.cell(0, 7) == f"{np.degrees(expected.axes['r'].rms):.3f}"
-    assert table.cell(1, 7) == f"{expected.axes['r'].correlation:+.2f}"
-    assert table.cell(2, 7) == f"{expected.axes['r'].delay_s:+.2f}"
-    assert table.cell(3, 7) == f"{expected.axes['r'].false_cue_s:.1f}"
-    assert table.cell(0, 8) == f"{expected.total:.3f}"
-    # a washout edit scores the new cues
+    assert not cues.tuned_warning.isVisibleTo(window)  # the platform is the one tuned for
+    # a washout edit scores the new cues; the tuned set's cues stay as they were
     window.parameters.leaf("washout.gain_yaw").setValue(0.2)
-    assert cues.score["classical"].total != pytest.approx(expected.total)
+    assert cues.score["classical"].total != pytest.approx(expected["classical"].total)
+    assert cues.score["tuned classical"].total == pytest.approx(
+        expected["tuned classical"].total, rel=1e-12)
 
 
-@needs_casadi
-def test_mpc_runs_in_the_background_is_played_and_scored_beside_the_classical(window, flight,
-                                                                            qtbot):
+def test_a_platform_edit_says_the_tuned_set_is_for_another_platform(window, flight):
+    flight(short_flight(0.5))
+    cues = window.cues
+    assert not cues.tuned_warning.isVisibleTo(window)
+    window.parameters.leaf("payload.mass").setValue(1800.0)
+    assert cues.tuned_warning.isVisibleTo(window)
+    assert "tuned for another platform" in cues.tuned_warning.text()
+    assert "payload.mass" in cues.tuned_warning.text()
+    assert "hexamodel tune" in cues.tuned_warning.toolTip()  # how the set was made
+    # its score is of the set on this platform: the core's safety layer and legs
+    window.reset_platform()
+    assert not cues.tuned_warning.isVisibleTo(window)
+
+
+def test_the_shipped_set_is_a_tuned_set_for_the_default_platform_and_says_how_it_was_made():
+    shipped = tuned.shipped()
+    assert shipped.differences(Platform.default()) == []
+    assert shipped.washout != WashoutParameters()
+    header = shipped.description
+    for part in ("hexamodel tune --jsbsim ah1s_flight_test:1 ah1s_flight_test:2",
+                 "--trials 40", "--seed 1", "40 trials (36 feasible), seed 1"):
+        assert part in header
+    # the simulator's own parameters come from the platform's washout, the rest is tuned
+    moved = WashoutParameters(pilot_x=0.3, stroke_margin=0.02, gain_x=0.2)
+    on = shipped.on(moved)
+    assert (on.pilot_x, on.stroke_margin) == (0.3, 0.02)
+    assert on.gain_x == shipped.washout.gain_x != moved.gain_x
+
+
+def test_open_tuned_washout_scores_a_tune_folders_set(window, flight, tmp_path):
+    require("optuna", "tune")
+    from hexamodel.analysis import tuning
+
+    motion = flight(short_flight(1.0))
+    # a real (tiny) tuning run, saved as hexamodel tune saves it
+    start = WashoutParameters()
+    problem = tuning.TuningProblem(window.session.platform, start,
+                                   tuning.default_variables(start),
+                                   (tuning.Flight("short", motion),))
+    result = tuning.optimise(problem, tuning.SerialEvaluator(problem),
+                             tuning.SearchOptions(trials=3, seed=1, batch=1, startup=1))
+    folder = tmp_path / "tune-run"
+    result.save(folder, plot=False)
+    assert window.open_tuned_washout(folder)
+    cues = window.cues
+    expected = expected_scores(motion, {
+        "classical": core_cueing(window.session.platform, motion),
+        "tuned classical": MotionCueing(window.session.platform, result.tuned,
+                                        dt=motion.step).run(motion.specific_force,
+                                                            motion.angular_rate)})
+    assert_table_shows(cues.scores, expected)
+    tip = cues.scores.table.item(1, 1).toolTip()
+    assert str(folder) in tip and "3 trials" in tip and "seed 1" in tip
+    # its platform TOML works as well; a tuning of the MPC is refused, saying why
+    assert window.open_tuned_washout(folder / "tuned.toml")
+    mpc_run = tmp_path / "mpc-run"
+    shutil.copytree(folder, mpc_run)
+    report = json.loads((mpc_run / "comparison.json").read_text())
+    (mpc_run / "comparison.json").write_text(json.dumps({**report, "algorithm": "mpc"}))
+    assert not window.open_tuned_washout(mpc_run)
+    assert "tuning of the mpc cueing" in window.last_error
+    assert not window.open_tuned_washout(tmp_path / "nothing")
+    assert window.tuned.label == str(folder)  # the last good one stays (its tuned.toml)
+
+
+def test_the_mpc_runs_in_the_chosen_mode_beside_both_washouts(window, flight, qtbot):
+    require("casadi", "mpc")
     motion = flight(short_flight())
     session = window.session
     classical = session.cueing
     cues = window.cues
-    assert cues.algorithm_key == "classical"  # the default
+    assert cues.algorithm_key == "classical" and cues.mpc_mode == ("decay", "physical")
+    tip = Qt.ItemDataRole.ToolTipRole
+    for box in (cues.algorithm, cues.prediction, cues.tracking):  # every choice explained
+        assert box.toolTip() and all(box.itemData(i, tip) for i in range(box.count()))
+    cues.prediction.setCurrentIndex(cues.prediction.findData("hold"))
+    cues.tracking.setCurrentIndex(cues.tracking.findData("perceived"))
+    assert not window.mpc_pending  # the classical washout is played: no MPC is run
+    stages = []
+    cues.mpc.jobs.stage.connect(stages.append)
     with qtbot.waitSignal(cues.mpc.computed, timeout=60000):
         cues.algorithm.setCurrentIndex(1)
         assert window.mpc_pending
         assert session.cueing is classical  # the classical washout plays meanwhile
+        qtbot.waitUntil(lambda: cues.mpc.progress.isVisible())
+    assert stages[0].startswith("building the solver") and stages[-1] == "solving…"
     qtbot.waitUntil(lambda: session.cueing is not classical, timeout=5000)
-    expected = MpcCueing(session.platform, session.washout, dt=motion.step,
-                         mpc=MpcParameters(budget=None)).run(motion.specific_force,
-                                                             motion.angular_rate)
+    # the mode reached MpcParameters: the played command is the core's MPC in that mode...
+    expected = independent_mpc(session, motion, offline(prediction="hold",
+                                                        tracking="perceived"))
     played = session.cueing
     np.testing.assert_allclose(played.pose, expected.pose, atol=1e-9)
     np.testing.assert_allclose(session.trajectory.relative_pose, expected.pose, atol=1e-9)
+    # ... which differs from the other modes' (so neither choice was lost on the way)
+    for other in (offline(), offline(prediction="hold"), offline(tracking="perceived")):
+        assert np.abs(independent_mpc(session, motion, other).pose - expected.pose).max() \
+            > 1e-4, other
     assert session.classical_cueing is classical
-    assert set(cues.score) == {"classical", "MPC"}
-    # a second algorithm adds rows, not columns
-    assert cues.scores.table.columnCount() == 9
-    assert cues.scores.table.rowCount() == 8
-    assert cues.scores.cell(4, 0) == "MPC"
-    assert cues.scores.cell(4, 8) == f"{cues.score['MPC'].total:.3f}"
-    assert "Playing the MPC's command" in cues.info.text()
+    # three algorithms side by side, each scored as the core scores its cues
+    tuned_cueing = MotionCueing(session.platform, shipped_washout(), dt=motion.step).run(
+        motion.specific_force, motion.angular_rate)
+    scores = expected_scores(motion, {"classical": classical, "tuned classical": tuned_cueing,
+                                      "MPC (hold, perceived)": expected})
+    assert_table_shows(cues.scores, scores)
+    assert_cells_fit(cues.scores.table)
+    grid = cues.scores.table
+    for row in range(grid.rowCount()):  # all twelve rows in view
+        assert grid.visualItemRect(grid.item(row, 0)).bottom() <= grid.viewport().height()
+    assert f"no sample of {len(motion.time)} fell back" in cues.scores.verdict.text()
+    assert "Playing the command of the MPC (hold, perceived)" in cues.info.text()
     np.testing.assert_allclose(cues.cue_curves["f_x"].yData, expected.cue_specific_force[:, 0],
                                atol=1e-9)
-    # back to the classical washout: its command, at once
+    # back to the classical washout: its command, at once; the MPC's score stays shown
     cues.algorithm.setCurrentIndex(0)
     assert session.cueing is classical
-    assert set(cues.score) == {"classical"}
-    # and to the MPC again: the result is kept for this configuration
+    assert set(cues.score) == {"classical", "tuned classical", "MPC (hold, perceived)"}
+    # and to the MPC again: the result is kept for this configuration and mode
     cues.algorithm.setCurrentIndex(1)
     assert session.cueing is played and not window.mpc_pending
 
 
-@needs_casadi
-def test_an_edit_while_the_mpc_runs_cancels_it_and_runs_it_again(window, flight, qtbot):
-    flight(short_flight(1.0))
+def test_a_change_while_the_mpc_runs_replaces_it_and_cancel_stops_it(window, flight, qtbot):
+    require("casadi", "mpc")
+    motion = flight(short_flight(1.0))
     session = window.session
     cues = window.cues
     cues.algorithm.setCurrentIndex(1)
     qtbot.waitUntil(lambda: cues.mpc.worker is not None, timeout=5000)
+    first = cues.mpc.worker
+    # a new mode while it runs: the run is replaced, and what it finds is dropped
+    cues.prediction.setCurrentIndex(cues.prediction.findData("preview"))
+    assert cues.mpc.worker is None and cues.mpc.pending
+    assert cues.mpc.running_parameters.prediction == "preview"
+    with qtbot.waitSignal(cues.mpc.computed, timeout=60000):
+        pass
+    qtbot.waitUntil(lambda: session.cueing is not session.classical_cueing, timeout=5000)
+    assert cues.mpc.worker is not first
+    preview = window.mpc_parameters
+    assert preview.prediction == "preview"
+    np.testing.assert_allclose(session.cueing.pose, independent_mpc(
+        session, motion, offline(prediction="preview")).pose, atol=1e-9)
+    assert cues.mpc.result_for(motion, session.platform, session.washout,
+                               dataclasses.replace(preview, prediction="decay")) is None
+    # an edit while it runs: the same
     window.parameters.leaf("washout.gain_x").setValue(0.4)
     classical = session.cueing
     assert classical is session.classical_cueing
     with qtbot.waitSignal(cues.mpc.computed, timeout=60000):
         pass
     qtbot.waitUntil(lambda: session.cueing is not classical, timeout=5000)
-    assert cues.mpc.result_for(session.aircraft, session.platform, session.washout) \
-        is session.cueing
+    assert cues.mpc.result_for(session.aircraft, session.platform, session.washout,
+                               window.mpc_parameters) is session.cueing
     # cancel
     window.parameters.leaf("washout.gain_x").setValue(0.45)
     qtbot.waitUntil(lambda: cues.mpc.worker is not None, timeout=5000)
     cues.mpc.cancel.click()
     assert not window.mpc_pending and "cancelled" in cues.mpc.label.text()
     assert session.cueing is session.classical_cueing
+    assert "MPC (preview, physical): not computed yet" in cues.scores.verdict.text()
+
+
+def test_the_mpcs_fallbacks_are_counted_and_shaded(window, flight, qtbot, monkeypatch):
+    require("casadi", "mpc")
+    from hexamodel_gui import window as window_module
+    from hexamodel_gui.cue_plots import limited_spans
+
+    # an iteration cap the QP solver meets at rest but not once the motion is under way:
+    # real failures, so every kind of fallback (plan held, blend, classical) occurs
+    capped = {"max_iterations": 8, "fallback_hold": 0.03, "fallback_blend": 0.1}
+    real = window_module.gui_parameters
+    monkeypatch.setattr(window_module, "gui_parameters",
+                        lambda *a, **k: dataclasses.replace(real(*a, **k), **capped))
+    motion = flight(short_flight())
+    cues = window.cues
+    with qtbot.waitSignal(cues.mpc.computed, timeout=60000):
+        cues.algorithm.setCurrentIndex(1)
+    qtbot.waitUntil(lambda: window.session.cueing is not window.session.classical_cueing,
+                    timeout=5000)
+    expected = independent_mpc(window.session, motion, offline(**capped))
+    fell = int(np.count_nonzero(expected.fallback))
+    blended = int(np.count_nonzero((expected.blend > 0) & (expected.blend < 1)))
+    classical = int(np.count_nonzero(expected.blend == 1))
+    assert fell > 0 and blended > 0  # the test shows something
+    total = len(motion.time)
+    text = (f"{fell} of {total} samples fell back ({100 * fell / total:.1f} %: "
+            f"{fell - blended - classical} on the previous plan, {blended} blended, "
+            f"{classical} classical)")
+    assert text in cues.scores.verdict.text() and text in cues.mpc.label.text()
+    assert cues.fallback_spans == limited_spans(motion.time, expected.fallback)
+    assert cues.fallback_spans  # shaded on the plots
+    cues.algorithm.setCurrentIndex(0)  # the classical washout never falls back
+    assert cues.fallback_spans == []
+
+
+#: A window whose MPC runs while it is closed and destroyed, then the application quits: a
+#: QThread destroyed while it runs would abort.
+CLOSE_WHILE_THE_MPC_RUNS = """
+import sys
+from PySide6.QtCore import QEvent, QThread
+from PySide6.QtWidgets import QApplication
+from hexamodel_gui.app import application
+from hexamodel_gui.window import MainWindow
+app = application()
+window = MainWindow()
+window.show()
+assert window.load_aircraft_csv(sys.argv[1])
+window.cues.algorithm.setCurrentIndex(1)
+while window.cues.mpc.worker is None:
+    app.processEvents()
+    QThread.msleep(5)
+assert window.cues.mpc.worker.isRunning()
+window.close()
+window.deleteLater()
+QApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
+del window
+app.processEvents()
+print("closed cleanly")
+"""
+
+
+def test_a_window_closed_while_the_mpc_runs_ends_cleanly(child_env, tmp_path):
+    require("casadi", "mpc")
+    write_aircraft_motion(tmp_path / "flight.csv", gentle_flight())  # 1000 samples
+    done = subprocess.run([sys.executable, "-c", CLOSE_WHILE_THE_MPC_RUNS,
+                           str(tmp_path / "flight.csv")],
+                          env=child_env(QT_QPA_PLATFORM="offscreen"), capture_output=True,
+                          text=True, timeout=120)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "closed cleanly" in done.stdout
+    assert "Destroyed while thread" not in done.stderr
