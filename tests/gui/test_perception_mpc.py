@@ -245,6 +245,8 @@ def test_a_change_while_the_mpc_runs_replaces_it_and_cancel_stops_it(window, fli
     session = window.session
     cues = window.cues
     cues.algorithm.setCurrentIndex(1)
+    # (waitUntil returns without running the event loop after its check: the run cannot
+    # have been delivered before the change below, which retires it)
     qtbot.waitUntil(lambda: cues.mpc.worker is not None, timeout=5000)
     first = cues.mpc.worker
     # a new mode while it runs: the run is replaced, and what it finds is dropped
@@ -263,13 +265,18 @@ def test_a_change_while_the_mpc_runs_replaces_it_and_cancel_stops_it(window, fli
                                dataclasses.replace(preview, prediction="decay")) is None
     # an edit while it runs: the same
     window.parameters.leaf("washout.gain_x").setValue(0.4)
-    classical = session.cueing
-    assert classical is session.classical_cueing
+    assert session.cueing is session.classical_cueing  # played at once
+    qtbot.waitUntil(lambda: cues.mpc.worker is not None, timeout=5000)
+    window.parameters.leaf("washout.stroke_margin").setValue(0.02)
+    assert cues.mpc.worker is None and cues.mpc.pending
     with qtbot.waitSignal(cues.mpc.computed, timeout=60000):
         pass
-    qtbot.waitUntil(lambda: session.cueing is not classical, timeout=5000)
+    qtbot.waitUntil(lambda: session.cueing is not session.classical_cueing, timeout=5000)
+    assert session.washout.stroke_margin == 0.02
     assert cues.mpc.result_for(session.aircraft, session.platform, session.washout,
-                               window.mpc_parameters) is session.cueing
+                               preview) is session.cueing
+    np.testing.assert_allclose(session.cueing.pose, independent_mpc(
+        session, motion, offline(prediction="preview")).pose, atol=1e-9)
     # cancel
     window.parameters.leaf("washout.gain_x").setValue(0.45)
     qtbot.waitUntil(lambda: cues.mpc.worker is not None, timeout=5000)
