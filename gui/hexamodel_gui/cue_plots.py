@@ -16,9 +16,9 @@ correlation, delay and false-cue time, and the total), algorithms side by side: 
 classical washout (the platform's ``[washout]``), the tuned classical washout
 (:mod:`hexamodel_gui.tuned`) and the MPC in its mode. An *Algorithm* box above chooses what is
 played, the classical washout or the MPC (computed by the window's
-:class:`~hexamodel_gui.mpc_runner.MpcRunner`, whose progress and cancel sit beside it), and two
-boxes the MPC's prediction and tracking; below them, which tuned set is scored and the button
-that opens another.
+:class:`~hexamodel_gui.mpc_runner.MpcRunner`, whose progress and cancel sit below), and two
+boxes the MPC's prediction and tracking; beside the MPC's progress, the button that opens
+another tuned set, and a red line when the set is not for this platform.
 """
 
 from __future__ import annotations
@@ -94,7 +94,7 @@ LIMITED_PEN = pg.mkPen((200, 30, 30), width=1.5)
 FALLBACK_BRUSH = pg.mkBrush(255, 150, 20, 70)
 #: Width of the value axes [px].
 AXIS_WIDTH = 42
-#: The key above the plots (rich text: dashed grey, solid blue, red).
+#: The key above the plots (rich text: dashed grey, solid blue, red, orange).
 KEY = ("&nbsp;&nbsp;<span style='color:#6e6e6e'>- - - flight model</span> &nbsp; "
        "<span style='color:#1f77b4'>&#9473;&#9473; cue felt on the platform</span> &nbsp; "
        "<span style='color:#c81e1e'>&#9660; / red: safety layer acting</span> &nbsp; "
@@ -280,6 +280,9 @@ class CuePanel(QWidget):
         tooltip of its row in the table), and warn when the platform differs from the one it
         was tuned for (the ``differences``' names) or it cannot be cued (``problem``)."""
         self.tuned_text = (label, description)
+        self.open_tuned.setToolTip(f"Scored now: {label}.\n\nScore another tuned washout: a "
+                                   "'hexamodel tune --out' folder's tuned.toml, or the "
+                                   "[washout] table of any platform TOML")
         warnings = []
         if differences:
             shown = ", ".join(differences[:4]) + (", …" if len(differences) > 4 else "")
@@ -369,7 +372,7 @@ class CuePanel(QWidget):
             self.perceived_items[key].enableAutoRange(axis="y")
         compare = {CLASSICAL: cueing} if compare is None else compare
         self.score = {}
-        notes = []
+        notes = [f"{TUNED}: {self.tuned_text[0]}"] if TUNED in compare else []
         for name, result in compare.items():
             if result is None:
                 notes.append(f"{name}: not computed yet")
@@ -407,6 +410,8 @@ class CuePanel(QWidget):
             self._fit_scores()
 
     def _fit_scores(self) -> None:
+        """Give the score table the height its verdict, header and rows need (at most half
+        the splitter), the plots the rest."""
         grid = self.scores.table
         panel = self.scores
         width = max(panel.width(), 400) - 8

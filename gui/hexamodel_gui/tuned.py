@@ -37,7 +37,8 @@ class TunedWashout:
     platform : Platform
         The platform it was tuned for (the file's).
     label : str
-        Its short name in the tab.
+        Its short name in the tab (the file's or folder's name; the description has the
+        path).
     description : str
         How it was made (the tooltip).
     """
@@ -81,8 +82,8 @@ def shipped() -> TunedWashout:
     """The set shipped with the GUI."""
     washout, platform = _read_set(SHIPPED)
     header = _header(SHIPPED)
-    return TunedWashout(washout, platform, "shipped set (hexamodel tune, AH-1S variants 1 "
-                        "and 2, default platform)", header)
+    return TunedWashout(washout, platform, "shipped set (AH-1S variants 1 and 2, default "
+                        "platform)", header)
 
 
 def _describe_run(report: dict, folder: Path) -> str:
@@ -135,7 +136,7 @@ def read_tuned(path: str | Path) -> TunedWashout:
             description = _describe_run(report, folder)
         except (KeyError, TypeError):
             raise ValueError(f"{report_path}: not a 'hexamodel tune' report") from None
-        return TunedWashout(washout, platform, str(folder), description)
+        return TunedWashout(washout, platform, f"{folder.name} (hexamodel tune)", description)
     header = _header(file)
-    return TunedWashout(washout, platform, str(file),
+    return TunedWashout(washout, platform, file.name,
                         f"the [washout] table of {file}" + (f"\n\n{header}" if header else ""))

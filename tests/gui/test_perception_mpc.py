@@ -108,6 +108,7 @@ def test_the_perceived_signals_and_both_washouts_scores_are_the_cores(window, fl
     expected = expected_scores(motion, {"classical": cueing, "tuned classical": tuned_cueing})
     assert expected["classical"].total != pytest.approx(expected["tuned classical"].total)
     assert_table_shows(cues.scores, expected)
+    assert "tuned classical: shipped set (AH-1S variants 1 and 2" in cues.scores.verdict.text()
     headers = [cues.scores.table.horizontalHeaderItem(c).text() for c in range(9)]
     assert headers[2] == "f_x\n[m/s²]" and headers[7] == "r\n[deg/s]"
     assert not cues.tuned_warning.isVisibleTo(window)  # the platform is the one tuned for
@@ -171,6 +172,7 @@ def test_open_tuned_washout_scores_a_tune_folders_set(window, flight, tmp_path):
     assert_table_shows(cues.scores, expected)
     tip = cues.scores.table.item(1, 1).toolTip()
     assert str(folder) in tip and "3 trials" in tip and "seed 1" in tip
+    assert "tuned classical: tune-run (hexamodel tune)" in cues.scores.verdict.text()
     # its platform TOML works as well; a tuning of the MPC is refused, saying why
     assert window.open_tuned_washout(folder / "tuned.toml")
     mpc_run = tmp_path / "mpc-run"
@@ -180,7 +182,7 @@ def test_open_tuned_washout_scores_a_tune_folders_set(window, flight, tmp_path):
     assert not window.open_tuned_washout(mpc_run)
     assert "tuning of the mpc cueing" in window.last_error
     assert not window.open_tuned_washout(tmp_path / "nothing")
-    assert window.tuned.label == str(folder)  # the last good one stays (its tuned.toml)
+    assert window.tuned.label == "tune-run (hexamodel tune)"  # the last good one stays
 
 
 def test_the_mpc_runs_in_the_chosen_mode_beside_both_washouts(window, flight, qtbot):
