@@ -10,8 +10,11 @@ LocalCluster of two workers, with small sizes.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import json
 import os
+import pickle
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -165,6 +168,104 @@ def test_resumed_run_ends_where_an_uninterrupted_one_does(tmp_path):
     with pytest.raises(ValueError, match="another problem, population or seed"):
         design.optimise(p, design.SerialEvaluator(p), generations=4, population=6, seed=6,
                         checkpoint=tmp_path / "b", resume=True)
+
+
+class _Payload:
+    """What a crafted checkpoint would run when unpickled: it writes a marker file."""
+
+    def __init__(self, marker: Path):
+        self.marker = marker
+
+    def __reduce__(self):
+        return (Path.write_text, (self.marker, "ran"))
+
+
+def _rehash(folder: Path) -> None:
+    """Make the head record its arrays file's present hash (a forger's first step)."""
+    head_path = folder / design.CHECKPOINT
+    head = json.loads(head_path.read_text())
+    head["arrays_sha256"] = hashlib.sha256((folder / head["arrays"]).read_bytes()).hexdigest()
+    head_path.write_text(json.dumps(head))
+
+
+def test_a_crafted_checkpoint_runs_no_code_and_is_refused(tmp_path):
+    p = dataclasses.replace(problem(), motions=design.load_motions(("pedal_turn",), 5.0))
+    saved = tmp_path / "saved"
+    design.optimise(p, design.SerialEvaluator(p), generations=1, population=4, seed=3,
+                    checkpoint=saved)
+    assert not list(saved.glob("*.pkl"))
+    head = json.loads((saved / design.CHECKPOINT).read_text())
+    marker = tmp_path / "marker"
+
+    def refused(edit, message):
+        folder = tmp_path / f"case{len(list(tmp_path.glob('case*')))}"
+        shutil.copytree(saved, folder)
+        edit(folder, folder / head["arrays"])
+        with pytest.raises(ValueError, match=message) as error:
+            design.optimise(p, design.SerialEvaluator(p), generations=2, population=4,
+                            seed=3, checkpoint=folder, resume=True)
+        assert not marker.exists()
+        return str(error.value)
+
+    def pickle_as_arrays(folder, arrays):
+        arrays.write_bytes(pickle.dumps(_Payload(marker)))
+        _rehash(folder)
+
+    why = refused(pickle_as_arrays, "pickled data or an object array, which is never loaded")
+    assert head["arrays"] in why
+
+    def object_array(folder, arrays):
+        with np.load(arrays) as npz:
+            kept = dict(npz)
+        kept["x"] = np.array([_Payload(marker)] * 4, dtype=object)
+        np.savez(arrays, **kept)
+        _rehash(folder)
+
+    refused(object_array, "pickled data or an object array")
+
+    def one_array(folder, arrays):
+        with open(arrays, "wb") as stream:
+            np.save(stream, np.zeros(3))
+        _rehash(folder)
+
+    refused(one_array, "not an .npz of plain arrays")
+    refused(lambda folder, arrays: (folder / design.CHECKPOINT).write_bytes(
+        pickle.dumps(_Payload(marker))), "checkpoint.json is not a design checkpoint: it does "
+        "not parse as JSON")
+
+    def wrong_shape(folder, arrays):
+        with np.load(arrays) as npz:
+            kept = dict(npz)
+        kept["objectives"] = kept["objectives"][:, :1]
+        np.savez(arrays, **kept)
+        _rehash(folder)
+
+    refused(wrong_shape, r"'objectives' is float64 \(4, 1\), expected float64 \(4, 2\)")
+    refused(lambda folder, arrays: arrays.write_bytes(arrays.read_bytes() + b"\0"),
+            "its SHA-256 is not the one checkpoint.json records")
+
+    def missing_key(folder, arrays):
+        text = json.loads((folder / design.CHECKPOINT).read_text())
+        del text["generation_sizes"]
+        (folder / design.CHECKPOINT).write_text(json.dumps(text))
+
+    refused(missing_key, "'generation_sizes' is missing")
+
+    def moved_design(folder, arrays):
+        with np.load(arrays) as npz:
+            kept = dict(npz)
+        kept["x"][1] += 1e-3
+        np.savez(arrays, **kept)
+        _rehash(folder)
+
+    refused(moved_design, "does not replay: generation 1")
+    old = tmp_path / "old"
+    old.mkdir()
+    (old / "checkpoint.pkl").write_bytes(pickle.dumps(_Payload(marker)))
+    with pytest.raises(ValueError, match="no checkpoint"):
+        design.optimise(p, design.SerialEvaluator(p), generations=2, population=4, seed=3,
+                        checkpoint=old, resume=True)
+    assert not marker.exists()
 
 
 def test_command_on_a_local_cluster_and_the_designs_recheck(tmp_path):

@@ -27,7 +27,7 @@ import dataclasses
 import hashlib
 import json
 import os
-import pickle
+import zipfile
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -683,16 +683,116 @@ def design_file(k: int) -> str:
     return f"design-{k:03d}.toml"
 
 
-CHECKPOINT = "checkpoint.pkl"
+#: The checkpoint's head (JSON: the run's fingerprint, generation sizes and the evaluations'
+#: array file, ``checkpoint-GGGG.npz``, with its SHA-256); plain data, no pickle, so resuming
+#: a folder someone else sent runs no code of theirs.
+CHECKPOINT = "checkpoint.json"
+CHECKPOINT_FORMAT = "hexamodel design checkpoint 1"
 #: The smallest population :func:`optimise` runs (NSGA-II's tournament needs four).
 MIN_POPULATION = 4
 
 
-def _write_checkpoint(path: Path, state: dict[str, Any]) -> None:
-    partial = path.with_suffix(".tmp")
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _write_checkpoint(path: Path, fingerprint: list[Any], sizes: Sequence[int],
+                      start: DesignEvaluation, archive: Sequence[DesignEvaluation]) -> None:
+    """Write the evaluations (an ``.npz``) and then the head naming it (JSON), each by a
+    rename, so a run stopped at any moment leaves a whole pair; older array files go."""
+    arrays_name = f"checkpoint-{len(sizes):04d}.npz"
+    arrays = path.with_name(arrays_name)
+    partial = path.with_name(f".{arrays_name}.tmp")
+    n = start.x.size
     with open(partial, "wb") as stream:
-        pickle.dump(state, stream, protocol=pickle.HIGHEST_PROTOCOL)
+        np.savez(stream,
+                 x=np.array([e.x for e in archive], dtype=float).reshape(-1, n),
+                 objectives=np.array([e.objectives for e in archive], dtype=float)
+                 .reshape(len(archive), start.objectives.size),
+                 constraints=np.array([e.constraints for e in archive], dtype=float)
+                 .reshape(len(archive), start.constraints.size),
+                 feasible=np.array([e.feasible for e in archive], dtype=bool),
+                 start_x=start.x.astype(float), start_objectives=start.objectives.astype(float),
+                 start_constraints=start.constraints.astype(float))
+    os.replace(partial, arrays)
+    head = {"format": CHECKPOINT_FORMAT, "fingerprint": fingerprint,
+            "generation_sizes": [int(size) for size in sizes], "arrays": arrays_name,
+            "arrays_sha256": _sha256(arrays), "errors": [e.error for e in archive],
+            "start": {"feasible": start.feasible, "error": start.error}}
+    partial = path.with_name(f".{path.name}.tmp")
+    partial.write_text(json.dumps(head, indent=1) + "\n", encoding="utf-8")
     os.replace(partial, path)
+    for old in path.parent.glob("checkpoint-*.npz"):
+        if old.name != arrays_name:
+            old.unlink()
+
+
+def _read_checkpoint(path: Path, problem: DesignProblem
+                     ) -> tuple[list[Any], list[int], DesignEvaluation, list[DesignEvaluation]]:
+    """The fingerprint, generation sizes, start and evaluations a checkpoint holds, read as
+    data only (JSON, and an ``.npz`` loaded with ``allow_pickle=False``); ``ValueError``
+    naming the file and what is wrong for anything else."""
+    def refuse(file: Path, why: str) -> ValueError:
+        return ValueError(f"resume: {file} is not a design checkpoint: {why}")
+
+    try:
+        head = json.loads(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise refuse(path, f"it does not parse as JSON ({error})") from None
+    keys = {"format": str, "fingerprint": list, "generation_sizes": list, "arrays": str,
+            "arrays_sha256": str, "errors": list, "start": dict}
+    if not isinstance(head, dict):
+        raise refuse(path, "not a JSON object")
+    for key, kind in keys.items():
+        if not isinstance(head.get(key), kind):
+            raise refuse(path, f"{key!r} is missing or not a {kind.__name__}")
+    if head["format"] != CHECKPOINT_FORMAT:
+        raise refuse(path, f"format {head['format']!r}, expected {CHECKPOINT_FORMAT!r}")
+    sizes, errors, start_head = head["generation_sizes"], head["errors"], head["start"]
+    if not all(type(size) is int and size > 0 for size in sizes):
+        raise refuse(path, "'generation_sizes' must be positive integers")
+    if not all(isinstance(error, str) for error in errors) or len(errors) != sum(sizes):
+        raise refuse(path, f"'errors' must be {sum(sizes)} strings, one per evaluation")
+    if not (isinstance(start_head.get("feasible"), bool)
+            and isinstance(start_head.get("error"), str)):
+        raise refuse(path, "'start' must hold 'feasible' (true/false) and 'error' (a string)")
+    name = head["arrays"]
+    if Path(name).name != name or not name.endswith(".npz"):
+        raise refuse(path, f"'arrays' must name an .npz file beside it, got {name!r}")
+    arrays_path = path.with_name(name)
+    if not arrays_path.is_file():
+        raise refuse(path, f"its arrays file {arrays_path} is missing")
+    if _sha256(arrays_path) != head["arrays_sha256"]:
+        raise refuse(arrays_path, f"its SHA-256 is not the one {path.name} records")
+    count, n = sum(sizes), len(problem.variables)
+    m, k = len(problem.objectives), len(problem.constraint_names)
+    shapes = {"x": (float, (count, n)), "objectives": (float, (count, m)),
+              "constraints": (float, (count, k)), "feasible": (bool, (count,)),
+              "start_x": (float, (n,)), "start_objectives": (float, (m,)),
+              "start_constraints": (float, (k,))}
+    try:  # a pickle is refused by allow_pickle=False, an object array when it is read
+        loaded = np.load(arrays_path, allow_pickle=False)
+        if not isinstance(loaded, np.lib.npyio.NpzFile):
+            raise ValueError("a single array, not an .npz archive")
+        with loaded as npz:
+            arrays = {key: npz[key] for key in npz.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as error:
+        why = ("it holds pickled data or an object array, which is never loaded"
+               if "pickle" in str(error) else f"it is not an .npz of plain arrays ({error})")
+        raise refuse(arrays_path, why) from None
+    if set(arrays) != set(shapes):
+        raise refuse(arrays_path, f"it holds {sorted(arrays)}, expected {sorted(shapes)}")
+    for key, (kind, shape) in shapes.items():
+        if arrays[key].dtype != np.dtype(kind) or arrays[key].shape != shape:
+            raise refuse(arrays_path, f"{key!r} is {arrays[key].dtype} {arrays[key].shape}, "
+                                      f"expected {np.dtype(kind)} {shape}")
+    start = DesignEvaluation(arrays["start_x"], arrays["start_objectives"],
+                             arrays["start_constraints"], start_head["feasible"],
+                             start_head["error"])
+    archive = [DesignEvaluation(x, f, g, bool(ok), error) for x, f, g, ok, error in zip(
+        arrays["x"], arrays["objectives"], arrays["constraints"], arrays["feasible"], errors,
+        strict=True)]
+    return head["fingerprint"], sizes, start, archive
 
 
 def _pareto(problem: DesignProblem, archive: Sequence[DesignEvaluation]
@@ -728,11 +828,14 @@ def optimise(problem: DesignProblem, evaluator: Callable[..., list[DesignEvaluat
     seed : int
         Seeds the initial designs and the algorithm: the same seed gives the same run.
     checkpoint : path-like, optional
-        A directory: the algorithm's state and every evaluation so far are saved there
-        (``checkpoint.pkl``) after each generation.
+        A directory: every evaluation so far is saved there after each generation, as data
+        (:data:`CHECKPOINT` and the ``.npz`` it names).
     resume : bool
         Continue the run saved in ``checkpoint`` (same problem, population and seed) up to
-        ``generations``; a resumed run ends where an uninterrupted one would.
+        ``generations``; a resumed run ends where an uninterrupted one would (the seeded
+        algorithm is told the saved evaluations again, no design is evaluated twice). A
+        checkpoint that does not parse, has other keys or shapes, or does not replay is
+        refused (``ValueError`` naming the file and what is wrong).
     progress : callable, optional
         Called with the fraction of the evaluations done, 0 to 1.
     """
@@ -748,28 +851,46 @@ def optimise(problem: DesignProblem, evaluator: Callable[..., list[DesignEvaluat
         raise ValueError(f"population must be at least {MIN_POPULATION}, got {population}")
     fingerprint = [problem.fingerprint(), population, int(seed)]
     path = None if checkpoint is None else Path(checkpoint) / CHECKPOINT
-    state: dict[str, Any]
+    bounds = problem.bounds
+    algorithm = NSGA2(pop_size=population, sampling=latin_hypercube(problem, population,
+                                                                    int(seed)),
+                      eliminate_duplicates=True)
+    algorithm.setup(Problem(n_var=len(problem.variables), n_obj=len(problem.objectives),
+                            n_ieq_constr=len(problem.constraint_names),
+                            xl=bounds[:, 0], xu=bounds[:, 1]),
+                    seed=int(seed), termination=("n_gen", 10**9))
+
+    def tell(offspring: Any, evaluations: Sequence[DesignEvaluation]) -> None:
+        F, G = (np.array(columns) for columns in zip(*map(problem.minimised, evaluations),
+                                                     strict=True))
+        Evaluator().eval(StaticProblem(algorithm.problem, F=F, G=G), offspring)
+        algorithm.tell(infills=offspring)
+
+    sizes: list[int] = []
+    archive: list[DesignEvaluation] = []
+    start = None
     if resume:
         if path is None or not path.is_file():
             raise ValueError(f"resume: no checkpoint {path} to resume from")
-        with open(path, "rb") as stream:
-            state = pickle.load(stream)
-        if state.get("fingerprint") != fingerprint:
+        saved, saved_sizes, start, saved_archive = _read_checkpoint(path, problem)
+        if saved != fingerprint:
             raise ValueError(f"resume: {path} is of another problem, population or seed")
-    else:
-        bounds = problem.bounds
-        algorithm = NSGA2(pop_size=population,
-                          sampling=latin_hypercube(problem, population, int(seed)),
-                          eliminate_duplicates=True)
-        algorithm.setup(Problem(n_var=len(problem.variables), n_obj=len(problem.objectives),
-                                n_ieq_constr=len(problem.constraint_names),
-                                xl=bounds[:, 0], xu=bounds[:, 1]),
-                        seed=int(seed), termination=("n_gen", 10**9))
-        state = {"fingerprint": fingerprint, "algorithm": algorithm, "archive": [],
-                 "generation": 0, "start": None}
-    if state["start"] is None:
-        state["start"] = problem.evaluate(problem.start_x)
-    total = population * max(generations - state["generation"], 0)
+        # The algorithm's state is not saved: the seeded algorithm is told the saved
+        # evaluations again, generation by generation, and must ask for the same designs.
+        for generation, size in enumerate(saved_sizes):
+            offspring = algorithm.ask()
+            X = offspring.get("X")
+            rows = saved_archive[len(archive):len(archive) + size]
+            if X.shape[0] != size or not np.array_equal(X, [e.x for e in rows]):
+                raise ValueError(f"resume: {path} does not replay: generation {generation + 1}"
+                                 f"'s designs are not the ones the seeded algorithm asks for "
+                                 f"(an altered file, or another pymoo)")
+            tell(offspring, rows)
+            archive.extend(rows)
+            sizes.append(size)
+    if start is None:
+        start = problem.evaluate(problem.start_x)
+    total = population * max(generations - len(sizes), 0)
     done = [0]
 
     def one_done() -> None:
@@ -777,22 +898,15 @@ def optimise(problem: DesignProblem, evaluator: Callable[..., list[DesignEvaluat
         if progress is not None and total:
             progress(min(done[0] / total, 1.0))
 
-    algorithm = state["algorithm"]
-    while state["generation"] < generations:
+    while len(sizes) < generations:
         offspring = algorithm.ask()
-        X = offspring.get("X")
-        evaluations = evaluator(X, one_done)
-        F, G = (np.array(columns) for columns in zip(*map(problem.minimised, evaluations),
-                                                     strict=True))
-        Evaluator().eval(StaticProblem(algorithm.problem, F=F, G=G), offspring)
-        algorithm.tell(infills=offspring)
-        state["archive"].extend(evaluations)
-        state["generation"] += 1
+        evaluations = evaluator(offspring.get("X"), one_done)
+        tell(offspring, evaluations)
+        archive.extend(evaluations)
+        sizes.append(len(evaluations))
         if path is not None:
             path.parent.mkdir(parents=True, exist_ok=True)
-            _write_checkpoint(path, state)
+            _write_checkpoint(path, fingerprint, sizes, start, archive)
     if progress is not None:
         progress(1.0)
-    archive = tuple(state["archive"])
-    return DesignResult(problem, state["start"], archive, _pareto(problem, archive),
-                        state["generation"])
+    return DesignResult(problem, start, tuple(archive), _pareto(problem, archive), len(sizes))

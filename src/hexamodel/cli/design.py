@@ -23,7 +23,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "every sample. NSGA-II (pymoo); the designs are evaluated on a local Dask cluster "
         "(--workers) or a running scheduler (--scheduler). Writes DIR/pareto.csv, "
         "DIR/design-NNN.toml, DIR/pareto.png, DIR/comparison.json and .txt, and "
-        "DIR/checkpoint.pkl after each generation (--resume continues it). Needs the "
+        "DIR/checkpoint.json and .npz after each generation (--resume continues it). Needs the "
         "'design' extra.",
     )
     add_config_argument(parser)
