@@ -15,8 +15,8 @@ Targets: 10 s for the commanded chain, 3 s for the platform chain, on a quiet 2-
 The commanded chain's cost is MotionCueing.run (the washout's loop, compiled); the platform
 chain adds the RK4 integration of the servo and the platform's forward dynamics over the
 measured periods plus ``lead_time``: all frequencies in lanes of one batch per worker at the
-common step (hexamodel.cueing.omct._run_lanes), about 1 700 steps of a batch of 70, each step
-one call of the compiled servo step (hexa_batch_servo_step).
+common step (hexamodel.cueing.omct.lanes.run_lanes), about 1 700 steps of a batch of 70, each
+step one call of the compiled servo step (hexa_batch_servo_step).
 """
 
 from __future__ import annotations

@@ -113,3 +113,16 @@ def test_the_installed_gui_carries_its_tuned_washout(installed, tmp_path):
                           env=env, capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     assert Path(done.stdout.strip()).is_relative_to(installed)
+
+
+def test_the_installed_omct_package_reads_its_shipped_tables(installed, tmp_path):
+    """The OMCT is a package (hexamodel.cueing.omct) whose data stay in hexamodel/cueing/data:
+    the installed copy finds both of its shipped tables there."""
+    code = ("import hexamodel.cueing.omct as omct, numpy as np; "
+            "a = omct.read_amplitudes(); r = omct.read_regions(); "
+            "assert a.shape == (10, 12) and np.all(a > 0) and r.source; "
+            "print(omct.__file__); print(omct.files.__file__)")
+    done = subprocess.run([str(installed / "bin" / "python"), "-c", code], cwd=tmp_path,
+                          env=without_pythonpath(), capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert all(Path(line).is_relative_to(installed) for line in done.stdout.split())

@@ -19,6 +19,8 @@ import pytest
 
 from hexamodel import MotionCueing, Platform, WashoutParameters
 from hexamodel.cueing import omct
+from hexamodel.cueing.omct import lanes as batched_chain
+from hexamodel.cueing.omct import servo_chain
 
 PLATFORM = Platform.default()
 PARAMETERS = WashoutParameters()
@@ -184,8 +186,8 @@ def test_platform_chain_is_the_commanded_chain_through_the_servo():
 def test_batched_platform_chain_equals_the_per_frequency_integration():
     """run_omct integrates the platform chain of all frequencies as one batch at the common
     step dt, the runs cut into pieces that follow one another in lanes, and interpolates
-    back to each frequency's own samples (omct._run_lanes); omct._run_frequency integrates
-    each frequency's run whole on its own grid (the former way). Here with the shipped
+    back to each frequency's own samples (omct.lanes.run_lanes); omct.servo_chain.run_frequency
+    integrates each frequency's run whole on its own grid (the former way). Here with the shipped
     amplitudes (limits acting), pieces of 2.5 s (three a run, each led in by lead_time),
     two sharing a lane: within 3e-4 in gain and 0.1° in phase (measured: 1.8e-4 and 0.06°,
     the phase at 15.8 rad/s, test 6), well inside the RK4 error of the per-frequency way
@@ -193,13 +195,13 @@ def test_batched_platform_chain_equals_the_per_frequency_integration():
     options = omct.OmctOptions(chain="platform")
     amplitudes = omct.read_amplitudes()
     ks = (9, 10, 11)
-    lanes = omct._packs(options, ks, 1, piece_time=2.5)[0]
-    assert len(lanes) < sum(len(omct._pieces(options, k, 2.5)) for k in ks) and all(
-        len(omct._pieces(options, k, 2.5)) >= 3 for k in ks)
-    batched = omct._run_lanes(PLATFORM, PARAMETERS, options, lanes, omct.TESTS,
+    lanes = batched_chain.packs_of(options, ks, 1, piece_time=2.5)[0]
+    assert len(lanes) < sum(len(batched_chain.pieces_of(options, k, 2.5)) for k in ks) and all(
+        len(batched_chain.pieces_of(options, k, 2.5)) >= 3 for k in ks)
+    batched = batched_chain.run_lanes(PLATFORM, PARAMETERS, options, lanes, omct.TESTS,
                               {k: tuple(amplitudes[:, k]) for k in ks})
     for k in ks:
-        own = omct._run_frequency(PLATFORM, PARAMETERS, options, k, omct.TESTS,
+        own = servo_chain.run_frequency(PLATFORM, PARAMETERS, options, k, omct.TESTS,
                                   tuple(amplitudes[:, k]))
         for test, a, b in zip(omct.TESTS, own, batched[k], strict=True):
             where = (test.number, k)
@@ -212,11 +214,11 @@ def test_batched_platform_chain_equals_the_per_frequency_integration():
 
 def test_packs_hold_every_sample_once_and_no_lane_longer_than_the_longest_piece():
     options = omct.OmctOptions()
-    packs = omct._packs(options, range(12), 2)
+    packs = batched_chain.packs_of(options, range(12), 2)
     lanes = [lane for pack in packs for lane in pack]
     pieces = [p for lane in lanes for p in lane]
     longest = max(p.nodes for p in pieces)
-    assert all(omct._lane_length(lane) <= longest for lane in lanes)
+    assert all(batched_chain.lane_length(lane) <= longest for lane in lanes)
     lead = {k: int(np.ceil(options.lead_time / options.timing(w)[0] - 1e-9))
             for k, w in enumerate(omct.FREQUENCIES)}
     for k, omega in enumerate(omct.FREQUENCIES):
