@@ -21,7 +21,7 @@ import os
 from timing import best_rates, compiled_and_numpy_rates
 
 from hexamodel import Platform, list_manoeuvres
-from hexamodel.analysis import design
+from hexamodel.analysis import cluster, design
 
 
 def main() -> None:
@@ -42,7 +42,7 @@ def main() -> None:
     for mode, value in per_worker.items():
         print(f"one worker, {mode} core: {value:.2f} designs/s")
     print(f"ratio compiled / numpy: {per_worker['compiled'] / per_worker['numpy']:.1f}")
-    best = best_rates(lambda client: design.DaskEvaluator(client, problem), X, args.repeats)
+    best = best_rates(lambda client: cluster.DaskEvaluator(client, problem), X, args.repeats)
     for n, value in best.items():
         print(f"{n} worker(s): {value:.2f} designs/s")
     print(f"ratio 2 workers / 1 worker: {best[2] / best[1]:.2f}; load average "

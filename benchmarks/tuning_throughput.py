@@ -28,7 +28,7 @@ import numpy as np
 from timing import best_rates, compiled_and_numpy_rates
 
 from hexamodel import Platform, WashoutParameters
-from hexamodel.analysis import tuning
+from hexamodel.analysis import cluster, tuning
 
 
 def main() -> None:
@@ -60,7 +60,7 @@ def main() -> None:
     for mode, value in per_worker.items():
         print(f"one worker, {mode} core: {value:.2f} sets/s")
     print(f"ratio compiled / numpy: {per_worker['compiled'] / per_worker['numpy']:.1f}")
-    best = best_rates(lambda client: tuning.DaskEvaluator(client, problem), X, args.repeats)
+    best = best_rates(lambda client: cluster.DaskEvaluator(client, problem), X, args.repeats)
     for n, value in best.items():
         print(f"{n} worker(s): {value:.3g} sets/s")
     print(f"ratio 2 workers / 1 worker: {best[2] / best[1]:.2f}; load average "

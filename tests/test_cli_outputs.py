@@ -16,7 +16,7 @@ from hexamodel import AircraftMotion, __version__
 from hexamodel.cli.common import Outputs
 from hexamodel.io.aircraft_files import write_aircraft_motion
 
-CHECKPOINT = "checkpoint.pkl"
+CHECKPOINT = "checkpoint.json"  # hexamodel.analysis.design.CHECKPOINT (no extra needed here)
 
 
 def listing(folder) -> dict[str, bytes]:
@@ -118,7 +118,7 @@ def test_a_resumable_run_keeps_its_checkpoint_after_an_error_and_resume_continue
         assert (stage / CHECKPOINT).read_text() == "generation 1"
         (stage / CHECKPOINT).write_text("generation 2")
         (stage / "pareto.csv").write_text("front")
-    assert listing(tmp_path) == {"run/checkpoint.pkl": b"generation 2",
+    assert listing(tmp_path) == {"run/checkpoint.json": b"generation 2",
                                  "run/pareto.csv": b"front"}
     with pytest.raises(ValueError, match="--out: .*run holds a run already: give --resume"):
         Outputs().folder(out, "--out", checkpoint=CHECKPOINT)
@@ -134,21 +134,21 @@ def test_resuming_a_finished_run_replaces_it_only_when_it_succeeds(tmp_path, cap
     with pytest.raises(ValueError, match="another problem"), outputs:
         raise ValueError("another problem")
     assert "kept" not in capsys.readouterr().err
-    assert listing(tmp_path) == {"run/checkpoint.pkl": b"generation 2"}
+    assert listing(tmp_path) == {"run/checkpoint.json": b"generation 2"}
     # interrupted after some progress: that is kept, the finished run too
     outputs = Outputs()
     stage = outputs.folder(out, "--out", resume=True, checkpoint=CHECKPOINT)
     with pytest.raises(KeyboardInterrupt), outputs:
         (stage / CHECKPOINT).write_text("generation 3")
         raise KeyboardInterrupt
-    assert listing(tmp_path) == {"run/checkpoint.pkl": b"generation 2",
-                                 "run.partial/checkpoint.pkl": b"generation 3"}
+    assert listing(tmp_path) == {"run/checkpoint.json": b"generation 2",
+                                 "run.partial/checkpoint.json": b"generation 3"}
     outputs = Outputs()
     stage = outputs.folder(out, "--out", overwrite=True, checkpoint=CHECKPOINT)
     with outputs:  # afresh: the interrupted run is dropped first
         assert not (stage / CHECKPOINT).exists()
         (stage / CHECKPOINT).write_text("generation 1")
-    assert listing(tmp_path) == {"run/checkpoint.pkl": b"generation 1"}
+    assert listing(tmp_path) == {"run/checkpoint.json": b"generation 1"}
 
 
 def test_resume_needs_a_checkpoint(tmp_path):

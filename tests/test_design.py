@@ -26,7 +26,9 @@ pytest.importorskip("pymoo")
 pytest.importorskip("distributed")
 
 from hexamodel import Drive, Platform, constant_orientation_workspace, simulate  # noqa: E402
-from hexamodel.analysis import design  # noqa: E402
+from hexamodel.analysis import cluster, design  # noqa: E402
+from hexamodel.analysis.design.results import dominates, non_dominated  # noqa: E402
+from hexamodel.analysis.design.variables import DesignVariable  # noqa: E402
 from hexamodel.io.trajectory_files import load_trajectory  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -55,8 +57,8 @@ def test_variables_file(tmp_path):
     path.write_text('["base.radius"]\nmin = 0.9\nmax = 1.2\n\n["actuator.max_length"]\n'
                     'min = 2.1\nmax = 2.4\n')
     variables = design.read_variables(path)
-    assert variables == (design.DesignVariable("base.radius", 0.9, 1.2),
-                         design.DesignVariable("actuator.max_length", 2.1, 2.4))
+    assert variables == (DesignVariable("base.radius", 0.9, 1.2),
+                         DesignVariable("actuator.max_length", 2.1, 2.4))
     for text, message in [
         ('["payload.mass"]\nmin = 1\nmax = 2\n', "not a design parameter"),
         ('["base.radius"]\nmin = 1.2\nmax = 0.9\n', "must be greater than min"),
@@ -145,9 +147,9 @@ def test_drive_constraints_and_rms_torque():
 def test_non_dominated():
     rng = np.random.default_rng(7)
     F = rng.random((60, 2))
-    keep = design.non_dominated(F)
+    keep = non_dominated(F)
     for i in range(len(F)):
-        beaten = any(design.dominates(F[j], F[i]) for j in range(len(F)) if j != i)
+        beaten = any(dominates(F[j], F[i]) for j in range(len(F)) if j != i)
         assert (i in keep) == (not beaten)
 
 
@@ -156,17 +158,17 @@ def test_non_dominated():
 
 def test_resumed_run_ends_where_an_uninterrupted_one_does(tmp_path):
     p = problem()
-    whole = design.optimise(p, design.SerialEvaluator(p), generations=3, population=6,
+    whole = design.optimise(p, cluster.SerialEvaluator(p), generations=3, population=6,
                             seed=5, checkpoint=tmp_path / "a")
-    design.optimise(p, design.SerialEvaluator(p), generations=2, population=6, seed=5,
+    design.optimise(p, cluster.SerialEvaluator(p), generations=2, population=6, seed=5,
                     checkpoint=tmp_path / "b")
-    resumed = design.optimise(p, design.SerialEvaluator(p), generations=3, population=6,
+    resumed = design.optimise(p, cluster.SerialEvaluator(p), generations=3, population=6,
                               seed=5, checkpoint=tmp_path / "b", resume=True)
     assert resumed.generations == whole.generations == 3
     np.testing.assert_array_equal([e.x for e in resumed.archive], [e.x for e in whole.archive])
     np.testing.assert_array_equal([e.x for e in resumed.pareto], [e.x for e in whole.pareto])
     with pytest.raises(ValueError, match="another problem, population or seed"):
-        design.optimise(p, design.SerialEvaluator(p), generations=4, population=6, seed=6,
+        design.optimise(p, cluster.SerialEvaluator(p), generations=4, population=6, seed=6,
                         checkpoint=tmp_path / "b", resume=True)
 
 
@@ -191,7 +193,7 @@ def _rehash(folder: Path) -> None:
 def test_a_crafted_checkpoint_runs_no_code_and_is_refused(tmp_path):
     p = dataclasses.replace(problem(), motions=design.load_motions(("pedal_turn",), 5.0))
     saved = tmp_path / "saved"
-    design.optimise(p, design.SerialEvaluator(p), generations=1, population=4, seed=3,
+    design.optimise(p, cluster.SerialEvaluator(p), generations=1, population=4, seed=3,
                     checkpoint=saved)
     assert not list(saved.glob("*.pkl"))
     head = json.loads((saved / design.CHECKPOINT).read_text())
@@ -202,7 +204,7 @@ def test_a_crafted_checkpoint_runs_no_code_and_is_refused(tmp_path):
         shutil.copytree(saved, folder)
         edit(folder, folder / head["arrays"])
         with pytest.raises(ValueError, match=message) as error:
-            design.optimise(p, design.SerialEvaluator(p), generations=2, population=4,
+            design.optimise(p, cluster.SerialEvaluator(p), generations=2, population=4,
                             seed=3, checkpoint=folder, resume=True)
         assert not marker.exists()
         return str(error.value)
@@ -263,7 +265,7 @@ def test_a_crafted_checkpoint_runs_no_code_and_is_refused(tmp_path):
     old.mkdir()
     (old / "checkpoint.pkl").write_bytes(pickle.dumps(_Payload(marker)))
     with pytest.raises(ValueError, match="no checkpoint"):
-        design.optimise(p, design.SerialEvaluator(p), generations=2, population=4, seed=3,
+        design.optimise(p, cluster.SerialEvaluator(p), generations=2, population=4, seed=3,
                         checkpoint=old, resume=True)
     assert not marker.exists()
 

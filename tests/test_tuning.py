@@ -19,9 +19,17 @@ pytest.importorskip("distributed")
 pytest.importorskip("jsbsim")
 
 from hexamodel import Platform, WashoutParameters  # noqa: E402
-from hexamodel.analysis import tuning  # noqa: E402
+from hexamodel.analysis import cluster, tuning  # noqa: E402
 from hexamodel.analysis.cluster import local_cluster  # noqa: E402
 from hexamodel.analysis.simulation import simulate  # noqa: E402
+from hexamodel.analysis.tuning.parameters import (  # noqa: E402
+    mpc_parameters,
+    mpc_toml,
+    mpc_tunable,
+    mpc_values,
+)
+from hexamodel.analysis.tuning.problem import CONSTRAINTS, LIMITS  # noqa: E402
+from hexamodel.analysis.tuning.variables import TuningVariable  # noqa: E402
 from hexamodel.cueing.aircraft import AircraftMotion  # noqa: E402
 from hexamodel.cueing.perception import Perceived, perceive, score_cues  # noqa: E402
 from hexamodel.cueing.pipeline import MotionCueing, cue  # noqa: E402
@@ -107,7 +115,7 @@ def test_a_short_run_beats_the_default_by_25_percent_within_the_limits(flights, 
                                                                         tmp_path):
     problem = problem_for(flights)
     calls = []
-    result = tuning.optimise(problem, tuning.DaskEvaluator(client, problem),
+    result = tuning.optimise(problem, cluster.DaskEvaluator(client, problem),
                              tuning.SearchOptions(trials=24, seed=1), storage=tmp_path,
                              progress=lambda done, total, best: calls.append((done, total,
                                                                               best)))
@@ -152,7 +160,7 @@ def test_a_resumed_run_ends_where_the_uninterrupted_one_does(flights, client, tm
     short = [tuning.Flight(f.name, cut(f.window, 110.0, 120.0)) for f in flights]
     problem = problem_for(short)
     options = tuning.SearchOptions(trials=10, seed=7, batch=4, startup=4)
-    whole = tuning.optimise(problem, tuning.DaskEvaluator(client, problem), options,
+    whole = tuning.optimise(problem, cluster.DaskEvaluator(client, problem), options,
                             storage=tmp_path / "whole")
 
     def interrupt(done, total, best):
@@ -160,9 +168,9 @@ def test_a_resumed_run_ends_where_the_uninterrupted_one_does(flights, client, tm
             raise Stop
 
     with pytest.raises(Stop):
-        tuning.optimise(problem, tuning.DaskEvaluator(client, problem), options,
+        tuning.optimise(problem, cluster.DaskEvaluator(client, problem), options,
                         storage=tmp_path / "cut", progress=interrupt)
-    resumed = tuning.optimise(problem, tuning.DaskEvaluator(client, problem), options,
+    resumed = tuning.optimise(problem, cluster.DaskEvaluator(client, problem), options,
                               storage=tmp_path / "cut", resume=True)
     assert len(resumed.history) == len(whole.history) == 10
     for a, b in zip(whole.history, resumed.history, strict=True):
@@ -171,7 +179,7 @@ def test_a_resumed_run_ends_where_the_uninterrupted_one_does(flights, client, tm
     np.testing.assert_array_equal(whole.best.x, resumed.best.x)
 
     with pytest.raises(ValueError, match="another problem"):
-        tuning.optimise(problem, tuning.SerialEvaluator(problem),
+        tuning.optimise(problem, cluster.SerialEvaluator(problem),
                         tuning.SearchOptions(trials=10, seed=8, batch=4, startup=4),
                         storage=tmp_path / "cut", resume=True)
 
@@ -199,11 +207,11 @@ def test_the_command_line(flights, tmp_path, capsys):
 
 def test_free_parameters_are_validated(tmp_path):
     with pytest.raises(ValueError, match="washout.pilot_z.*not a washout parameter"):
-        tuning.TuningVariable("washout.pilot_z", 0.0, 1.0)
+        TuningVariable("washout.pilot_z", 0.0, 1.0)
     with pytest.raises(ValueError, match=r"\['washout.gain_x'\]: max \(0.1\) must be greater"):
-        tuning.TuningVariable("gain_x", 0.5, 0.1)
+        TuningVariable("gain_x", 0.5, 0.1)
     with pytest.raises(ValueError, match="tilt_damping.*min.*at least 1"):
-        tuning.TuningVariable("washout.tilt_damping", 0.5, 2.0)
+        TuningVariable("washout.tilt_damping", 0.5, 2.0)
     path = tmp_path / "bounds.toml"
     path.write_text('["washout.gain_x"]\nmin = 0.2\nmax = 0.9\n\n["washout.break_y"]\n'
                     'min = 1.0\nmax = 4.0\n')
@@ -277,7 +285,7 @@ def test_a_windows_peak_usage_is_the_flights():
     for end, holds_peak in ((55.0, True), (48.0, False)):
         inside = (flight.time >= 40.0 - 1e-9) & (flight.time <= end + 1e-9)
         got = reported(40.0, end, run_in=tuning.RUN_IN)     # cued from 10 s
-        for name in tuning.LIMITS:           # what the flight does in the window, no more
+        for name in LIMITS:           # what the flight does in the window, no more
             assert got[name] == pytest.approx(float(np.max(truth[name][inside])), rel=1e-4)
         assert (got["speed"] == pytest.approx(float(truth["speed"][peak]), rel=1e-4)) \
             is holds_peak
@@ -299,7 +307,7 @@ def test_the_flight_test_windows_are_judged_from_the_flights_state(flights, cach
         whole = read_aircraft_motion(sorted(cache.glob(f"*-v{flight.name[-1]}-0-140s-*.csv"))[0])
         assert whole.time[0] == 0.0
         truth = usage_series(platform, whole, begin=110.0)
-        for name in tuning.LIMITS:
+        for name in LIMITS:
             assert score.usage[name] == pytest.approx(float(np.max(truth[name])), rel=1e-5)
     assert scores[1].usage["speed"] > 3.0 * scores[0].usage["speed"]
 
@@ -340,7 +348,7 @@ def test_the_limit_activity_constraint_is_the_worst_flights():
     start = WashoutParameters()
     fraction = limited_fraction(hard.motion, start)
     assert limited_fraction(quiet.motion, start) == 0.0 and 0.05 < fraction < 0.95
-    variables = [tuning.TuningVariable("washout.gain_x", 0.1, 1.0)]
+    variables = [TuningVariable("washout.gain_x", 0.1, 1.0)]
     for order in ((quiet, hard), (hard, quiet)):
         # An allowed fraction: the worst flight's excess (not the mean, nor the first's).
         problem = tuning.TuningProblem(Platform.default(), start, variables, order,
@@ -368,7 +376,7 @@ def test_the_limit_activity_constraint_is_the_worst_flights():
 def test_the_mpc_variables_are_named_after_its_parameters(tmp_path):
     from hexamodel.cueing.mpc import MpcParameters
 
-    tunable = tuning.mpc_tunable()
+    tunable = mpc_tunable()
     assert set(tuning.MPC_BOUNDS) <= set(tunable) | set(tuning.TUNABLE)
     variables = tuning.default_variables(algorithm="mpc")
     names = [v.name for v in variables]
@@ -383,8 +391,8 @@ def test_the_mpc_variables_are_named_after_its_parameters(tmp_path):
                      ("mpc.weight_rate[2]", 2.0, 200.0)]
     start = MpcParameters(budget=None)
     x = {v.name: v.high for v in variables if v.name.startswith("mpc.")}
-    changed = tuning.mpc_parameters(x, start)
-    values = tuning.mpc_values(changed, list(x))
+    changed = mpc_parameters(x, start)
+    values = mpc_values(changed, list(x))
     assert values == x
     assert changed.weight_attitude[:2] == start.weight_attitude[:2]   # one component only
     path = tmp_path / "bounds.toml"
@@ -394,15 +402,15 @@ def test_the_mpc_variables_are_named_after_its_parameters(tmp_path):
     assert [(v.name, v.log, v.algorithm) for v in read] == [
         ("mpc.weight_rate", True, "mpc"), ("mpc.weight_attitude[2]", True, "mpc")]
     with pytest.raises(ValueError, match="mpc.solver.*not an MPC parameter that can be tuned"):
-        tuning.TuningVariable("mpc.solver", 0.0, 1.0)
+        TuningVariable("mpc.solver", 0.0, 1.0)
     with pytest.raises(ValueError, match=r"\['mpc.weight_rate'\] min: "):
-        tuning.TuningVariable("mpc.weight_rate", -1.0, 1.0)
+        TuningVariable("mpc.weight_rate", -1.0, 1.0)
     motion = tuning.Flight("a", pulses(0.5))
     with pytest.raises(ValueError, match="MPC parameters, tuned only with algorithm 'mpc'"):
         tuning.TuningProblem(Platform.default(), WashoutParameters(), read, [motion])
     # The MPC's file round-trips (its budget None is left out: the default on reading).
     path = tmp_path / "mpc.toml"
-    path.write_text(tuning.mpc_toml(changed))
+    path.write_text(mpc_toml(changed))
     expected = dataclasses.replace(changed, budget=MpcParameters().budget)
     assert tuning.read_mpc_parameters(path) == expected
 
@@ -451,10 +459,10 @@ def test_the_mpc_is_tuned_on_dask_from_the_command_line(flights, tmp_path, capsy
     assert [v["name"] for v in data["variables"]] == [
         v.name for v in tuning.default_variables(algorithm="mpc")]
     assert data["tuned"]["total"] <= data["default"]["total"]
-    assert set(data["tuned"]["constraints"]) == set(tuning.CONSTRAINTS)
+    assert set(data["tuned"]["constraints"]) == set(CONSTRAINTS)
     tuned = tuning.read_mpc_parameters(out / "mpc.toml")
     by_name = {v["name"]: v["tuned"] for v in data["variables"]}
-    assert tuning.mpc_values(tuned, [n for n in by_name if n.startswith("mpc.")]) == {
+    assert mpc_values(tuned, [n for n in by_name if n.startswith("mpc.")]) == {
         n: v for n, v in by_name.items() if n.startswith("mpc.")}
     assert tuned.budget == MpcParameters().budget       # a real-time budget for cueing
     tuned_washout = WashoutParameters.from_file(out / "tuned.toml")

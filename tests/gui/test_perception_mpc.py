@@ -150,7 +150,7 @@ def test_the_shipped_set_is_a_tuned_set_for_the_default_platform_and_says_how_it
 
 def test_open_tuned_washout_scores_a_tune_folders_set(window, flight, tmp_path):
     require("optuna", "tune")
-    from hexamodel.analysis import tuning
+    from hexamodel.analysis import cluster, tuning
 
     motion = flight(short_flight(1.0))
     # a real (tiny) tuning run, saved as hexamodel tune saves it
@@ -158,7 +158,7 @@ def test_open_tuned_washout_scores_a_tune_folders_set(window, flight, tmp_path):
     problem = tuning.TuningProblem(window.session.platform, start,
                                    tuning.default_variables(start),
                                    (tuning.Flight("short", motion),))
-    result = tuning.optimise(problem, tuning.SerialEvaluator(problem),
+    result = tuning.optimise(problem, cluster.SerialEvaluator(problem),
                              tuning.SearchOptions(trials=3, seed=1, batch=1, startup=1))
     folder = tmp_path / "tune-run"
     result.save(folder, plot=False)

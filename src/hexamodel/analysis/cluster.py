@@ -187,6 +187,13 @@ class BoundedProblem:
         return np.array([float(values[name]) for name in self.names])
 
 
+def prepared(problem: Problem[E]) -> Problem[E]:
+    """The problem as evaluators hold it: ``problem.prepare()`` where it has one (a tuning
+    problem perceives its flights once there, before it is sent to any worker), else itself."""
+    prepare = getattr(problem, "prepare", None)
+    return problem if prepare is None else prepare()
+
+
 def evaluate(x: np.ndarray, problem: Problem[E]) -> E:
     """``problem.evaluate(x)`` as a plain function (what a Dask worker runs)."""
     return problem.evaluate(x)
@@ -198,11 +205,11 @@ class SerialEvaluator:
     Parameters
     ----------
     problem
-        Anything with ``evaluate(x)``.
+        Anything with ``evaluate(x)``, :func:`prepared` first.
     """
 
     def __init__(self, problem: Problem[Any]):
-        self.problem = problem
+        self.problem = prepared(problem)
 
     def __call__(self, X: np.ndarray, done: Callable[[], None] | None = None) -> list[Any]:
         """Evaluations of the points ``X`` (N, n), in order; ``done()`` after each."""
@@ -221,12 +228,13 @@ class DaskEvaluator:
     ----------
     client : distributed.Client
     problem
-        Anything picklable with ``evaluate(x)``; sent to every worker once.
+        Anything picklable with ``evaluate(x)``; :func:`prepared`, then sent to every worker
+        once (a tuning problem with its flights perceived: no worker flies or reads one).
     """
 
     def __init__(self, client: Any, problem: Problem[Any]):
         self.client = client
-        self.problem = problem
+        self.problem = problem = prepared(problem)
         # A key of its own (hash=False): with the content hash as key, two evaluators of the
         # same problem share one, and the first one's release (e.g. an interrupted run's)
         # drops the data under the second's running tasks ("lost dependencies").

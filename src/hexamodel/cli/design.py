@@ -59,7 +59,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     common.require("design")
-    from hexamodel.analysis import design
+    from hexamodel.analysis import cluster, design
     from hexamodel.trajectories.manoeuvres import list_manoeuvres
 
     if not (math.isfinite(args.sample_rate) and args.sample_rate > 0):
@@ -88,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
           f"{common.cluster_description(args)}")
     # The cluster starts with the first evaluation: a checkpoint that does not fit is refused
     # before it, and a finished run resumed with nothing left to do starts none.
-    evaluator = common.LazyEvaluator(args, lambda client: design.DaskEvaluator(client, problem))
+    evaluator = common.LazyEvaluator(args, lambda client: cluster.DaskEvaluator(client, problem))
     with outputs, evaluator, ProgressBar(f"design {args.population} x {args.generations}") as bar:
         result = design.optimise(problem, evaluator, generations=args.generations,
                                  population=args.population, seed=args.seed,

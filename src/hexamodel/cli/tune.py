@@ -157,7 +157,7 @@ def check_problem(args: argparse.Namespace, platform, start, variables,
 
 def run(args: argparse.Namespace) -> int:
     common.require("tune")
-    from hexamodel.analysis import tuning
+    from hexamodel.analysis import cluster, tuning
     from hexamodel.model.washout_parameters import WashoutParameters
 
     check_flights(args)
@@ -203,7 +203,7 @@ def run(args: argparse.Namespace) -> int:
         problem.prepare()
         # The cluster starts with the first evaluation: a study that does not fit is refused
         # before it, and a finished run resumed with nothing left to do starts none.
-        evaluator = common.LazyEvaluator(args, lambda client: tuning.DaskEvaluator(client,
+        evaluator = common.LazyEvaluator(args, lambda client: cluster.DaskEvaluator(client,
                                                                                    problem))
         with evaluator, ProgressBar(f"tune {common.plural(options.trials, 'trial')}",
                                     eta=True) as bar:

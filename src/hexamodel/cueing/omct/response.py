@@ -60,7 +60,6 @@ class OmctPoint:
     limits: tuple[str, ...]
 
 
-
 def measured_points(commands: Commands, tests, poses, forces) -> list[OmctPoint]:
     """Gain, phase and distortion per test from the simulator's relative poses (T, N, 6) and
     cue forces (T, N, 3) on the frequency's own sample grid (rows before the platform

@@ -1,0 +1,223 @@
+"""The search: optuna's TPE over the free parameters in seeded batches on an evaluator,
+recorded trial by trial in ``DIR/study.db`` so that a run resumes where it stopped."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import warnings
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from os import PathLike
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hexamodel.analysis.tuning.evaluation import TuningEvaluation
+from hexamodel.analysis.tuning.problem import CONSTRAINTS, TuningProblem
+from hexamodel.analysis.tuning.results import TuningResult
+
+#: ``progress(done, total, best)``: evaluations done and to do in this call, and the best
+#: feasible objective known (the start's from the beginning; ``nan`` while none is).
+Progress = Callable[[int, int, float], None]
+
+#: The study's name in ``study.db`` and the file's name.
+STUDY = "tune"
+STUDY_FILE = "study.db"
+
+
+@dataclass(frozen=True)
+class SearchOptions:
+    """How the search runs.
+
+    Parameters
+    ----------
+    trials : int
+        Parameter sets evaluated in all, the starting point included, >= 2.
+    seed : int
+        Seeds the sampler: the same seed, problem and options give the same run.
+    batch : int
+        Sets asked before their results are told, evaluated in parallel, >= 1. The run does
+        not depend on the number of workers, only on this (more workers than ``batch`` idle).
+    startup : int
+        Sets drawn at random (seeded) before TPE models the results, >= 1.
+    """
+
+    trials: int = 40
+    seed: int = 1
+    batch: int = 4
+    startup: int = 8
+
+    def __post_init__(self) -> None:
+        for name, low in (("trials", 2), ("batch", 1), ("startup", 1)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < low:
+                raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+            object.__setattr__(self, name, int(value))
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int | np.integer):
+            raise ValueError(f"seed must be an integer, got {self.seed!r}")
+        object.__setattr__(self, "seed", int(self.seed))
+
+
+def _trial_seed(seed: int, number: int) -> int:
+    return int(np.random.SeedSequence([seed & 0xFFFFFFFF, number]).generate_state(1)[0])
+
+
+def _constraints(trial: Any) -> Sequence[float]:
+    return trial.user_attrs["constraints"]
+
+
+def _sampler(options: SearchOptions, number: int, named: bool) -> Any:
+    """The sampler of trial ``number``: seeded by (seed, number) alone, so a resumed run
+    asks what the uninterrupted one asked (TPE keeps no other state)."""
+    import optuna
+
+    by_func = {} if named else {"constraints_func": _constraints}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+        return optuna.samplers.TPESampler(
+            seed=_trial_seed(options.seed, number), n_startup_trials=options.startup,
+            multivariate=True, constant_liar=True, **by_func)
+
+
+def _record(trial: Any, evaluation: TuningEvaluation, named: bool) -> None:
+    values = [float(v) if math.isfinite(v) else 1e6 for v in evaluation.constraints]
+    trial.set_user_attr("constraints", values)
+    if named:
+        for name, value in zip(CONSTRAINTS, values, strict=True):
+            trial.set_constraint(name, value)
+    trial.set_user_attr("evaluation", evaluation.to_dict())
+
+
+def optimise(problem: TuningProblem, evaluator: Callable[..., list[TuningEvaluation]],
+             options: SearchOptions | None = None, storage: str | PathLike | None = None,
+             resume: bool = False, progress: Progress | None = None) -> TuningResult:
+    """Tune: optuna's TPE over the free parameters, seeded and resumable.
+
+    Parameters
+    ----------
+    problem : TuningProblem
+    evaluator : callable
+        ``evaluator(X, done) -> list of TuningEvaluation`` for sets ``X`` (N, n):
+        :class:`SerialEvaluator` or :class:`DaskEvaluator`.
+    options : SearchOptions, optional
+    storage : path-like, optional
+        A directory for ``study.db`` (SQLite), written as trials are asked and told; without
+        it the study lives in memory.
+    resume : bool
+        Continue the study in ``storage`` (same problem and options) up to
+        ``options.trials``: trials asked but not told are evaluated again (the same sets),
+        so the run ends where an uninterrupted one would. Without it, a study there is
+        replaced.
+    progress : callable, optional
+        ``progress(done, total, best)`` after each evaluation of this call.
+
+    Notes
+    -----
+    The first trial is the starting point (when it lies within the bounds), so the tuned set
+    is never worse than it on the flights. Each trial's sampler is seeded by the seed and the
+    trial's number alone, and every batch is asked in full before it is evaluated and told in
+    trial order: what is asked depends only on what the study holds, which a resumed run
+    rebuilds.
+    """
+    import optuna
+
+    # optuna >= 5 reads the constraints a trial was given (Trial.set_constraint); before
+    # that, the sampler's constraints_func reads them from the trial's user attributes.
+    named = hasattr(optuna.trial.Trial, "set_constraint")
+    options = SearchOptions() if options is None else options
+    problem.prepare()
+    fingerprint = [problem.fingerprint(), dataclasses.astuple(options)[1:]]
+    if storage is None:
+        if resume:
+            raise ValueError("resume: give the directory of the study to resume")
+        store: Any = optuna.storages.InMemoryStorage()
+    else:
+        path = Path(storage) / STUDY_FILE
+        if resume and not path.is_file():
+            raise ValueError(f"resume: no study {path} to resume")
+        if not resume and path.exists():
+            path.unlink()
+        path.parent.mkdir(parents=True, exist_ok=True)
+        store = f"sqlite:///{path.resolve()}"
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    if resume:
+        study = optuna.load_study(study_name=STUDY, storage=store)
+        if study.user_attrs.get("fingerprint") != json.loads(json.dumps(fingerprint)):
+            raise ValueError(f"resume: {path} is of another problem, seed or batch")
+    else:
+        study = optuna.create_study(study_name=STUDY, storage=store, direction="minimize")
+        study.set_user_attr("fingerprint", fingerprint)
+        bounds = problem.bounds
+        if np.all((problem.start_x >= bounds[:, 0]) & (problem.start_x <= bounds[:, 1])):
+            study.enqueue_trial(dict(zip(problem.names, map(float, problem.start_x),
+                                         strict=True)))
+    distributions = {v.name: optuna.distributions.FloatDistribution(v.low, v.high, log=v.log)
+                     for v in problem.variables}
+    states = optuna.trial.TrialState
+
+    def asked() -> int:
+        return sum(t.state != states.WAITING for t in study.get_trials(deepcopy=False))
+
+    completed = sum(t.state in (states.COMPLETE, states.FAIL)
+                    for t in study.get_trials(deepcopy=False))
+    total = max(options.trials - completed, 0)
+    done = [0]
+    records = {t.number: TuningEvaluation.from_dict(t.user_attrs["evaluation"])
+               for t in study.get_trials(deepcopy=False) if "evaluation" in t.user_attrs
+               and t.state in (states.COMPLETE, states.FAIL)}
+
+    known = [problem.start_evaluation, *records.values()]
+
+    def best() -> float:
+        values = [e.objective for e in known if e.feasible]
+        return min(values) if values else math.nan
+
+    def one_done() -> None:
+        done[0] += 1
+        if progress is not None:
+            progress(done[0], total, best())
+
+    while True:
+        # Ask the rest of the current batch (a resumed run may find it partly asked) ...
+        number = asked()
+        if any(t.state == states.RUNNING for t in study.get_trials(deepcopy=False)):
+            end = -(-number // options.batch) * options.batch     # the batch begun
+        else:
+            end = (number // options.batch + 1) * options.batch   # the next batch
+        end = min(options.trials, end)
+        while number < end:
+            study.sampler = _sampler(options, number, named)
+            study.ask(distributions)
+            number += 1
+        # ... then evaluate every set asked and not told, and tell them in trial order.
+        pending = sorted((t for t in study.get_trials(deepcopy=False)
+                          if t.state == states.RUNNING), key=lambda t: t.number)
+        if not pending:
+            break
+        X = np.array([[t.params[name] for name in problem.names] for t in pending])
+        evaluations = evaluator(X, one_done)
+        for frozen, evaluation in zip(pending, evaluations, strict=True):
+            study.sampler = _sampler(options, frozen.number, named)
+            trial = optuna.Trial(study, frozen._trial_id)
+            _record(trial, evaluation, named)
+            if math.isfinite(evaluation.objective):
+                study.tell(trial, evaluation.objective)
+            else:
+                study.tell(trial, state=states.FAIL)
+            records[frozen.number] = evaluation
+            known.append(evaluation)
+    history = tuple(records[k] for k in sorted(records))
+    if not history:
+        raise ValueError("no trial was evaluated")
+    start_x = problem.start_x
+    start = next((e for e in history if np.array_equal(e.x, start_x)), None)
+    if start is None:
+        start = problem.evaluate(start_x)
+    feasible = [e for e in history if e.feasible]
+    best_set = min(feasible, key=lambda e: e.objective) if feasible else start
+    if start.feasible and start.objective <= best_set.objective:
+        best_set = start
+    return TuningResult(problem, options, start, best_set, history)
