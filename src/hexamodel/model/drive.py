@@ -15,18 +15,21 @@ import math
 from dataclasses import dataclass, fields
 from typing import Any
 
-from hexamodel import _validate
-from hexamodel.model.parameter_table import NON_NEGATIVE, POSITIVE, ParameterInfo
+from hexamodel.model.parameter_table import NON_NEGATIVE, POSITIVE, ParameterInfo, check_fields
+
+#: An efficiency's bounds: (0, 1].
+EFFICIENCY = {**POSITIVE, "maximum": 1.0,
+              "reason": "an efficiency is a fraction of the power passed on"}
 
 #: The drive's parameters as the ``[drive]`` table of a platform file names them, in file order.
 DRIVE_PARAMETERS: tuple[ParameterInfo, ...] = (
     ParameterInfo("drive.lead", "m", "ball-screw lead: leg travel per screw revolution",
                   **POSITIVE),
     ParameterInfo("drive.screw_efficiency", "1", "ball-screw efficiency, 0 < eta <= 1",
-                  **POSITIVE, maximum=1.0),
+                  **EFFICIENCY),
     ParameterInfo("drive.motor_efficiency", "1",
                   "motor and gearing efficiency without the copper loss, 0 < eta <= 1",
-                  **POSITIVE, maximum=1.0),
+                  **EFFICIENCY),
     ParameterInfo("drive.gear_ratio", "1", "motor revolutions per screw revolution", **POSITIVE),
     ParameterInfo("drive.motor_inertia", "kg.m2", "motor rotor (and gear) inertia, motor shaft",
                   **NON_NEGATIVE),
@@ -112,17 +115,7 @@ class Drive:
     winding_resistance: float = 0.0
 
     def __post_init__(self) -> None:
-        _validate.store_floats(self, {f.name: f"drive.{f.name}" for f in fields(self)})
-        for name in ("lead", "gear_ratio", "torque_constant", "continuous_torque",
-                     "peak_torque", "max_speed", "max_current"):
-            _validate.positive(f"drive.{name}", getattr(self, name))
-        for name in ("motor_inertia", "screw_inertia", "winding_resistance"):
-            _validate.non_negative(f"drive.{name}", getattr(self, name))
-        for name in ("screw_efficiency", "motor_efficiency"):
-            value = getattr(self, name)
-            if not 0.0 < value <= 1.0:
-                raise ValueError(f"drive.{name} must be in (0, 1], got {value}: an efficiency "
-                                 f"is a fraction of the power passed on")
+        check_fields(self, DRIVE_PARAMETERS, "drive")
         if self.peak_torque < self.continuous_torque:
             raise ValueError(
                 f"drive.peak_torque = {self.peak_torque} N m is below drive.continuous_torque "

@@ -9,7 +9,11 @@ stay in SI everywhere; only their display changes.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import Any
+
+from hexamodel import _validate
 
 #: Display units: name -> (the SI unit it shows, factor: displayed = factor * value).
 DISPLAY_UNITS: dict[str, tuple[str, float]] = {
@@ -34,6 +38,10 @@ class ParameterInfo:
         are the validation's alone.
     display_unit : str
         A key of :data:`DISPLAY_UNITS` to show the value in ("": its unit).
+    maximum_text : str
+        How a refusal names the upper bound (default: its number).
+    reason : str
+        Why the bounds hold, said after a refusal (default: nothing).
     """
 
     name: str
@@ -44,6 +52,8 @@ class ParameterInfo:
     open_minimum: bool = False
     open_maximum: bool = False
     display_unit: str = ""
+    maximum_text: str = ""
+    reason: str = ""
 
     def __post_init__(self) -> None:
         if self.display_unit and DISPLAY_UNITS[self.display_unit][0] != self.unit:
@@ -58,12 +68,43 @@ class ParameterInfo:
                 and (low is None or (value > low if self.open_minimum else value >= low))
                 and (high is None or (value < high if self.open_maximum else value <= high)))
 
+    def check(self, value: Any) -> float:
+        """``value`` as a float if it is a finite number within the bounds (:meth:`admits`);
+        else ``ValueError`` naming the parameter, the rule it breaks and the value."""
+        number = _validate.finite(self.name, value)
+        if self.admits(number):
+            return number
+        low, high = self.minimum, self.maximum
+        if low is not None and high is not None and not self.maximum_text:
+            rule = (f"must be in {'(' if self.open_minimum else '['}{low:g}, {high:g}"
+                    f"{')' if self.open_maximum else ']'}")
+        elif low is not None and (number <= low if self.open_minimum else number < low):
+            rule = (("must be positive" if self.open_minimum else "must not be negative")
+                    if low == 0.0 else f"must be {'>' if self.open_minimum else '>='} {low:g}")
+        else:  # above a bound named in words (a joint's pi/2: no limit), or the only bound
+            limit = self.maximum_text or f"{high:g}"
+            rule = f"must be {'below' if self.open_maximum else 'at most'} {limit}"
+        raise ValueError(f"{self.name} {rule}, got {number}"
+                         + (f": {self.reason}" if self.reason else ""))
+
+
+def check_fields(instance: Any, table: Iterable[ParameterInfo], section: str) -> None:
+    """Check and store, as floats, the fields of a frozen dataclass that the rows of ``table``
+    in ``section`` name (``"actuator"``: the rows ``actuator.<field>``), each by its row's
+    bounds (:meth:`ParameterInfo.check`), in the table's order. The one place the parameter
+    dataclasses' single-value rules are applied; rules between parameters stay theirs."""
+    for info in table:
+        prefix, _, field = info.name.partition(".")
+        if prefix == section:
+            object.__setattr__(instance, field, info.check(getattr(instance, field)))
+
 
 #: Bounds of the rows: finite and > 0, finite and >= 0.
 POSITIVE = {"minimum": 0.0, "open_minimum": True}
 NON_NEGATIVE = {"minimum": 0.0}
 #: An angle of a joint's swing: (0, pi/2], where pi/2 means no limit (shown in degrees).
-JOINT_ANGLE = {**POSITIVE, "maximum": math.pi / 2, "display_unit": "deg"}
+JOINT_ANGLE = {**POSITIVE, "maximum": math.pi / 2, "display_unit": "deg",
+               "maximum_text": "pi/2 rad (90 deg, no limit)"}
 
 #: The scalar parameters of a platform with the seed's layout, in file and FMU order.
 PARAMETERS: tuple[ParameterInfo, ...] = (

@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from hexamodel import _validate
 from hexamodel._arrays import read_only
+from hexamodel.model.parameter_table import PARAMETERS, check_fields
 
 
 @dataclass(frozen=True)
@@ -49,11 +49,8 @@ class Payload:
     com_z: float = 0.0
 
     def __post_init__(self) -> None:
-        _validate.store_floats(self, {f.name: f"payload.{f.name}" for f in fields(self)})
-        _validate.positive("payload.mass", self.mass)
-        moments = {}
-        for axis in ("Ixx", "Iyy", "Izz"):
-            moments[axis] = _validate.positive(f"payload.{axis}", getattr(self, axis))
+        check_fields(self, PARAMETERS, "payload")
+        moments = {axis: getattr(self, axis) for axis in ("Ixx", "Iyy", "Izz")}
         for axis, others in (("Ixx", ("Iyy", "Izz")), ("Iyy", ("Ixx", "Izz")),
                              ("Izz", ("Ixx", "Iyy"))):
             total = moments[others[0]] + moments[others[1]]
@@ -62,10 +59,6 @@ class Payload:
                     f"payload.{axis} = {moments[axis]} exceeds payload.{others[0]} + "
                     f"payload.{others[1]} = {total}: no rigid body has such moments of inertia"
                 )
-        for axis in ("Ixy", "Ixz", "Iyz"):
-            _validate.finite(f"payload.{axis}", getattr(self, axis))
-        for axis in ("com_x", "com_y", "com_z"):
-            _validate.finite(f"payload.{axis}", getattr(self, axis))
         if self.Ixy != 0.0 or self.Ixz != 0.0 or self.Iyz != 0.0:
             check_inertia(self.Ixx, self.Iyy, self.Izz, self.Ixy, self.Ixz, self.Iyz)
 
@@ -182,19 +175,12 @@ class Actuator:
     coulomb_smoothing_velocity: float = 0.01
 
     def __post_init__(self) -> None:
-        _validate.store_floats(self, {f.name: f"actuator.{f.name}" for f in fields(self)})
-        low = _validate.positive("actuator.min_length", self.min_length)
-        high = _validate.positive("actuator.max_length", self.max_length)
+        check_fields(self, PARAMETERS, "actuator")
+        low, high = self.min_length, self.max_length
         if high <= low:
             raise ValueError(
                 f"actuator.max_length ({high}) must be greater than actuator.min_length ({low})"
             )
-        _validate.positive("actuator.max_velocity", self.max_velocity)
-        _validate.positive("actuator.max_force", self.max_force)
-        _validate.non_negative("actuator.diameter", self.diameter)
-        _validate.non_negative("actuator.viscous_friction", self.viscous_friction)
-        _validate.non_negative("actuator.coulomb_friction", self.coulomb_friction)
-        _validate.positive("actuator.coulomb_smoothing_velocity", self.coulomb_smoothing_velocity)
 
     @property
     def stroke(self) -> float:
@@ -241,13 +227,9 @@ class Legs:
     piston_inertia: float = 0.0
 
     def __post_init__(self) -> None:
-        _validate.store_floats(self, {f.name: f"leg.{f.name}" for f in fields(self)})
+        check_fields(self, PARAMETERS, "leg")
         for body in ("cylinder", "piston"):
-            mass = _validate.non_negative(f"leg.{body}_mass", getattr(self, f"{body}_mass"))
-            _validate.non_negative(f"leg.{body}_com", getattr(self, f"{body}_com"))
-            inertia = _validate.non_negative(
-                f"leg.{body}_inertia", getattr(self, f"{body}_inertia")
-            )
+            mass, inertia = getattr(self, f"{body}_mass"), getattr(self, f"{body}_inertia")
             if mass == 0.0 and inertia > 0.0:
                 raise ValueError(
                     f"leg.{body}_inertia = {inertia} with leg.{body}_mass = 0: a body without "
@@ -337,14 +319,7 @@ class JointLimits:
     platform_axes: np.ndarray | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
-        _validate.store_floats(self, {"base_max_angle": "joint.base_max_angle",
-                                      "platform_max_angle": "joint.platform_max_angle"})
-        for side in ("base", "platform"):
-            name = f"joint.{side}_max_angle"
-            angle = _validate.positive(name, getattr(self, f"{side}_max_angle"))
-            if angle > NO_JOINT_LIMIT:
-                raise ValueError(f"{name} must be at most pi/2 rad (90 deg, no limit), got "
-                                 f"{angle}")
+        check_fields(self, PARAMETERS, "joint")
         for side in ("base", "platform"):
             object.__setattr__(self, f"{side}_axes",
                                _axes(f"joint.{side}_axes", getattr(self, f"{side}_axes")))
