@@ -15,7 +15,6 @@ from hexamodel.analysis.workspace import leg_clearances
 from hexamodel.dynamics.drives import DriveSizing, drive_response, drive_sizing
 
 if TYPE_CHECKING:
-    from hexamodel.analysis.design.problem import DesignProblem
     from hexamodel.analysis.simulation import SimulationResult
     from hexamodel.model.platform import Platform
 
@@ -57,6 +56,8 @@ class DesignRun:
 
     Attributes
     ----------
+    singularity_threshold : float
+        The condition number the ``singularity`` constraint is relative to.
     platform : Platform
     result : SimulationResult
         The whole set as one trajectory, (T, 6) arrays.
@@ -64,9 +65,9 @@ class DesignRun:
         Each manoeuvre's samples in ``result``.
     """
 
-    def __init__(self, problem: DesignProblem, platform: Platform, result: SimulationResult,
-                 slices: tuple[slice, ...]):
-        self.problem = problem
+    def __init__(self, singularity_threshold: float, platform: Platform,
+                 result: SimulationResult, slices: tuple[slice, ...]):
+        self.singularity_threshold = singularity_threshold
         self.platform = platform
         self.result = result
         self.slices = slices
@@ -136,7 +137,7 @@ CONSTRAINTS: tuple[Constraint, ...] = (
                / run.platform.actuator.max_force - 1.0),
     Constraint("singularity", "condition number / singularity threshold - 1",
                lambda run: float(np.max(run.result.condition))
-               / run.problem.singularity_threshold - 1.0),
+               / run.singularity_threshold - 1.0),
     Constraint("clearance", "1 - smallest distance between two legs / actuator.diameter",
                lambda run: 1.0 - float(np.min(run.clearance))
                / max(run.platform.actuator.diameter, 1e-9)),

@@ -158,7 +158,7 @@ class DesignProblem(BoundedProblem):
                            np.concatenate([t.acceleration for t in trajectories]),
                            platform.neutral_pose, "manoeuvre set")
         result = simulate(platform, whole, self.singularity_threshold)
-        run = DesignRun(self, platform, result, slices)
+        run = DesignRun(self.singularity_threshold, platform, result, slices)
         by_name = {c.name: c for c in CONSTRAINTS}
         constraints = np.array([by_name[name].value(run) for name in self.constraint_names])
         constraints = np.where(np.isfinite(constraints), constraints, PENALTY)

@@ -47,13 +47,15 @@ MPC's parameters by name), :mod:`~hexamodel.analysis.tuning.bounds` (the default
 :mod:`~hexamodel.analysis.tuning.variables` (the free parameters),
 :mod:`~hexamodel.analysis.tuning.flights`, :mod:`~hexamodel.analysis.tuning.evaluation` (one
 set's scores, the cueing per algorithm), :mod:`~hexamodel.analysis.tuning.problem`,
-:mod:`~hexamodel.analysis.tuning.search` (:func:`optimise`) and
+:mod:`~hexamodel.analysis.tuning.search` (:func:`optimise`),
+:mod:`~hexamodel.analysis.tuning.options` and
 :mod:`~hexamodel.analysis.tuning.results` (the result folder). What the command, the GUI and
 the docs use is importable from here.
 """
 
 from hexamodel.analysis.tuning.bounds import DEFAULT_BOUNDS, MPC_BOUNDS
 from hexamodel.analysis.tuning.flights import RUN_IN, Flight, load_flights, parse_jsbsim
+from hexamodel.analysis.tuning.options import SearchOptions
 from hexamodel.analysis.tuning.parameters import (
     ALGORITHMS,
     MPC_FIXED,
@@ -63,7 +65,7 @@ from hexamodel.analysis.tuning.parameters import (
 )
 from hexamodel.analysis.tuning.problem import TuningProblem
 from hexamodel.analysis.tuning.results import held_out
-from hexamodel.analysis.tuning.search import STUDY_FILE, SearchOptions, optimise
+from hexamodel.analysis.tuning.search import STUDY_FILE, optimise
 from hexamodel.analysis.tuning.variables import default_variables, read_variables
 
 __all__ = [

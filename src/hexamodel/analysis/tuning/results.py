@@ -24,7 +24,7 @@ from hexamodel.model import files
 from hexamodel.model.washout_parameters import WashoutParameters
 
 if TYPE_CHECKING:
-    from hexamodel.analysis.tuning.search import SearchOptions
+    from hexamodel.analysis.tuning.options import SearchOptions
     from hexamodel.cueing.mpc import MpcParameters
 
 
