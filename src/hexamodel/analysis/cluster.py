@@ -10,7 +10,9 @@ their Dask cluster.
   every worker once, the results back in order, a callback as each arrives;
 - :class:`BoundedProblem`: a problem's variables' names and bounds and its starting point;
 - :class:`SerialEvaluator` and :class:`DaskEvaluator`: a problem's ``evaluate(x)`` over the
-  rows of ``X``, in this process or one task per row on a cluster.
+  rows of ``X``, in this process or one task per row on a cluster;
+- :func:`write_report`: a result folder's report of the start against the result,
+  ``comparison.json`` and ``comparison.txt``.
 
 Dask (``distributed``) is imported only inside the functions that use it.
 """
@@ -18,6 +20,7 @@ Dask (``distributed``) is imported only inside the functions that use it.
 from __future__ import annotations
 
 import contextlib
+import json
 import math
 import sys
 from collections.abc import Callable, Iterator, Sequence
@@ -255,3 +258,19 @@ def client_mapper(client: Any) -> Callable[[Callable[[Any], V], Sequence[Any],
         return map_in_order(client, function, items, done)
 
     return mapper
+
+
+#: The report files of every search's result folder: the start against the result, as data
+#: and as a table.
+REPORT_JSON, REPORT_TEXT = "comparison.json", "comparison.txt"
+
+
+def write_report(out: Path, data: dict[str, Any], text: str) -> dict[str, Path]:
+    """Write a search's report into its result folder ``out`` (made if missing):
+    :data:`REPORT_JSON` (``data``, indented) and :data:`REPORT_TEXT` (``text``); returns their
+    paths, ``{"json": ..., "text": ...}``."""
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {"json": out / REPORT_JSON, "text": out / REPORT_TEXT}
+    paths["json"].write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    paths["text"].write_text(text + "\n", encoding="utf-8")
+    return paths

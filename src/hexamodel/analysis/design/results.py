@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from dataclasses import dataclass
 from os import PathLike
@@ -12,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from hexamodel.analysis.cluster import write_report
 from hexamodel.analysis.design.objectives import OBJECTIVES
 from hexamodel.analysis.design.problem import MARGIN, DesignEvaluation, DesignProblem
 
@@ -159,12 +159,9 @@ class DesignResult:
                                   *(repr(float(v)) for v in evaluation.objectives),
                                   str(bool(better)).lower()]))
             problem.platform(evaluation.x).to_file(out / design_file(k))
-        paths = {"pareto": out / "pareto.csv", "json": out / "comparison.json",
-                 "text": out / "comparison.txt"}
+        paths = {"pareto": out / "pareto.csv",
+                 **write_report(out, self.comparison(), self.to_text())}
         paths["pareto"].write_text("\n".join(rows) + "\n", encoding="utf-8")
-        paths["json"].write_text(json.dumps(self.comparison(), indent=2) + "\n",
-                                 encoding="utf-8")
-        paths["text"].write_text(self.to_text() + "\n", encoding="utf-8")
         if plot:
             from hexamodel.plotting.design import plot_pareto
 

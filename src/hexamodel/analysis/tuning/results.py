@@ -3,7 +3,6 @@ folder (``tuned.toml``, ``comparison.json`` and ``.txt``, ``convergence.png``)."
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -13,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from hexamodel.analysis.cluster import write_report
 from hexamodel.analysis.tuning.evaluation import TITLES, TuningEvaluation
 from hexamodel.analysis.tuning.flights import Flight
 from hexamodel.analysis.tuning.parameters import mpc_toml
@@ -161,18 +161,15 @@ class TuningResult:
         ``comparison.json``, ``comparison.txt``, ``comparison.csv`` and (with matplotlib)
         ``convergence.png`` into ``out``; returns the paths by kind."""
         out = Path(out)
-        out.mkdir(parents=True, exist_ok=True)
-        paths = {"tuned": out / "tuned.toml", "json": out / "comparison.json",
-                 "text": out / "comparison.txt", "csv": out / "comparison.csv"}
+        paths = {"tuned": out / "tuned.toml",
+                 **write_report(out, self.comparison(held_out), self.to_text(held_out)),
+                 "csv": out / "comparison.csv"}
         files.write_file(paths["tuned"], {**self.problem.platform.parameters(),
                                           **self.tuned.parameters()})
         tuned_mpc = self.tuned_mpc
         if tuned_mpc is not None:
             paths["mpc"] = out / "mpc.toml"
             paths["mpc"].write_text(mpc_toml(tuned_mpc), encoding="utf-8")
-        paths["json"].write_text(json.dumps(self.comparison(held_out), indent=2) + "\n",
-                                 encoding="utf-8")
-        paths["text"].write_text(self.to_text(held_out) + "\n", encoding="utf-8")
         lines = ["set,flight,quantity,default,tuned,change"]
         lines += [f"{r['set']},{r['flight']},{r['quantity']},{r['default']!r},{r['tuned']!r},"
                   f"{r['change']!r}" for r in self.table(held_out)]
