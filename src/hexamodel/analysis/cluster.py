@@ -10,7 +10,9 @@ their Dask cluster.
   every worker once, the results back in order, a callback as each arrives;
 - :class:`BoundedProblem`: a problem's variables' names and bounds and its starting point;
 - :class:`SerialEvaluator` and :class:`DaskEvaluator`: a problem's ``evaluate(x)`` over the
-  rows of ``X``, in this process or one task per row on a cluster.
+  rows of ``X``, in this process or one task per row on a cluster;
+- :func:`write_report`: a result folder's report of the start against the result,
+  ``comparison.json`` and ``comparison.txt``.
 
 Dask (``distributed``) is imported only inside the functions that use it.
 """
@@ -18,6 +20,7 @@ Dask (``distributed``) is imported only inside the functions that use it.
 from __future__ import annotations
 
 import contextlib
+import json
 import math
 import sys
 from collections.abc import Callable, Iterator, Sequence
@@ -187,6 +190,13 @@ class BoundedProblem:
         return np.array([float(values[name]) for name in self.names])
 
 
+def prepared(problem: Problem[E]) -> Problem[E]:
+    """The problem as evaluators hold it: ``problem.prepare()`` where it has one (a tuning
+    problem perceives its flights once there, before it is sent to any worker), else itself."""
+    prepare = getattr(problem, "prepare", None)
+    return problem if prepare is None else prepare()
+
+
 def evaluate(x: np.ndarray, problem: Problem[E]) -> E:
     """``problem.evaluate(x)`` as a plain function (what a Dask worker runs)."""
     return problem.evaluate(x)
@@ -198,11 +208,11 @@ class SerialEvaluator:
     Parameters
     ----------
     problem
-        Anything with ``evaluate(x)``.
+        Anything with ``evaluate(x)``, :func:`prepared` first.
     """
 
     def __init__(self, problem: Problem[Any]):
-        self.problem = problem
+        self.problem = prepared(problem)
 
     def __call__(self, X: np.ndarray, done: Callable[[], None] | None = None) -> list[Any]:
         """Evaluations of the points ``X`` (N, n), in order; ``done()`` after each."""
@@ -221,12 +231,13 @@ class DaskEvaluator:
     ----------
     client : distributed.Client
     problem
-        Anything picklable with ``evaluate(x)``; sent to every worker once.
+        Anything picklable with ``evaluate(x)``; :func:`prepared`, then sent to every worker
+        once (a tuning problem with its flights perceived: no worker flies or reads one).
     """
 
     def __init__(self, client: Any, problem: Problem[Any]):
         self.client = client
-        self.problem = problem
+        self.problem = problem = prepared(problem)
         # A key of its own (hash=False): with the content hash as key, two evaluators of the
         # same problem share one, and the first one's release (e.g. an interrupted run's)
         # drops the data under the second's running tasks ("lost dependencies").
@@ -247,3 +258,19 @@ def client_mapper(client: Any) -> Callable[[Callable[[Any], V], Sequence[Any],
         return map_in_order(client, function, items, done)
 
     return mapper
+
+
+#: The report files of every search's result folder: the start against the result, as data
+#: and as a table.
+REPORT_JSON, REPORT_TEXT = "comparison.json", "comparison.txt"
+
+
+def write_report(out: Path, data: dict[str, Any], text: str) -> dict[str, Path]:
+    """Write a search's report into its result folder ``out`` (made if missing):
+    :data:`REPORT_JSON` (``data``, indented) and :data:`REPORT_TEXT` (``text``); returns their
+    paths, ``{"json": ..., "text": ...}``."""
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {"json": out / REPORT_JSON, "text": out / REPORT_TEXT}
+    paths["json"].write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    paths["text"].write_text(text + "\n", encoding="utf-8")
+    return paths

@@ -23,7 +23,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "every sample. NSGA-II (pymoo); the designs are evaluated on a local Dask cluster "
         "(--workers) or a running scheduler (--scheduler). Writes DIR/pareto.csv, "
         "DIR/design-NNN.toml, DIR/pareto.png, DIR/comparison.json and .txt, and "
-        "DIR/checkpoint.pkl after each generation (--resume continues it). Needs the "
+        "DIR/checkpoint.json and .npz after each generation (--resume continues it). Needs the "
         "'design' extra.",
     )
     add_config_argument(parser)
@@ -59,7 +59,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     common.require("design")
-    from hexamodel.analysis import design
+    from hexamodel.analysis import cluster, design
     from hexamodel.trajectories.manoeuvres import list_manoeuvres
 
     if not (math.isfinite(args.sample_rate) and args.sample_rate > 0):
@@ -88,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
           f"{common.cluster_description(args)}")
     # The cluster starts with the first evaluation: a checkpoint that does not fit is refused
     # before it, and a finished run resumed with nothing left to do starts none.
-    evaluator = common.LazyEvaluator(args, lambda client: design.DaskEvaluator(client, problem))
+    evaluator = common.LazyEvaluator(args, lambda client: cluster.DaskEvaluator(client, problem))
     with outputs, evaluator, ProgressBar(f"design {args.population} x {args.generations}") as bar:
         result = design.optimise(problem, evaluator, generations=args.generations,
                                  population=args.population, seed=args.seed,
