@@ -131,6 +131,34 @@ def check_jsbsim(option: str, script: str, variant: int | None,
                          f"{max(AH1S_VARIANTS)} ({listed})")
 
 
+def add_mpc_mode_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--prediction`` and ``--tracking``, the MPC's mode (choices and defaults: the core's
+    :class:`~hexamodel.cueing.mpc.MpcParameters`); :func:`check_mpc_mode` checks them."""
+    from hexamodel.cueing.mpc import TRACKINGS, MpcParameters
+    from hexamodel.cueing.mpc_reference import PREDICTIONS
+
+    default = MpcParameters()
+    parser.add_argument("--prediction", choices=PREDICTIONS,
+                        help="mpc: the aircraft's motion over the horizon: held, decaying "
+                        "toward rest (what a piloted flight allows), or the recorded "
+                        f"flight's known future (default: {default.prediction})")
+    parser.add_argument("--tracking", choices=TRACKINGS,
+                        help="mpc: track the cues, or the cues as the otoliths and canals "
+                        f"perceive them (default: {default.tracking})")
+
+
+def check_mpc_mode(args: argparse.Namespace, options: tuple[str, ...] = ()) -> None:
+    """``ValueError`` when ``--prediction``, ``--tracking`` (or another of ``options``) is
+    given without ``--algorithm mpc``; :class:`MissingExtra` when a package of the ``mpc``
+    extra is missing with it."""
+    if args.algorithm == "mpc":
+        require("mpc", purpose="--algorithm mpc")
+        return
+    for option in (*options, "prediction", "tracking"):
+        if getattr(args, option) is not None:
+            raise ValueError(f"--{option}: only with --algorithm mpc")
+
+
 # --- Output files and folders ----------------------------------------------------------------
 
 

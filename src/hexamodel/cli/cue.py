@@ -46,13 +46,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--budget", type=float, metavar="S",
                         help="mpc: wall time a solve may take before its sample falls back "
                         "(default: 0.009; 0 = always fall back)")
-    parser.add_argument("--prediction", choices=("hold", "decay", "preview"),
-                        help="mpc: the aircraft's motion over the horizon: held, decaying "
-                        "toward rest (default: what a piloted flight allows), or the "
-                        "recorded flight's known future")
-    parser.add_argument("--tracking", choices=("physical", "perceived"),
-                        help="mpc: track the cues, or the cues as the otoliths and canals "
-                        "perceive them (default: perceived)")
+    common.add_mpc_mode_arguments(parser)
     parser.add_argument("--out", type=Path, metavar="FILE.csv",
                         help="results CSV: t, aircraft.*, command.*, cue.*, cueing.limited, "
                         "leg.length[i], leg.force[i]")
@@ -104,12 +98,7 @@ def check_arguments(args: argparse.Namespace) -> None:
                 raise ValueError(f"--{option} must be finite and positive, got {value:g}")
         common.require("cosim", "jsbsim", purpose="--jsbsim")
         common.check_jsbsim("--jsbsim", args.jsbsim, args.variant, "--variant")
-    if args.algorithm == "mpc":
-        common.require("mpc", purpose="--algorithm mpc")
-    else:
-        for option in ("budget", "prediction", "tracking"):
-            if getattr(args, option) is not None:
-                raise ValueError(f"--{option}: only with --algorithm mpc")
+    common.check_mpc_mode(args, ("budget",))
     if args.plot is not None:
         common.require("fmu", "matplotlib", purpose="--plot")
 

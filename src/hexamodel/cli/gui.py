@@ -32,6 +32,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         help="flight time of a JSBSim --aircraft (default: 60)",
     )
     parser.add_argument(
+        "--algorithm", choices=("classical", "mpc"), default="classical",
+        help="the cueing the Motion cues tab plays: the classical washout (default) or "
+        "model-predictive cueing (needs casadi: pip install 'hexamodel[mpc]'; computed in "
+        "the background, the classical washout plays meanwhile)",
+    )
+    common.add_mpc_mode_arguments(parser)
+    parser.add_argument(
         "--screenshot", type=Path, metavar="FILE.png",
         help="save the window to FILE.png after playing the trajectory once, then exit "
         "(works without a display; for the window itself, run under X, e.g. Xvfb)",
@@ -51,13 +58,31 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from hexamodel.model.washout_parameters import WashoutParameters
+    check_arguments(args)
+    try:
+        from hexamodel_gui.app import run as run_gui
+    except ImportError as error:  # the packages are there (checked): a system library is not
+        raise ValueError(f"the GUI cannot start: {error}; the system libraries it needs are "
+                         f"listed in docs/gui.md (Install and start)") from None
+    outputs = common.Outputs()
+    screenshot = outputs.file(args.screenshot, "--screenshot", suffixes=(".png",))
+    options = window_options(args)
+    with outputs:
+        code = run_gui(screenshot=screenshot, **options)
+        if code != 0:
+            outputs.discard()
+    return code
 
+
+def check_arguments(args: argparse.Namespace) -> None:
+    """Refuse what cannot run, and name the extra a missing package is in, before any window
+    opens."""
     if args.trajectory is not None and args.aircraft is not None:
         raise ValueError("--trajectory and --aircraft: give one of them")
     if not args.duration > 0:
         raise ValueError(f"--duration must be positive, got {args.duration:g}")
     common.require("gui")
+    common.check_mpc_mode(args)
     if args.aircraft is not None and args.aircraft.startswith("jsbsim:"):
         from hexamodel.analysis.tuning import parse_jsbsim
 
@@ -71,18 +96,22 @@ def run(args: argparse.Namespace) -> int:
         common.check_input_file("--aircraft", Path(args.aircraft))
     if args.design is not None and not args.design.is_dir():
         raise ValueError(f"--design: no such directory: {args.design}")
-    try:
-        from hexamodel_gui.app import run as run_gui
-    except ImportError as error:  # the packages are there (above): a system library is not
-        raise ValueError(f"the GUI cannot start: {error}; the system libraries it needs are "
-                         f"listed in docs/gui.md (Install and start)") from None
-    outputs = common.Outputs()
-    screenshot = outputs.file(args.screenshot, "--screenshot", suffixes=(".png",))
-    platform = load_config(args)
-    washout = None if args.config is None else WashoutParameters.from_file(args.config)
-    with outputs:
-        code = run_gui(platform, args.trajectory, screenshot, args.aircraft, washout,
-                       args.duration, args.tab, args.design)
-        if code != 0:
-            outputs.discard()
-    return code
+
+
+def window_options(args: argparse.Namespace) -> dict:
+    """The keyword arguments of ``hexamodel_gui.app.build_window`` (and of its ``run``,
+    besides ``screenshot``) that the command's arguments give."""
+    from hexamodel.model.washout_parameters import WashoutParameters
+
+    return {
+        "platform": load_config(args),
+        "trajectory": args.trajectory,
+        "aircraft": args.aircraft,
+        "washout": None if args.config is None else WashoutParameters.from_file(args.config),
+        "duration": args.duration,
+        "tab": args.tab,
+        "design": args.design,
+        "algorithm": args.algorithm,
+        "prediction": args.prediction,
+        "tracking": args.tracking,
+    }
