@@ -237,6 +237,21 @@ class Outputs:
         self._targets.append(_Target(option, path, stage))
         return stage
 
+    def plot(self, path: Path | None, option: str) -> Path | None:
+        """A figure to write, as :meth:`file`, whose suffix must be a format matplotlib
+        writes (the suffix chooses the format; matplotlib must be installed: :func:`require`
+        it first), so that ``--plot results`` or ``--plot results.txt`` is refused before
+        the work and not by matplotlib after it."""
+        if path is None:
+            return None
+        from matplotlib.backend_bases import FigureCanvasBase
+
+        formats = FigureCanvasBase.get_supported_filetypes()
+        if Path(path).suffix.lower().removeprefix(".") not in formats:
+            raise ValueError(f"{option}: {path} has no suffix of a picture format "
+                             f"matplotlib writes (.png, .svg, .pdf, .jpg, ...)")
+        return self.file(path, option)
+
     def folder(self, path: Path, option: str, overwrite: bool = False, resume: bool = False,
                checkpoint: str | None = None, merge: bool = False) -> Path:
         """A result folder: returns the folder to write it in, beside ``path``.
