@@ -244,10 +244,9 @@ class Outputs:
         the work and not by matplotlib after it."""
         if path is None:
             return None
-        from matplotlib.backend_bases import FigureCanvasBase
+        from hexamodel.plotting.base import picture_formats
 
-        formats = FigureCanvasBase.get_supported_filetypes()
-        if Path(path).suffix.lower().removeprefix(".") not in formats:
+        if Path(path).suffix.lower().removeprefix(".") not in picture_formats():
             raise ValueError(f"{option}: {path} has no suffix of a picture format "
                              f"matplotlib writes (.png, .svg, .pdf, .jpg, ...)")
         return self.file(path, option)
