@@ -62,6 +62,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 #: Width of a table cell: a gain's ``.3g`` (at most 9 characters, ``-1.23e-05``), the mark
 #: of a limited point and a space before it, so no two values touch.
 CELL = 11
+#: The label over the frequency columns, naming their unit (the text table's is 16 characters,
+#: its label column's width; the HTML table's is the same).
+FREQUENCY_HEADER = "test \\ ω [rad/s]"
 #: What a frequency that ran for some tests but not for this one shows.
 NOT_RUN = "not run"
 
@@ -74,7 +77,7 @@ def table_lines(result) -> list[str]:
     columns = [k for k in range(len(result.frequencies)) if measured[:, k].any()]
     lines = [f"OMCT, {result.chain} chain, {result.algorithm} cueing: gain (output/input, "
              "SI) and phase [deg] in (-180, 180]; * = a limit acted",
-             f"{'test':<16}" + "".join(f"{result.frequencies[k]:>{CELL - 1}.3g} "
+             f"{FREQUENCY_HEADER:<16}" + "".join(f"{result.frequencies[k]:>{CELL - 1}.3g} "
                                        for k in columns)]
     for i, test in enumerate(result.tests):
         gains, phases = [], []
@@ -135,7 +138,7 @@ in degrees, in (−180°, 180°]; frequencies not run are left out. Red cells: a
 acted (safety layer, tilt angle or rate, leg force or stroke).
 Input {html.escape(title.split(' | ')[-1])}. Fidelity regions:
 {source}.</p>
-<table><tr><th>test \\ ω [rad/s]</th>{head}</tr>{''.join(rows)}</table>
+<table><tr><th>{html.escape(FREQUENCY_HEADER)}</th>{head}</tr>{''.join(rows)}</table>
 <h2>Bode plots</h2><img src="omct.png" alt="OMCT Bode plots">
 <p>Data: <a href="omct.json">omct.json</a>, <a href="omct.csv">omct.csv</a>.</p>
 </body></html>
