@@ -246,10 +246,11 @@ class Outputs:
             return None
         from hexamodel.plotting.base import picture_formats
 
+        stage = self.file(path, option)  # first what every file is checked for
         if Path(path).suffix.lower().removeprefix(".") not in picture_formats():
             raise ValueError(f"{option}: {path} has no suffix of a picture format "
                              f"matplotlib writes (.png, .svg, .pdf, .jpg, ...)")
-        return self.file(path, option)
+        return stage
 
     def folder(self, path: Path, option: str, overwrite: bool = False, resume: bool = False,
                checkpoint: str | None = None, merge: bool = False) -> Path:
