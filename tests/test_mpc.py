@@ -326,7 +326,7 @@ def test_compiled_linearisation_equals_casadis_virtual_machine(platform, cache):
     N = OFFLINE.horizon
     XM = rng.normal(0.0, 0.05, (N, 12))
     U = rng.normal(0.0, 1.0, (N, 6))
-    XN = rng.normal(0.0, 0.05, (N + 1, 12))
+    XN = rng.normal(0.0, 0.05, (2 * N, 12))  # the nodes and the grid's middles
     for a, b in zip(compiled._linearise(XM, U, XN), interpreted._linearise(XM, U, XN),
                     strict=True):
         np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)

@@ -396,7 +396,7 @@ class MpcCueing:
         self._linearise = (problem.CompiledEvaluator(ca, function, m.horizon, self.cache_dir)
                            if m.compiled else problem.Evaluator(function, m.horizon))
         N = m.horizon
-        self._rows = (problem.NODE_ROWS * (N + problem.EXTRA_POINTS) + problem.TERMINAL_ROWS
+        self._rows = (problem.NODE_ROWS * problem.checked_points(N) + problem.TERMINAL_ROWS
                       + problem.NU)
         self._qp = qp_solver(m.solver, problem.NU * N, self._rows, m.max_iterations,
                              m.tolerance)
@@ -407,9 +407,6 @@ class MpcCueing:
             np.array(m.weight_acceleration + m.weight_angular_acceleration),
             m.weight_terminal * np.array(m.weight_position + m.weight_attitude),
             m.weight_jerk)
-        node_low, node_high = self._bounds.node()
-        points = N + problem.EXTRA_POINTS + len(problem.BRAKING_POINTS)
-        self._low, self._high = np.tile(node_low, points), np.tile(node_high, points)
         self._u_bound = np.tile(self._u_max, N)
         self._trust = np.tile(self._u_max * m.trust_region, N)
         self._perception_model = None
@@ -442,7 +439,7 @@ class MpcCueing:
                 self._condensings.clear()
             found = self._problem.Condensing((samples - phase) * self.dt, h, self.mpc.horizon,
                                              self._weights, self._perception_model,
-                                             self.mpc.physical_share, self.dt)
+                                             self.mpc.physical_share, self._bounds)
             self._condensings[key] = found
         return found
 
@@ -546,7 +543,7 @@ class MpcCueing:
         out = self._linearise(mids, plan, nodes)
         values = np.concatenate([out[3].reshape(-1), out[5]])
         end = nodes[N - 1, 6:]
-        violation = max(float(np.max(self._low - values)), float(np.max(values - self._high)),
+        violation = max(float(np.max(c.low - values)), float(np.max(values - c.high)),
                         float(np.max(np.abs(end) - self._end_speed)))
         return out, violation
 
@@ -572,8 +569,8 @@ class MpcCueing:
         A[-6:] = c.G_n[-1][6:]
         shift = A[:-6] @ flat - np.concatenate([con.reshape(-1), ter])
         free = (c.Phi_n[-1] @ x0)[6:]
-        lba = np.concatenate([self._low + shift, -self._end_speed - free])
-        uba = np.concatenate([self._high + shift, self._end_speed - free])
+        lba = np.concatenate([c.low + shift, -self._end_speed - free])
+        uba = np.concatenate([c.high + shift, self._end_speed - free])
         return H, g, A, lba, uba
 
     def _solve(self, condensing, reference: np.ndarray):

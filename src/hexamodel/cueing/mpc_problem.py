@@ -44,10 +44,13 @@ NODE_ROWS = 13                 # per point: 6 leg lengths, 6 leg speeds, the com
 #: the stopping point).
 BRAKING_POINTS = (0.5, 1.0)
 TERMINAL_ROWS = len(BRAKING_POINTS) * NODE_ROWS
-#: Points checked besides the nodes: the next sample's state (the first interval is up to
-#: a whole interval long, and a path that keeps its constraints at its ends may still leave
-#: them between).
-EXTRA_POINTS = 1
+
+
+def checked_points(horizon: int) -> int:
+    """How many points' constraints are checked: the ``N`` nodes after now and the middles
+    of the ``N`` intervals of the grid (fixed in time, like the nodes: where the first
+    interval's middle has passed, its rows are left unbounded)."""
+    return 2 * horizon
 
 
 @dataclass(frozen=True)
@@ -133,11 +136,11 @@ def linearisation(ca: Any, platform: Platform, station: np.ndarray, horizon: int
                   braking_time: float) -> Any:
     """The CasADi function of all stage linearisations, one call per sample.
 
-    ``linearise(XM (12, N), U (6, N), XN (12, N + 1)) -> (y (6, N), Yx (6, 12 N),
-    Yu (6, 6 N), c (13, N + 1), Cx (13, 12 (N + 1)), t (26, 1), Tx (26, 12))``: the cues at
-    the intervals' midpoints ``XM`` with their Jacobians, the constraints at the points ``XN``
-    (the nodes after the current one, then the :data:`EXTRA_POINTS`) with theirs, and the
-    terminal condition at the last node: the constraints at
+    ``linearise(XM (12, N), U (6, N), XN (12, P)) -> (y (6, N), Yx (6, 12 N),
+    Yu (6, 6 N), c (13, P), Cx (13, 12 P), t (26, 1), Tx (26, 12))``: the cues at
+    the intervals' midpoints ``XM`` with their Jacobians, the constraints at the
+    ``P =`` :func:`checked_points` points ``XN`` (the nodes after the current one, then the
+    grid's middles) with theirs, and the terminal condition at the last node: the constraints at
     the braking segment's points ``q + s v T_b / 2`` (``s`` in :data:`BRAKING_POINTS`)
     moving at ``v``.
     """
@@ -153,9 +156,9 @@ def linearisation(ca: Any, platform: Platform, station: np.ndarray, horizon: int
     terminal = ca.Function("terminal", [x], [t, ca.jacobian(t, x)])
     XM = ca.MX.sym("XM", NX, horizon)
     U = ca.MX.sym("U", NU, horizon)
-    XN = ca.MX.sym("XN", NX, horizon + EXTRA_POINTS)
+    XN = ca.MX.sym("XN", NX, checked_points(horizon))
     ys = stage.map(horizon)(XM, U)
-    cs = node.map(horizon + EXTRA_POINTS)(XN)
+    cs = node.map(checked_points(horizon))(XN)
     ts = terminal(XN[:, horizon - 1])
     outputs = [ca.densify(v) for v in (*ys, *cs, *ts)]
     return ca.Function("linearise", [XM, U, XN], outputs,
@@ -165,9 +168,9 @@ def linearisation(ca: Any, platform: Platform, station: np.ndarray, horizon: int
 class Evaluator:
     """:func:`linearisation`'s function evaluated on numpy arrays, outputs per stage.
 
-    ``evaluator(XM (N, 12), U (N, 6), XN (N + 1, 12))`` (stage-major rows, i.e. the
+    ``evaluator(XM (N, 12), U (N, 6), XN (P, 12))`` (stage-major rows, i.e. the
     function's column-major inputs) returns ``y (N, 6), Yx (N, 6, 12), Yu (N, 6, 6),
-    c (N + 1, 13), Cx (N + 1, 13, 12), t (26,), Tx (26, 12)``. Evaluated by CasADi's virtual machine
+    c (P, 13), Cx (P, 13, 12), t (26,), Tx (26, 12)``. Evaluated by CasADi's virtual machine
     (this class), or by the compiled C code (:class:`CompiledEvaluator`).
     """
 
@@ -183,10 +186,10 @@ class Evaluator:
 def _per_stage(flat: list, N: int) -> tuple:
     """The outputs' column-major values as per-stage arrays (views)."""
     y, Yx, Yu, c, Cx, t, Tx = flat
-    T = TERMINAL_ROWS
+    T, P = TERMINAL_ROWS, checked_points(N)
     return (y.reshape(N, NY), Yx.reshape(N, NX, NY).transpose(0, 2, 1),
-            Yu.reshape(N, NU, NY).transpose(0, 2, 1), c.reshape(N + EXTRA_POINTS, NODE_ROWS),
-            Cx.reshape(N + EXTRA_POINTS, NX, NODE_ROWS).transpose(0, 2, 1), t.reshape(T),
+            Yu.reshape(N, NU, NY).transpose(0, 2, 1), c.reshape(P, NODE_ROWS),
+            Cx.reshape(P, NX, NODE_ROWS).transpose(0, 2, 1), t.reshape(T),
             Tx.reshape(NX, T).T)
 
 
@@ -234,7 +237,7 @@ class CompiledEvaluator(Evaluator):
         self._iw = np.zeros(max(n_iw, 1), dtype=np.int64)
         self._w = np.zeros(max(n_w, 1))
         self._inputs = [np.zeros((horizon, NX)), np.zeros((horizon, NU)),
-                        np.zeros((horizon + EXTRA_POINTS, NX))]
+                        np.zeros((checked_points(horizon), NX))]
         self._outputs = [np.zeros(function.nnz_out(i)) for i in range(function.n_out())]
         self._arg = (ctypes.c_void_p * max(n_arg, 3))(
             *[a.ctypes.data for a in self._inputs])
@@ -292,6 +295,10 @@ class Condensing:
     perception : tuple, optional
         ``(A (6, 2, 2), B (6, 2), C (6, 2), D (6,))`` per axis (the otolith and canal models)
         for perceived-cue tracking; None tracks the physical cue.
+    physical_share : float
+        Perceived tracking: the share of the physical cue's error in the cost.
+    bounds : Bounds, optional
+        The constraints' numbers, for ``low`` and ``high``.
 
     Attributes
     ----------
@@ -299,9 +306,17 @@ class Condensing:
         Nodes 1..N: ``x_k = Phi_n[k-1] x0 + G_n[k-1] U``.
     Phi_m, G_m : (N, 12, 12), (N, 12, 6 N)
         The intervals' midpoints likewise.
-    Phi_c, G_c : (N + 1, 12, 12), (N + 1, 12, 6 N)
-        The points whose constraints are checked: the nodes 1..N, then the next sample's
-        state (when that is node 1: halfway into the second interval).
+    Phi_c, G_c : (2 N, 12, 12), (2 N, 12, 6 N)
+        The points whose constraints are checked, all fixed in time (so that the last
+        sample's plan was checked at every one of them but those its shift appends): the
+        nodes 1..N, then the middles of the grid's intervals (the first one's, ``h / 2``
+        before node 1, even where it has passed: see ``checked``).
+    checked : (2 N,) bool
+        Which of those points are ahead (the first interval's middle is not once it is
+        less than half an interval long).
+    low, high : (13 (2 N) + 26,)
+        With ``bounds``: the bounds of the constraints at those points (infinite where a
+        point is not checked) and of the terminal condition's braking points.
     tau : (N,)
         The midpoints' times ahead [s].
     M_z, M_e : (6 N or 12 N, 12), (6 N or 12 N, 6 N)
@@ -320,7 +335,7 @@ class Condensing:
 
     def __init__(self, h0: float, h: float, horizon: int, weights: Weights,
                  perception: tuple | None = None, physical_share: float = 1.0,
-                 sample: float | None = None) -> None:
+                 bounds: Bounds | None = None) -> None:
         N = horizon
         n = NU * N
         steps = np.array([h0] + [h] * (N - 1))
@@ -344,13 +359,25 @@ class Condensing:
             G[:, columns] += B
             self.Phi_n[k] = Phi
             self.G_n[k] = G
-        # the points whose constraints are checked: the nodes, then the next sample (or,
-        # when that is the first node, the middle of the second interval)
-        sample = h0 if sample is None else sample
-        checks = (sample,) if sample < h0 * (1.0 - 1e-9) else (h0 + 0.5 * h,)
-        extra = [self._state_at(t, steps) for t in checks]
+        # The points whose constraints are checked: the nodes and the grid's middles, fixed
+        # in time, so that a plan that kept them at one sample keeps them at the next. (Not
+        # the next sample's state: a point a sample or two ahead that the last plan did not
+        # look at is all but fixed by the current state, and a constraint there asks for
+        # any acceleration to move it by a fraction of a millimetre.) Between two of them,
+        # half an interval apart, a leg's length may pass its bound by at most its
+        # acceleration times (h / 2)^2 / 8; the backoff is kept for that.
+        middles = np.cumsum(steps) - 0.5 * h
+        self.checked = np.concatenate([np.ones(N, bool), middles > 1e-9])
+        extra = [self._state_at(max(t, 0.0), steps) for t in middles]
         self.Phi_c = np.concatenate([self.Phi_n, [e[0] for e in extra]])
         self.G_c = np.concatenate([self.G_n, [e[1] for e in extra]])
+        if bounds is not None:
+            node_low, node_high = bounds.node()
+            rows = np.concatenate([np.repeat(self.checked, NODE_ROWS),
+                                   np.ones(TERMINAL_ROWS, bool)])
+            points = self.checked.size + len(BRAKING_POINTS)
+            self.low = np.where(rows, np.tile(node_low, points), -np.inf)
+            self.high = np.where(rows, np.tile(node_high, points), np.inf)
         self.Phi_c2, self.G_c2 = self.Phi_c.reshape(-1, NX), self.G_c.reshape(-1, n)
         self.Phi_n2, self.G_n2 = self.Phi_n.reshape(N * NX, NX), self.G_n.reshape(N * NX, n)
         self.Phi_m2, self.G_m2 = self.Phi_m.reshape(N * NX, NX), self.G_m.reshape(N * NX, n)
@@ -375,6 +402,15 @@ class Condensing:
         self.H_fixed = np.einsum("kil,kij->lj", self.G_n * wn, self.G_n)
         self.K_x = np.einsum("kil,kij->lj", self.G_n * wn, self.Phi_n)
         self.H_fixed[np.diag_indices(n)] += np.repeat(steps, NU) * np.tile(weights.u, N)
+        # The change of acceleration, wherever the command will step: from the last sample's
+        # to u_0, and from each interval's to the next (executed, a grid point is a sample
+        # like any other). Without the second, a plan whose accelerations alternate from
+        # interval to interval costs next to nothing (the cues at the midpoints do not see
+        # it), and shifted by one interval at each grid point it flips the command's sign.
+        steps_ = np.zeros((n - NU, n))
+        steps_[:, NU:] += np.eye(n - NU)
+        steps_[:, :-NU] -= np.eye(n - NU)
+        self.H_fixed += weights.jerk * steps_.T @ steps_
         self.H_fixed[np.diag_indices(NU)] += weights.jerk
         self.K_u = np.zeros((n, NU))
         self.K_u[:NU] = -weights.jerk * np.eye(NU)
