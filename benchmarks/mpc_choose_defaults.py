@@ -1,13 +1,23 @@
 """How the MPC's default parameters were chosen: a coordinate search on the training flights.
 
 ``PYTHONPATH=src python benchmarks/mpc_choose_defaults.py --cache DIR [--rounds 2]
-[--start key=value ...]`` cues the AH-1S flight test's training windows
+[--axis-penalty 3] [--heave-gain 0.3 --heave-penalty 3] [--start key=value ...]
+[--fields ...] [--log FILE]`` cues the AH-1S flight test's training windows
 (:data:`mpc_flights.TRAINING`: variants 1 and 2, 110-170 s, the windows the classical tuning
-of ``docs/tuning.md`` trains on; variants 3 and 4 are never looked at here) with
-:class:`~hexamodel.cueing.mpc.MpcCueing` (compiled, ``budget=None``) and minimises the sum of
-their perception-score totals by changing one :class:`MpcParameters` field at a time by the
-factors below, keeping a change only if it lowers the objective with no safety-layer activity
-and every leg within its limits. Prints each trial and the best parameters (a Python dict).
+of ``docs/tuning.md`` trains on; variants 3 and 4 and the lift-off are never looked at here)
+with :class:`~hexamodel.cueing.mpc.MpcCueing` (compiled, ``budget=None``) and minimises
+
+- the sum of their perception-score totals,
+- plus ``--axis-penalty`` times each axis's excess over the default classical washout's
+  normalised error on the same window,
+- plus ``--heave-penalty`` times the shortfall of the OMCT's heave gain (test 6, ``f_z`` to
+  ``f_z``, commanded chain, the shipped amplitudes) below ``--heave-gain`` at each of the
+  frequencies 1-6.3 rad/s (a requirement of the design, not a flight: 0 leaves it out),
+
+by changing one :class:`MpcParameters` field (or one component of a per-axis field) at a time
+by the factors below, keeping a change only if it lowers the objective with no safety-layer
+activity, no fallback and every leg within its limits. Two trials run at once. Prints each
+trial and the best parameters (a Python dict) and, with ``--log``, appends them to a file.
 """
 
 from __future__ import annotations
@@ -24,40 +34,36 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from mpc_flights import TRAINING, flight, judge  # noqa: E402
 
-#: The fields searched and the factors tried on each (multiplicative; tuples scale alike).
+#: The fields searched (``name`` scales all components alike, ``name.i`` one of them) and the
+#: factors tried on each.
 SEARCH = {
-    "prediction_time_force": (0.3, 3.0), "prediction_time_rate": (0.3, 3.0),
-    "weight_rate.2": (0.3, 3.0), "weight_rate.0": (0.3, 3.0), "weight_force.1": (0.3, 3.0),
-    "weight_force.0": (0.3, 3.0), "weight_force.2": (0.3, 3.0), "weight_rate.1": (0.3, 3.0),
+    **{f"weight_force.{i}": (0.3, 3.0) for i in range(3)},
+    **{f"weight_rate.{i}": (0.3, 3.0) for i in range(3)},
+    **{f"prediction_time_force.{i}": (0.3, 3.0) for i in range(3)},
+    **{f"prediction_time_rate.{i}": (0.3, 3.0) for i in range(3)},
     "weight_position": (0.3, 3.0), "weight_velocity": (0.3, 3.0),
     "weight_attitude.2": (0.3, 3.0), "weight_angular_velocity": (0.3, 3.0),
-    "weight_jerk": (0.1, 10.0), "braking_time": (0.6, 1.6),
+    "weight_jerk": (0.3, 3.0), "physical_share": (0.5, 2.0),
 }
+#: The OMCT's heave frequencies judged (indices of ``omct.FREQUENCIES``: 1 to 6.3 rad/s).
+HEAVE_FREQUENCIES = (5, 6, 7, 8, 9)
 
 
-def classical_axes(cache: str, duration: float) -> list[dict]:
+def classical_axes(cache: str) -> list[dict]:
     """The default classical washout's per-axis errors on the training windows."""
     from hexamodel import MotionCueing, Platform
 
     platform, rows = Platform.default(), []
     for _, variant, start, length in TRAINING:
-        motion = flight(variant, start, min(duration, length), Path(cache))
+        motion = flight(variant, start, length, Path(cache))
         result = MotionCueing(platform, dt=motion.step).run(motion.specific_force,
                                                             motion.angular_rate)
         rows.append(judge(platform, motion, result, legs=False)["axes"])
     return rows
 
 
-def objective_of(rows: list[dict], reference: list[dict] | None, penalty: float) -> float:
-    """The sum of the totals, plus ``penalty`` times every axis's excess over ``reference``."""
-    value = sum(r["total"] for r in rows)
-    if reference is not None:
-        value += penalty * sum(max(0.0, r["axes"][a] - ref[a])
-                               for r, ref in zip(rows, reference, strict=True) for a in ref)
-    return value
-
-
-def evaluate(overrides: dict, cache: str, duration: float = 60.0) -> tuple[float, bool, list]:
+def flights(overrides: dict, cache: str) -> tuple[bool, list]:
+    """The training windows cued with ``overrides``: (feasible, rows of ``judge``)."""
     from hexamodel import Platform
     from hexamodel.cueing.mpc import MpcCueing, MpcParameters
 
@@ -66,12 +72,39 @@ def evaluate(overrides: dict, cache: str, duration: float = 60.0) -> tuple[float
     cueing = MpcCueing(platform, dt=0.01, mpc=mpc)
     rows = []
     for _, variant, start, length in TRAINING:
-        motion = flight(variant, start, min(duration, length), Path(cache))
+        motion = flight(variant, start, length, Path(cache))
         cueing.reset()
         result = cueing.run(motion.specific_force, motion.angular_rate)
         rows.append(judge(platform, motion, result))
-    ok = all(r["limited_fraction"] == 0.0 and r["legs_within_limits"] for r in rows)
-    return sum(r["total"] for r in rows), ok, rows
+    ok = all(r["limited_fraction"] == 0.0 and r["fallback"] == 0 and r["legs_within_limits"]
+             for r in rows)
+    return ok, rows
+
+
+def heave_gains(overrides: dict) -> list[float]:
+    """The OMCT's heave gains (test 6) at :data:`HEAVE_FREQUENCIES` with ``overrides``."""
+    from hexamodel import Platform, WashoutParameters
+    from hexamodel.cueing import omct
+    from hexamodel.cueing.mpc import MpcParameters
+
+    mpc = MpcParameters(**dict(overrides, compiled=True, budget=None))
+    options = omct.OmctOptions(chain="commanded", algorithm="mpc", mpc=mpc)
+    result = omct.run_omct(Platform.default(), WashoutParameters(), options=options,
+                           workers=1, tests=(6,), frequencies=HEAVE_FREQUENCIES)
+    row = [i for i, test in enumerate(omct.TESTS) if test.number == 6][0]
+    return [float(result.gain[row, k]) for k in HEAVE_FREQUENCIES]
+
+
+def objective_of(rows: list[dict], reference: list[dict] | None, penalty: float,
+                 gains: list[float] | None, target: float, heave_penalty: float) -> float:
+    """The sum of the totals, plus the axis and heave penalties (module docstring)."""
+    value = sum(r["total"] for r in rows)
+    if reference is not None:
+        value += penalty * sum(max(0.0, r["axes"][a] - ref[a])
+                               for r, ref in zip(rows, reference, strict=True) for a in ref)
+    if gains is not None:
+        value += heave_penalty * sum(max(0.0, target - g) for g in gains)
+    return value
 
 
 def changed(best: dict, defaults, key: str, factor: float) -> dict:
@@ -96,29 +129,55 @@ def main() -> None:
     parser.add_argument("--axis-penalty", type=float, default=0.0,
                         help="add this times each axis's excess over the default classical "
                         "washout's error (same windows) to the objective")
+    parser.add_argument("--heave-gain", type=float, default=0.0,
+                        help="the OMCT heave gain asked for at 1-6.3 rad/s (0: not judged)")
+    parser.add_argument("--heave-penalty", type=float, default=3.0,
+                        help="times the heave gain's shortfall, added to the objective")
     parser.add_argument("--fields", nargs="*", help="search only these (default: all)")
-    parser.add_argument("--duration", type=float, default=60.0,
-                        help="seconds of each training window used (from its start)")
     parser.add_argument("--start", nargs="*", default=[], metavar="KEY=VALUE",
                         help="starting values (Python literals) instead of the defaults")
+    parser.add_argument("--log", type=Path, help="append the trials and the best set here")
     args = parser.parse_args()
     from hexamodel.cueing.mpc import MpcParameters
+
+    def say(text: str) -> None:
+        print(text, flush=True)
+        if args.log is not None:
+            with args.log.open("a", encoding="utf-8") as log:
+                log.write(text + "\n")
 
     best = {key: ast.literal_eval(value) for key, value in
             (item.split("=", 1) for item in args.start)}
     defaults = MpcParameters()
     for _, variant, start, length in TRAINING:
-        flight(variant, start, min(args.duration, length), args.cache)
-    reference = (classical_axes(str(args.cache), args.duration) if args.axis_penalty > 0
-                 else None)
-    _, ok, rows = evaluate(best, str(args.cache), args.duration)
-    objective = objective_of(rows, reference, args.axis_penalty)
-    print(f"start: {objective:.4f} ({'ok' if ok else 'limits'}) {best}", flush=True)
+        flight(variant, start, length, args.cache)
+    reference = classical_axes(str(args.cache)) if args.axis_penalty > 0 else None
+    judged = args.heave_gain > 0
+    cache = str(args.cache)
+
+    def submit(pool, trial):
+        return (pool.submit(flights, trial, cache),
+                pool.submit(heave_gains, trial) if judged else None)
+
+    def outcome(futures):
+        ok, rows = futures[0].result()
+        gains = futures[1].result() if futures[1] is not None else None
+        value = objective_of(rows, reference, args.axis_penalty, gains, args.heave_gain,
+                             args.heave_penalty)
+        totals = " + ".join(f"{r['total']:.4f}" for r in rows)
+        heave = "" if gains is None else " heave " + " ".join(f"{g:.2f}" for g in gains)
+        return value, ok, f"{totals}{heave}"
+
     with ProcessPoolExecutor(max_workers=2) as pool:
+        objective, ok, detail = outcome(submit(pool, best))
+        say(f"start: {objective:.4f} ({'ok' if ok else 'limits'}; {detail}) {best}")
         for round_ in range(args.rounds):
             for field, factors in SEARCH.items():
                 if args.fields and field not in args.fields:
                     continue
+                if field == "physical_share" and best.get(
+                        "tracking", defaults.tracking) != "perceived":
+                    continue  # only perceived tracking has it
                 trials = []
                 for factor in factors:
                     trial = changed(best, defaults, field, factor)
@@ -126,20 +185,18 @@ def main() -> None:
                         dataclasses.replace(defaults, **trial)
                     except ValueError:
                         continue
-                    trials.append((trial, pool.submit(evaluate, trial, str(args.cache),
-                                                      args.duration)))
+                    trials.append((trial, submit(pool, trial)))
                 begin = time.perf_counter()
-                for trial, future in trials:
-                    _, ok, rows = future.result()
-                    value = objective_of(rows, reference, args.axis_penalty)
+                for trial, futures in trials:
+                    value, ok, detail = outcome(futures)
                     mark = ""
                     if ok and value < objective:
                         objective, best, mark = value, trial, "  <- kept"
                     name = field.partition(".")[0]
-                    print(f"round {round_ + 1} {name}={trial[name]!r}: {value:.4f}"
-                          f"{'' if ok else ' (limits)'}{mark}", flush=True)
-                print(f"  ({time.perf_counter() - begin:.0f} s)", flush=True)
-    print(f"\nbest: {objective:.4f}\n{best!r}")
+                    say(f"round {round_ + 1} {name}={trial[name]!r}: {value:.4f}"
+                        f"{'' if ok else ' (limits)'} ({detail}){mark}")
+                say(f"  ({time.perf_counter() - begin:.0f} s)")
+    say(f"\nbest: {objective:.4f}\n{best!r}")
 
 
 if __name__ == "__main__":

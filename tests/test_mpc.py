@@ -122,6 +122,48 @@ def test_aggressive_input_every_solve_feasible_and_the_shifted_plan_feasible_nex
                                (velocity[:-1] + DT * acceleration[:-1])[kept], atol=1e-12)
 
 
+def stroke_end_input(n=300):
+    # Smooth (no step for the command to answer): a heave of 0.4 g back and forth, far beyond
+    # the stroke, with surge, sway, roll, pitch and yaw, all to be reproduced.
+    t = np.arange(n) * DT
+    s = np.clip(t / 0.5, 0.0, 1.0)
+    ramp = s * s * (3.0 - 2.0 * s)
+    force = REST + np.column_stack([3.0 * ramp * np.sin(2.0 * t), 2.0 * ramp**2 * np.cos(1.3 * t),
+                                    -4.0 * ramp * np.tanh(3.0 * np.sin(1.2 * t + 0.3))])
+    rate = np.column_stack([0.2 * ramp * np.sin(1.7 * t), 0.3 * ramp * np.sin(2.5 * t),
+                            0.3 * ramp])
+    return force, rate
+
+
+def test_a_high_heave_weight_at_the_stroke_ends_neither_chatters_nor_needs_the_safety_layer(
+        platform, cache):
+    # Ten times the default heave weight on an input that drives the legs onto their stroke
+    # ends. Before the change of acceleration was costed at the plan's grid points too, the
+    # plan alternated from interval to interval there (the cues at the intervals' middles do
+    # not see that) and the command flipped at every grid point (up to 40 m/s^2 and 40
+    # rad/s^2 from one sample to the next); and before the constraints were checked at
+    # points fixed in time only, the next sample's state, all but fixed by the current one,
+    # asked for any acceleration and still needed the safety layer.
+    force, rate = stroke_end_input()
+    heave = OFFLINE.weight_force[:2] + (10.0 * OFFLINE.weight_force[2],)
+    result = make(platform, cache, FULL, weight_force=heave).run(force, rate)
+    assert not result.fallback.any()
+    classical = MotionCueing(platform, FULL, dt=DT).run(force, rate)
+    assert classical.limited.sum() > 10          # the input is beyond the platform
+    assert not result.limited.any()              # the MPC's command kept the stroke itself
+    absolute = platform.absolute_pose(result.pose)
+    lengths = platform.inverse_kinematics(absolute)
+    room = np.minimum(lengths - platform.actuator.min_length,
+                      platform.actuator.max_length - lengths)
+    margin = FULL.stroke_margin + OFFLINE.backoff
+    assert room.min() > FULL.stroke_margin and room.min() < margin + 1e-3   # at the ends
+    # No chatter: from one sample to the next the acceleration changes by a small part of
+    # its bound (the input has no step to answer).
+    change = np.abs(np.diff(result.acceleration, axis=0)).max(axis=0)
+    bound = np.array(OFFLINE.max_acceleration + OFFLINE.max_angular_acceleration)
+    assert np.all(change <= 0.1 * bound), change
+
+
 def test_sustained_small_force_is_given_by_tilt_at_the_scaled_level(platform, cache):
     # 0.5 m/s^2 forward (body x), half of it to be reproduced, held: a platform of finite
     # stroke can only give it by pitching the cab (gravity through R^T).

@@ -85,7 +85,8 @@ TRACKINGS = ("physical", "perceived")
 _AXES3 = ("weight_force", "weight_rate", "weight_position", "weight_velocity",
           "weight_attitude", "weight_angular_velocity", "weight_acceleration",
           "weight_angular_acceleration", "scale_force", "scale_rate")
-_POSITIVE3 = ("max_acceleration", "max_angular_acceleration")
+_POSITIVE3 = ("max_acceleration", "max_angular_acceleration", "prediction_time_force",
+              "prediction_time_rate")
 
 
 def _three(name: str, value: Any, check: Callable[[str, Any], float]) -> tuple[float, ...]:
@@ -122,8 +123,9 @@ class MpcParameters:
         How the reference is predicted over the horizon: held at today's value, decaying
         toward rest (what a piloted flight allows), or the flight's known future (``run``
         has it; ``step`` takes ``preview=``).
-    prediction_time_force, prediction_time_rate : float
-        ``"decay"``'s time constants for the specific force and the angular rate [s], > 0.
+    prediction_time_force, prediction_time_rate : float or 3 floats
+        ``"decay"``'s time constants for the specific force (x, y, z) and the angular rate
+        (p, q, r) [s], > 0: how long a deviation from rest is expected to last.
     tracking : {"physical", "perceived"}
         Track the cue itself, or the cue as the otoliths and canals perceive it.
     physical_share : float
@@ -167,7 +169,8 @@ class MpcParameters:
     sqp_iterations : int
         Most QPs per sample, >= 1: after each, the plan's constraints are evaluated, and
         another Gauss-Newton step is taken from it while they are violated by more than
-        ``backoff`` (most samples need one: real-time iteration).
+        the margins kept for that (``backoff`` for a leg's length, ``speed_backoff`` of the
+        speed, a milliradian of tilt; most samples need one: real-time iteration).
     trust_region : float
         How far one QP may move each acceleration from the plan it was linearised about, as
         a fraction of ``max_acceleration`` and ``max_angular_acceleration``, > 0: the
@@ -194,8 +197,8 @@ class MpcParameters:
     horizon: int = 12
     step: float = 0.15
     prediction: str = "decay"
-    prediction_time_force: float = 6.0
-    prediction_time_rate: float = 6.0
+    prediction_time_force: float | tuple[float, float, float] = 6.0
+    prediction_time_rate: float | tuple[float, float, float] = 6.0
     tracking: str = "physical"
     physical_share: float = 0.2
     scale_force: float | tuple[float, float, float] = 1.0
@@ -233,8 +236,7 @@ class MpcParameters:
                     or value < least:
                 raise ValueError(f"mpc.{name} must be an integer >= {least}, got {value!r}")
             object.__setattr__(self, name, int(value))
-        for name in ("trust_region", "step", "prediction_time_force", "prediction_time_rate",
-                     "braking_time", "tolerance"):
+        for name in ("trust_region", "step", "braking_time", "tolerance"):
             object.__setattr__(self, name, _validate.positive(f"mpc.{name}",
                                                               getattr(self, name)))
         for name in _AXES3:
@@ -371,7 +373,7 @@ class MpcCueing:
         m = self.mpc
         self._rest = np.array([0.0, 0.0, -platform.gravity, 0.0, 0.0, 0.0])
         self._scale = np.array(m.scale_force + m.scale_rate)
-        self._decay = np.array([m.prediction_time_force] * 3 + [m.prediction_time_rate] * 3)
+        self._decay = np.array(m.prediction_time_force + m.prediction_time_rate)
         self._u_max = np.array(m.max_acceleration + m.max_angular_acceleration)
         self._cue_perception = PerceptionState(dt, perception)
         self._aircraft_perception = PerceptionState(dt, perception)
@@ -407,6 +409,14 @@ class MpcCueing:
             np.array(m.weight_acceleration + m.weight_angular_acceleration),
             m.weight_terminal * np.array(m.weight_position + m.weight_attitude),
             m.weight_jerk)
+        # What a plan's constraints may be off by before another Gauss-Newton step is taken
+        # (the linearisation's error): the backoff [m] for a leg's length, the speed kept in
+        # reserve [m/s] for its speed, a milliradian for the tilt (in its cosine).
+        tilt = math.acos(self._bounds.cos_tilt)
+        node = np.concatenate([np.full(6, max(m.backoff, 1e-6)),
+                               np.full(6, max(actuator.max_velocity * m.speed_backoff, 1e-6)),
+                               [math.cos(tilt) - math.cos(tilt + 1e-3)]])
+        self._tolerance = np.tile(node, problem.checked_points(N) + len(problem.BRAKING_POINTS))
         self._u_bound = np.tile(self._u_max, N)
         self._trust = np.tile(self._u_max * m.trust_region, N)
         self._perception_model = None
@@ -535,7 +545,8 @@ class MpcCueing:
 
     def _linearised(self, condensing, plan: np.ndarray) -> tuple:
         """The stage linearisations about ``plan`` (N, 6) from the current state, and the
-        plan's largest violation of the constraints [their units] (<= 0: feasible)."""
+        plan's largest violation of the constraints as a multiple of what each may be off
+        by (:attr:`_tolerance`; <= 1: close enough, <= 0: feasible)."""
         c, N = condensing, self.mpc.horizon
         x0, flat = self._state, plan.reshape(-1)
         nodes = (c.Phi_c2 @ x0 + c.G_c2 @ flat).reshape(-1, 12)
@@ -543,8 +554,10 @@ class MpcCueing:
         out = self._linearise(mids, plan, nodes)
         values = np.concatenate([out[3].reshape(-1), out[5]])
         end = nodes[N - 1, 6:]
-        violation = max(float(np.max(c.low - values)), float(np.max(values - c.high)),
-                        float(np.max(np.abs(end) - self._end_speed)))
+        excess = np.maximum(c.low - values, values - c.high)
+        violation = max(float(np.max(excess / self._tolerance)),
+                        float(np.max((np.abs(end) - self._end_speed)
+                                     / (self._end_speed * 1e-3))))
         return out, violation
 
     def _qp_data(self, condensing, plan: np.ndarray, linearised: tuple,
@@ -602,7 +615,7 @@ class MpcCueing:
                 break  # a correction failed: the last step's plan stands
             plan = U.reshape(self.mpc.horizon, 6)
             linearised, violation = self._linearised(condensing, plan)
-            if violation <= self.mpc.backoff:
+            if violation <= 1.0:
                 break
         elapsed = time.perf_counter() - start
         budget = self.mpc.budget
