@@ -1,8 +1,8 @@
 """Is the MPC real time at 100 Hz, quiet and with one core kept busy? One run, one table.
 
 ``PYTHONPATH=src python benchmarks/mpc_realtime.py [--duration 60] [--solvers daqp proxqp
-piqp] [--table FILE.md]`` flies JSBSim's AH-1S flight test (variant 3, the autorotation, the
-most demanding of the four, from 110 s) and cues it with
+piqp] [--table FILE.md] [--docs docs/mpc.md]`` flies JSBSim's AH-1S flight test (variant 3,
+the autorotation, the most demanding of the four, from 110 s) and cues it with
 :class:`~hexamodel.cueing.mpc.MpcCueing` (compiled, default parameters and budget, each QP
 solver in turn), first as the machine is, then while a process this script starts keeps one
 core busy (a Python busy loop; killed afterwards). Per solver and condition: the median, 99th
@@ -10,7 +10,10 @@ and 99.9th percentile and the largest of the per-sample solve time (linearisatio
 time the budget limits), the mean wall time of a whole sample (``run`` divided by the
 samples: classical washout, reference, linearisation, QP, safety layer, cues, perception),
 the samples over the budget and the fallback fraction, and the load average when the run
-started. The MPC's own BLAS calls run on one thread (``MpcCueing.run`` limits it).
+started; and the CPU time of a whole sample (``time.process_time``: what it costs whatever
+the load). The MPC's own BLAS calls run on one thread (``MpcCueing.run`` limits it).
+``--docs PAGE.md`` writes the table between the page's ``<!-- begin: mpc_realtime -->`` and
+``<!-- end: mpc_realtime -->`` lines.
 """
 
 from __future__ import annotations
@@ -27,12 +30,14 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
+from docs_block import check_block, replace_block  # noqa: E402
 from mpc_flights import flight  # noqa: E402
 
 from hexamodel import Platform  # noqa: E402
 from hexamodel.cueing.mpc import MpcCueing, MpcParameters  # noqa: E402
 
 BUSY = "while True:\n    pass\n"
+BLOCK = "mpc_realtime"
 
 
 def measure(platform, motion, solver: str) -> dict:
@@ -41,26 +46,29 @@ def measure(platform, motion, solver: str) -> dict:
     cueing.run(motion.specific_force[:200], motion.angular_rate[:200])  # warm caches
     cueing.reset()
     load = os.getloadavg()[0]
-    begin = time.perf_counter()
+    begin, cpu = time.perf_counter(), time.process_time()
     result = cueing.run(motion.specific_force, motion.angular_rate)
     wall = (time.perf_counter() - begin) / motion.time.size
+    cpu = (time.process_time() - cpu) / motion.time.size
     solve = result.solve_time * 1e3
     budget = cueing.mpc.budget * 1e3
     return {"solver": solver, "load": load, "samples": solve.size,
             "median": float(np.median(solve)), "p99": float(np.percentile(solve, 99)),
             "p999": float(np.percentile(solve, 99.9)), "max": float(solve.max()),
-            "sample": wall * 1e3, "over": int(np.sum(solve > budget)),
+            "sample": wall * 1e3, "cpu": cpu * 1e3, "over": int(np.sum(solve > budget)),
             "fallback": float(np.mean(result.fallback)), "budget": budget}
 
 
 def table(rows) -> str:
     lines = ["| condition | solver | load average | samples | median [ms] | 99th [ms] | "
-             "99.9th [ms] | max [ms] | whole sample, mean [ms] | over budget | fallback |",
-             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "99.9th [ms] | max [ms] | whole sample, mean [ms] | whole sample, CPU [ms] | "
+             "over budget | fallback |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for row in rows:
         lines.append(f"| {row['condition']} | {row['solver']} | {row['load']:.1f} | "
                      f"{row['samples']} | {row['median']:.2f} | {row['p99']:.2f} | "
                      f"{row['p999']:.2f} | {row['max']:.2f} | {row['sample']:.2f} | "
+                     f"{row['cpu']:.2f} | "
                      f"{row['over']} | {100 * row['fallback']:.2f} % |")
     return "\n".join(lines)
 
@@ -71,7 +79,10 @@ def main() -> None:
     parser.add_argument("--solvers", nargs="+", default=["daqp", "proxqp", "piqp"])
     parser.add_argument("--cache", type=Path, help="keep the flown flight here")
     parser.add_argument("--table", type=Path, help="write the markdown table here")
+    parser.add_argument("--docs", type=Path, help="write the table into this page's block")
     args = parser.parse_args()
+    if args.docs is not None:
+        check_block(args.docs, BLOCK)
     platform = Platform.default()
     motion = flight(3, 110.0, args.duration, args.cache)
     MpcCueing(platform, dt=motion.step, mpc=MpcParameters(compiled=True))  # compile once
@@ -96,6 +107,9 @@ def main() -> None:
     print("\n" + text)
     if args.table is not None:
         args.table.write_text(text + "\n", encoding="utf-8")
+    if args.docs is not None:
+        replace_block(args.docs, BLOCK, text)
+        print(f"table: {args.docs}")
 
 
 if __name__ == "__main__":

@@ -12,14 +12,16 @@ default platform with
 - the MPC with its default parameters (``prediction="decay"``: what a piloted flight allows),
   compiled, ``budget=None`` (every solve used, so the numbers do not depend on the load);
 - the MPC with ``prediction="preview"``: the recorded flight's future known, the upper bound;
-- the MPC piloted with ``tracking="perceived"``: the perceived cue tracked instead of the
-  physical one, the other parameters the same.
+- both again with ``tracking="perceived"``: the perceived cue tracked instead of the physical
+  one, with ``--perceived FIELD=VALUE ...`` (that mode's own weights) on top of the rest.
 
 Per window and cueing: the perception score's total and per-axis normalised errors, the
 perceived-``f_z`` correlation, the safety layer's activity, the fallbacks and the legs' largest
 stroke, speed and force usage along the commanded motion (``hexamodel.simulate``; 1 = at the
-limit). Then the held-out sums and the targets of ``docs/mpc.md``. Needs jsbsim, casadi,
-daqp, gcc, optuna and Dask (for the tuning) and matplotlib (``--png``).
+limit). Then the held-out sums and the targets of ``docs/mpc.md``; ``--docs PAGE.md`` writes
+them between the page's ``<!-- begin: mpc_scores -->`` and ``<!-- end: mpc_scores -->``
+lines. Needs jsbsim, casadi, daqp, gcc, optuna and Dask (for the tuning) and matplotlib
+(``--png``).
 """
 
 from __future__ import annotations
@@ -34,12 +36,15 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
+from docs_block import check_block, replace_block  # noqa: E402
 from mpc_flights import HELD_OUT, TRAINING, flight, judge  # noqa: E402
 
 from hexamodel.cueing.perception import AXES  # noqa: E402
 
 CUEINGS = ("classical, default", "classical, tuned", "MPC, piloted (decay)",
-           "MPC, preview", "MPC, piloted, perceived tracking")
+           "MPC, preview", "MPC, piloted, perceived tracking", "MPC, preview, perceived tracking")
+MPCS = CUEINGS[2:]
+BLOCK = "mpc_scores"
 
 
 def tune(directory: Path) -> Path:
@@ -57,8 +62,9 @@ def tune(directory: Path) -> Path:
     return tuned
 
 
-def cue_window(window, tuned: str, cache: str, overrides: dict | None = None) -> list[dict]:
-    """All four cueings of one window: rows of :func:`mpc_flights.judge`."""
+def cue_window(window, tuned: str, cache: str, overrides: dict | None = None,
+               perceived: dict | None = None) -> list[dict]:
+    """All the cueings of one window: rows of :func:`mpc_flights.judge`."""
     from hexamodel import MotionCueing, Platform, WashoutParameters
     from hexamodel.cueing.mpc import MpcCueing, MpcParameters
 
@@ -73,9 +79,12 @@ def cue_window(window, tuned: str, cache: str, overrides: dict | None = None) ->
                        else WashoutParameters.from_file(tuned))
             result = MotionCueing(platform, washout, dt=motion.step).run(force, rate)
         else:
-            prediction = "preview" if cueing.endswith("preview") else "decay"
+            prediction = "preview" if "preview" in cueing else "decay"
             tracking = "perceived" if cueing.endswith("perceived tracking") else "physical"
-            mpc = MpcParameters(**dict(overrides or {}, compiled=True, budget=None,
+            fields = dict(overrides or {})
+            if tracking == "perceived":
+                fields.update(perceived or {})
+            mpc = MpcParameters(**dict(fields, compiled=True, budget=None,
                                        prediction=prediction, tracking=tracking))
             result = MpcCueing(platform, dt=motion.step, mpc=mpc).run(force, rate)
         rows.append(dict(judge(platform, motion, result), window=name, cueing=cueing,
@@ -83,10 +92,31 @@ def cue_window(window, tuned: str, cache: str, overrides: dict | None = None) ->
     return rows
 
 
+HEADER = ("| total | f_x | f_y | f_z | p | q | r | corr. f_z | safety layer | fallback | "
+          "stroke | speed | force |")
+RULE = "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+
+
 def table(rows: list[dict]) -> str:
-    lines = ["| window | cueing | total | f_x | f_y | f_z | p | q | r | corr. f_z | "
-             "safety layer | fallback | stroke | speed | force |",
-             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    """The sums over the training and over the held-out windows (usage and safety layer:
+    the largest), then every window."""
+    lines = ["| windows | cueing " + HEADER, "|---|---" + RULE]
+    for held in (False, True):
+        tuned = sum(r["total"] for r in rows
+                    if r["cueing"] == "classical, tuned" and r["held_out"] == held)
+        for cueing in CUEINGS:
+            mine = [r for r in rows if r["cueing"] == cueing and r["held_out"] == held]
+            total = sum(r["total"] for r in mine)
+            axes = " | ".join(f"{sum(r['axes'][a] for r in mine):.3f}" for a in AXES)
+            usage = [max(r["usage"][k] for r in mine) for k in ("stroke", "speed", "force")]
+            limited = 100 * max(r["limited_fraction"] for r in mine)
+            change = "" if cueing.startswith("classical") else \
+                f" ({100 * (total / tuned - 1):+.1f} %)"
+            lines.append(f"| {'held out' if held else 'training'} | {cueing} | "
+                         f"**{total:.4f}**{change} | {axes} | | {limited:.2f} % | "
+                         f"{sum(r['fallback'] for r in mine)} | "
+                         + " | ".join(f"{x:.2f}" for x in usage) + " |")
+    lines += ["", "| window | cueing " + HEADER, "|---|---" + RULE]
     for row in rows:
         u = row["usage"]
         axes = " | ".join(f"{row['axes'][a]:.3f}" for a in AXES)
@@ -95,17 +125,6 @@ def table(rows: list[dict]) -> str:
                      f"{row['correlation']['f_z']:.2f} | {100 * row['limited_fraction']:.2f} % "
                      f"| {row['fallback']} | {u['stroke']:.2f} | {u['speed']:.2f} | "
                      f"{u['force']:.2f} |")
-    for held in (False, True):
-        for cueing in CUEINGS:
-            mine = [r for r in rows if r["cueing"] == cueing and r["held_out"] == held]
-            total = sum(r["total"] for r in mine)
-            axes = " | ".join(f"{sum(r['axes'][a] for r in mine):.3f}" for a in AXES)
-            usage = [max(r["usage"][k] for r in mine) for k in ("stroke", "speed", "force")]
-            limited = 100 * max(r["limited_fraction"] for r in mine)
-            lines.append(f"| sum, {'held out' if held else 'training'} (usage: max) | "
-                         f"{cueing} | **{total:.4f}** | {axes} | | {limited:.2f} % | "
-                         f"{sum(r['fallback'] for r in mine)} | "
-                         + " | ".join(f"{x:.2f}" for x in usage) + " |")
     return "\n".join(lines)
 
 
@@ -118,7 +137,7 @@ def targets(rows: list[dict]) -> str:
 
     lines = []
     tuned = sum(r["total"] for r in of("classical, tuned"))
-    for cueing in ("MPC, piloted (decay)", "MPC, preview", "MPC, piloted, perceived tracking"):
+    for cueing in MPCS:
         mpc = of(cueing)
         total = sum(r["total"] for r in mpc)
         change = 100 * (total / tuned - 1)
@@ -148,11 +167,16 @@ def main() -> None:
                         help="the flown windows are kept here")
     parser.add_argument("--mpc", nargs="*", default=[], metavar="FIELD=VALUE",
                         help="MpcParameters fields (Python literals) instead of the defaults")
+    parser.add_argument("--perceived", nargs="*", default=[], metavar="FIELD=VALUE",
+                        help="more MpcParameters fields for the perceived-tracking rows")
     parser.add_argument("--table", type=Path)
+    parser.add_argument("--docs", type=Path, help="write the tables into this page's block")
     parser.add_argument("--json", type=Path)
     parser.add_argument("--png", type=Path, help="perceived signals of the first held-out "
                         "window")
     args = parser.parse_args()
+    if args.docs is not None:
+        check_block(args.docs, BLOCK)
     tuned = tune(args.tuned)
     windows = TRAINING + HELD_OUT
     for _, variant, start, duration in windows:
@@ -161,9 +185,11 @@ def main() -> None:
 
     overrides = {key: ast.literal_eval(value) for key, value in
                  (item.split("=", 1) for item in args.mpc)}
+    perceived = {key: ast.literal_eval(value) for key, value in
+                 (item.split("=", 1) for item in args.perceived)}
     with ProcessPoolExecutor(max_workers=2) as pool:
-        futures = [pool.submit(cue_window, w, str(tuned), str(args.cache), overrides)
-                   for w in windows]
+        futures = [pool.submit(cue_window, w, str(tuned), str(args.cache), overrides,
+                               perceived) for w in windows]
         rows = []
         for window, future in zip(windows, futures, strict=True):
             rows += future.result()
@@ -173,6 +199,9 @@ def main() -> None:
     print("\n" + text)
     if args.table is not None:
         args.table.write_text(text + "\n", encoding="utf-8")
+    if args.docs is not None:
+        replace_block(args.docs, BLOCK, text)
+        print(f"tables: {args.docs}")
     if args.json is not None:
         args.json.write_text(json.dumps(rows, indent=1), encoding="utf-8")
     if args.png is not None:
