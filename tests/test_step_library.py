@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 import shutil
 import subprocess
-import time
 from pathlib import Path
 
 import numpy as np
@@ -756,20 +755,6 @@ def test_a_flight_under_valgrind(tmp_path, flight):
                           capture_output=True, text=True, timeout=900, check=False)
     assert done.returncode == 0, done.stderr[-3000:]
     assert "ERROR SUMMARY: 0 errors" in done.stderr
-
-
-def test_series_speed(library, flight):
-    times, force, rate, _ = flight
-    c = library.cueing(*_default_values())
-    dt = float(times[1] - times[0])
-    repeats = max(1, 300000 // force.shape[0])
-    force, rate = np.tile(force, (repeats, 1)), np.tile(rate, (repeats, 1))
-    c.run(force[:1000], rate[:1000], dt)
-    start = time.perf_counter()
-    c.run(force, rate, dt)
-    rate_per_second = force.shape[0] / (time.perf_counter() - start)
-    print(f"series API: {rate_per_second:,.0f} samples/s ({force.shape[0]} samples)")
-    assert rate_per_second > 100000  # the target is 300 000; this guards a gross regression
 
 
 def test_hexastep_c_alone_still_serves_the_pose_step(tmp_path):

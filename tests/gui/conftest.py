@@ -12,10 +12,10 @@ import os
 import shutil
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
+from fmu_support import skip_or_fail
 
 os.environ["QT_QPA_PLATFORM"] = "offscreen"
 ROOT = Path(__file__).resolve().parents[2]
@@ -26,6 +26,35 @@ for folder in (ROOT / "gui", ROOT / "src"):
 pytest.importorskip("PySide6", reason="the GUI extra (PySide6) is not installed")
 pytest.importorskip("pyqtgraph", reason="the GUI extra (pyqtgraph) is not installed")
 pytest.importorskip("pytestqt", reason="pytest-qt is not installed")
+
+
+@pytest.fixture(scope="session", autouse=True)
+def mpc_cache(tmp_path_factory):
+    """The compiled MPC's libraries of these tests: not the user's cache, but one for the
+    run, shared by pytest-xdist's workers (the core writes a library under a temporary name
+    and renames it, so workers building the same one at once are safe); child processes
+    inherit it."""
+    base = tmp_path_factory.getbasetemp()
+    folder = (base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base) / "mpc-cache"
+    before = os.environ.get("HEXAMODEL_CACHE")
+    os.environ["HEXAMODEL_CACHE"] = str(folder)
+    yield folder
+    if before is None:
+        del os.environ["HEXAMODEL_CACHE"]
+    else:
+        os.environ["HEXAMODEL_CACHE"] = before
+
+
+def require(module: str, extra: str) -> None:
+    """Skip the test without ``module`` (the ``extra``), but fail on CI (``CI=true``), where
+    every extra is installed."""
+    from importlib.util import find_spec
+
+    if find_spec(module) is None:
+        reason = f"{module} is not installed (pip install 'hexamodel[{extra}]')"
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"CI=true, but {reason}")
+        pytest.skip(reason)
 
 
 @pytest.fixture
@@ -76,22 +105,21 @@ def xvfb_display():
     """A display of an ``Xvfb`` started for the tests (skips if there is no Xvfb)."""
     binary = shutil.which("Xvfb")
     if binary is None:
-        pytest.skip("no Xvfb on this machine: the OpenGL view cannot be tested "
-                    "(apt-get install xvfb libgl1-mesa-dri)")
-    number = next(n for n in range(90, 200)
-                  if not Path(f"/tmp/.X{n}-lock").exists()
-                  and not Path(f"/tmp/.X11-unix/X{n}").exists())
+        skip_or_fail("no Xvfb on this machine: the OpenGL view cannot be tested "
+                     "(apt-get install xvfb libgl1-mesa-dri)")
+    # Xvfb picks a free display itself and writes its number to the pipe when it is ready
+    # (-displayfd): no race with another worker or run choosing the same number.
+    read, write = os.pipe()
     server = subprocess.Popen(
-        [binary, f":{number}", "-screen", "0", "1920x1200x24", "-nolisten", "tcp"],
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    socket = Path(f"/tmp/.X11-unix/X{number}")
-    deadline = time.monotonic() + 10.0
-    while not socket.exists() and server.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.05)
-    if not socket.exists():
+        [binary, "-displayfd", str(write), "-screen", "0", "1920x1200x24", "-nolisten", "tcp"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, pass_fds=(write,))
+    os.close(write)
+    with os.fdopen(read) as answer:  # at EOF (Xvfb died) it is empty
+        number = answer.readline().strip()
+    if not number.isdigit():
         server.kill()
         server.wait()
-        pytest.skip(f"Xvfb did not start on display :{number}")
+        skip_or_fail("Xvfb did not start")
     yield f":{number}"
     server.terminate()
     server.wait(timeout=10)

@@ -6,7 +6,6 @@ import argparse
 import contextlib
 import csv
 import html
-import importlib.util
 import json
 from collections.abc import Iterator
 from pathlib import Path
@@ -38,6 +37,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--frequencies", type=int, nargs="+", metavar="K",
                         help="run only these frequency indices 0 .. 11 (omega = "
                         "10**(0.2 K - 1) rad/s); the others are left empty")
+    parser.add_argument("--tests", type=int, nargs="+", metavar="N",
+                        help="run only these tests 1 .. 10; the others are left empty")
     parser.add_argument("--scale", type=float, default=1.0, metavar="S",
                         help="multiply every input amplitude (default 1)")
     parser.add_argument("--amplitudes", type=Path, metavar="FILE.csv",
@@ -49,7 +50,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     common.add_cluster_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--out", type=Path, metavar="DIR",
-                        help="write omct.json, omct.csv, omct.png and omct.html there")
+                        help="write omct.json, omct.csv, omct.png and omct.html there (a new "
+                        "folder, or an empty one)")
+    common.add_output_arguments(parser)
     parser.add_argument("--derive-amplitudes", type=Path, metavar="FILE.csv",
                         help="instead: derive an amplitude table for this platform and "
                         "washout by the documented rule and write it")
@@ -145,13 +148,9 @@ def runs_where(args: argparse.Namespace) -> Iterator[tuple[object | None, int]]:
     """``(mapper, workers)`` for :func:`hexamodel.cueing.omct.run_omct`: this process for
     ``--workers 1`` (no Dask), else a Dask cluster (``--scheduler`` or a local one of
     ``--workers`` processes), closed on exit. A missing Dask is one line naming its extra."""
-    common.check_workers(args)
     if args.scheduler is None and args.workers == 1:
         yield None, 1
         return
-    if importlib.util.find_spec("distributed") is None:
-        raise ValueError("--workers N > 1 and --scheduler need Dask, which is not installed: "
-                         "pip install 'hexamodel[dask]' (or --workers 1: in this process)")
     from hexamodel.analysis.cluster import client_mapper
 
     with common.open_cluster(args) as client:
@@ -163,18 +162,23 @@ def run(args: argparse.Namespace) -> int:
     from hexamodel.cueing import omct
     from hexamodel.model.washout_parameters import WashoutParameters
 
+    common.check_workers(args)
+    if args.algorithm == "mpc":  # here, not in each worker process
+        common.require("mpc", purpose="--algorithm mpc")
+    if args.scheduler is not None or args.workers > 1:
+        common.require("dask", purpose="--workers N > 1 or --scheduler (or --workers 1: in "
+                       "this process)")
     platform = load_config(args)
     parameters = (WashoutParameters() if args.config is None
                   else WashoutParameters.from_file(args.config))
+    outputs = common.Outputs()
     if args.derive_amplitudes is not None:
-        if not args.derive_amplitudes.parent.is_dir():
-            raise ValueError(f"--derive-amplitudes: no such directory: "
-                             f"{args.derive_amplitudes.parent}")
-        with runs_where(args) as (mapper, _), ProgressBar("amplitudes") as bar:
+        derived = outputs.file(args.derive_amplitudes, "--derive-amplitudes")
+        with outputs, runs_where(args) as (mapper, _), ProgressBar("amplitudes") as bar:
             table = omct.derive_amplitudes(platform, parameters, progress=bar, mapper=mapper)
-        omct.write_amplitudes(args.derive_amplitudes, table,
-                              f"Computed for {args.config or 'Platform.default()'} and its "
-                              f"washout.")
+            omct.write_amplitudes(derived, table,
+                                  f"Computed for {args.config or 'Platform.default()'} and "
+                                  f"its washout.")
         print(f"amplitudes: {args.derive_amplitudes}")
         return 0
     if not args.scale > 0:
@@ -189,28 +193,45 @@ def run(args: argparse.Namespace) -> int:
     if frequencies is not None and not all(0 <= k < len(omct.FREQUENCIES)
                                            for k in frequencies):
         raise ValueError(f"--frequencies: indices 0 to 11, got {list(frequencies)}")
+    if args.tests is not None and not set(args.tests) <= {test.number for test in omct.TESTS}:
+        raise ValueError(f"--tests: numbers 1 to {len(omct.TESTS)}, got {args.tests}")
+    report = None
+    if args.out is not None:
+        report = outputs.folder(args.out, "--out", overwrite=args.overwrite)
+        common.require("fmu", "matplotlib", purpose="--out (omct.png)")
+    with outputs:
+        report_omct(args, platform, parameters, amplitudes, regions, options, frequencies,
+                    report)
+    if args.out is not None and not args.json:
+        print(f"report: {args.out / 'omct.html'}")
+    return 0
+
+
+def report_omct(args: argparse.Namespace, platform, parameters, amplitudes, regions, options,
+                frequencies, report: Path | None) -> None:
+    """Run the OMCT, print it, and write the report into ``report`` (staged)."""
+    from hexamodel.cli.progress import ProgressBar
+    from hexamodel.cueing import omct
+
     with runs_where(args) as (mapper, workers), \
             ProgressBar(f"omct ({args.chain}, {args.algorithm})") as bar:
         result = omct.run_omct(platform, parameters, amplitudes, options, workers=workers,
-                               progress=bar, frequencies=frequencies, mapper=mapper)
+                               progress=bar, frequencies=frequencies, mapper=mapper,
+                               tests=None if args.tests is None else tuple(args.tests))
     data = result.to_dict()
     if args.json:
         print(json.dumps(data))
     else:
         print("\n".join(table_lines(result)))
-    if args.out is not None:
+    if report is not None:
         from hexamodel.plotting.omct import omct_figure
 
-        args.out.mkdir(parents=True, exist_ok=True)
-        (args.out / "omct.json").write_text(json.dumps(data, indent=1), encoding="utf-8")
-        write_csv(args.out / "omct.csv", result)
+        (report / "omct.json").write_text(json.dumps(data, indent=1), encoding="utf-8")
+        write_csv(report / "omct.csv", result)
         source = (str(args.amplitudes) if args.amplitudes else "the shipped table "
                   "(this project's rule, not ICAO's)")
         title = (f"OMCT, {args.chain} chain, {args.algorithm} cueing | amplitudes x "
                  f"{args.scale:g}: {source}")
         omct_figure(result, regions, title=title.split(" | ")[0]).savefig(
-            args.out / "omct.png", dpi=80)
-        write_html(args.out / "omct.html", result, regions, title)
-        if not args.json:
-            print(f"report: {args.out / 'omct.html'}")
-    return 0
+            report / "omct.png", dpi=80)
+        write_html(report / "omct.html", result, regions, title)
