@@ -56,12 +56,19 @@ ALGORITHMS = (
      "meanwhile"),
 )
 _MPC = MpcParameters()
+
+
+def _seconds(values: tuple[float, ...]) -> str:
+    """Per-axis time constants as text: one number when the axes share it."""
+    return f"{values[0]:g}" if len(set(values)) == 1 else ", ".join(f"{v:g}" for v in values)
+
+
 #: The MPC's predictions of the aircraft's motion over its horizon: (shown, value, tooltip).
 PREDICTIONS = (
     ("decay (piloted)", "decay", "The MPC assumes the aircraft's motion fades from what it "
-     f"is now back to rest (time constants {_MPC.prediction_time_force:g} s for the specific "
-     f"force, {_MPC.prediction_time_rate:g} s for the rates): all a live, piloted flight "
-     "allows"),
+     f"is now back to rest (time constants {_seconds(_MPC.prediction_time_force)} s for the "
+     f"specific force, {_seconds(_MPC.prediction_time_rate)} s for the rates): all a live, "
+     "piloted flight allows"),
     ("hold (piloted)", "hold", "The MPC assumes the aircraft's motion stays what it is now "
      "over the whole horizon"),
     ("preview (recorded)", "preview", "The MPC knows the recorded flight's future: the best "
