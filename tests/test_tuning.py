@@ -377,10 +377,19 @@ def test_the_mpc_variables_are_named_after_its_parameters(tmp_path):
             f"{name}[{k}]" for k in range(3)]
     # A per-axis field whose start has unequal components is tuned by component.
     uneven = tuning.default_variables(algorithm="mpc",
-                                      mpc=MpcParameters(weight_rate=(20.0, 20.0, 200.0)))
-    rates = [(v.name, v.low, v.high) for v in uneven if v.name.startswith("mpc.weight_rate")]
-    assert rates == [("mpc.weight_rate[0]", 2.0, 200.0), ("mpc.weight_rate[1]", 2.0, 200.0),
-                     ("mpc.weight_rate[2]", 2.0, 200.0)]
+                                      mpc=MpcParameters(weight_position=(0.6, 0.6, 2.0)))
+    low, high = tuning.MPC_BOUNDS["mpc.weight_position"]
+    rates = [(v.name, v.low, v.high) for v in uneven
+             if v.name.startswith("mpc.weight_position")]
+    assert rates == [(f"mpc.weight_position[{k}]", low, high) for k in range(3)]
+    # The MPC's own parameters only: its reference's scales are its own, not the washout's
+    # gains; one weight (the surge force's) stays fixed, the others being relative to it.
+    assert all(v.name.startswith("mpc.") for v in variables)
+    assert {"mpc.scale_force", "mpc.scale_rate", "mpc.prediction_time_force",
+            "mpc.prediction_time_rate"} <= set(names)
+    assert "mpc.weight_force" not in names and "mpc.weight_force[0]" not in names
+    by_name = {v.name: v for v in variables}
+    assert by_name["mpc.prediction_time_force"].log and not by_name["mpc.scale_force"].log
     start = MpcParameters(budget=None)
     x = {v.name: v.high for v in variables if v.name.startswith("mpc.")}
     changed = tuning.mpc_parameters(x, start)
@@ -457,8 +466,9 @@ def test_the_mpc_is_tuned_on_dask_from_the_command_line(flights, tmp_path, capsy
     assert tuning.mpc_values(tuned, [n for n in by_name if n.startswith("mpc.")]) == {
         n: v for n, v in by_name.items() if n.startswith("mpc.")}
     assert tuned.budget == MpcParameters().budget       # a real-time budget for cueing
-    tuned_washout = WashoutParameters.from_file(out / "tuned.toml")
-    assert tuned_washout.gain_x == by_name["washout.gain_x"]
+    # Only the MPC's own parameters are tuned: the washout (its fallback) is the start's.
+    assert not any(name.startswith("washout.") for name in by_name)
+    assert WashoutParameters.from_file(out / "tuned.toml") == WashoutParameters()
     assert ",fallback," in (out / "comparison.csv").read_text()
 
 

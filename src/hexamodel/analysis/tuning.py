@@ -119,9 +119,10 @@ STUDY_FILE = "study.db"
 
 
 def _log_scale(name: str) -> bool:
-    """Frequencies (breaks, returns) and the MPC's weights are searched on a log scale, the
-    rest linearly."""
-    return bool(re.match(r"washout\.(break_|return_|tilt_break$)|mpc\.weight_", name))
+    """Frequencies (breaks, returns), the MPC's weights and its prediction time constants are
+    searched on a log scale, the rest linearly."""
+    return bool(re.match(r"washout\.(break_|return_|tilt_break$)|mpc\.(weight_|prediction_time_)",
+                         name))
 
 
 # -- the MPC's parameters by name ----------------------------------------------------------
@@ -262,7 +263,8 @@ class TuningVariable:
     Attributes
     ----------
     log : bool
-        Searched on a log scale (the filters' break frequencies, the MPC's weights).
+        Searched on a log scale (the filters' break frequencies, the MPC's weights and
+        prediction time constants).
     """
 
     name: str
@@ -323,18 +325,27 @@ DEFAULT_BOUNDS: dict[str, tuple[float, float]] = {
 }
 
 #: The MPC's default free parameters: name and bounds (widened to hold the starting value),
-#: the one table to extend. The weights are relative to the specific force's (which stays
-#: 1: scaling every weight alike changes nothing), a decade either side of the defaults; the
-#: attitude's roll and pitch weights stay 0 (the cab free to tilt). The washout's gains are
-#: the scales of the MPC's reference (the aircraft's motion times ``washout.gain_*``).
+#: the one table to extend: the MPC's own weights, prediction time constants and reference
+#: scales, a decade or so either side of the defaults. The surge force's weight stays as it
+#: is (scaling every weight alike changes nothing: the others are relative to it); the
+#: attitude's roll and pitch weights stay 0 (the cab free to tilt); the heave weight's upper
+#: bound is ten times the default (more was unstable at the stroke ends before the
+#: formulation's fixes).
 MPC_BOUNDS: dict[str, tuple[float, float]] = {
-    "mpc.weight_rate": (2.0, 200.0),
-    "mpc.weight_position": (0.02, 2.0),
-    "mpc.weight_velocity": (0.005, 0.5),
-    "mpc.weight_attitude[2]": (0.2, 20.0),
-    "mpc.weight_angular_velocity": (0.005, 0.5),
-    "mpc.weight_terminal": (0.1, 10.0),
-    **{f"washout.gain_{axis}": (0.1, 1.0) for axis in ("x", "y", "z", "roll", "pitch", "yaw")},
+    "mpc.weight_force[1]": (0.1, 10.0),
+    "mpc.weight_force[2]": (0.03, 3.0),
+    "mpc.weight_rate[0]": (20.0, 2000.0),
+    "mpc.weight_rate[1]": (2.0, 200.0),
+    "mpc.weight_rate[2]": (60.0, 6000.0),
+    "mpc.weight_position": (0.06, 6.0),
+    "mpc.weight_velocity": (0.015, 1.5),
+    "mpc.weight_attitude[2]": (0.06, 6.0),
+    "mpc.weight_angular_velocity": (0.015, 1.5),
+    "mpc.weight_jerk": (1e-4, 0.1),
+    "mpc.prediction_time_force": (0.5, 20.0),
+    "mpc.prediction_time_rate": (0.5, 30.0),
+    "mpc.scale_force": (0.5, 1.0),
+    "mpc.scale_rate": (0.5, 1.0),
 }
 
 

@@ -45,7 +45,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         "limit (docs/tuning.md)")
     parser.add_argument("--algorithm", choices=("classical", "mpc"), default="classical",
                         help="the cueing tuned: classical (the washout's parameters) or mpc "
-                        "(the MPC's weights and the washout gains that scale its reference, "
+                        "(the MPC's weights, prediction times and reference scales, "
                         "mpc.<field> in --variables; needs casadi: pip install "
                         "'hexamodel[mpc]'; writes DIR/mpc.toml) (default: classical)")
     parser.add_argument("--budget", type=float, metavar="S",
