@@ -5,6 +5,8 @@
 :class:`~hexamodel.cueing.pipeline.CueingResult` with more fields (``fallback``,
 ``solve_time``, ``iterations``, ``blend``). CasADi (``pip install "hexamodel[mpc]"``) is
 imported only when an :class:`MpcCueing` is built (by :mod:`hexamodel.cueing.mpc_problem`).
+Its parameters are :class:`~hexamodel.cueing.mpc_parameters.MpcParameters`, its results
+:mod:`hexamodel.cueing.mpc_result`'s (both importable from here too).
 
 **Model.** The pose relative to neutral ``q = [x, y, z, roll, pitch, yaw]`` is a double
 integrator whose Euler-angle acceleration ``u = q''`` is the control, held over each interval;
@@ -59,7 +61,6 @@ import math
 import os
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -67,8 +68,9 @@ import numpy as np
 
 from hexamodel import _validate
 from hexamodel.cueing.cues import pilot_cues
-from hexamodel.cueing.mpc_qp import QP_SOLVERS
-from hexamodel.cueing.mpc_reference import PREDICTIONS, PerceptionState, predict
+from hexamodel.cueing.mpc_parameters import SOLVERS, TRACKINGS, MpcParameters
+from hexamodel.cueing.mpc_reference import PerceptionState, predict
+from hexamodel.cueing.mpc_result import MpcPlan, MpcResult, stack_results
 from hexamodel.cueing.pipeline import CueingResult, MotionCueing
 from hexamodel.cueing.safety import limit_command
 from hexamodel.cueing.washout import WashoutOutput
@@ -78,244 +80,8 @@ if TYPE_CHECKING:
     from hexamodel.cueing.perception import PerceptionParameters
     from hexamodel.model.platform import Platform
 
-#: QP solvers :class:`MpcParameters` accepts (:mod:`hexamodel.cueing.mpc_qp`).
-SOLVERS = QP_SOLVERS
-#: What the cost tracks.
-TRACKINGS = ("physical", "perceived")
-_AXES3 = ("weight_force", "weight_rate", "weight_position", "weight_velocity",
-          "weight_attitude", "weight_angular_velocity", "weight_acceleration",
-          "weight_angular_acceleration", "scale_force", "scale_rate")
-_POSITIVE3 = ("max_acceleration", "max_angular_acceleration", "prediction_time_force",
-              "prediction_time_rate")
-
-
-def _three(name: str, value: Any, check: Callable[[str, Any], float]) -> tuple[float, ...]:
-    """Three numbers from a number or a sequence of three, each checked."""
-    values = [value] * 3 if np.ndim(value) == 0 else list(value)
-    if len(values) != 3:
-        raise ValueError(f"mpc.{name} must be a number or three numbers, got {value!r}")
-    return tuple(check(f"mpc.{name}", v) for v in values)
-
-
-def _choice(name: str, value: Any, choices: tuple[str, ...]) -> str:
-    if value not in choices:
-        raise ValueError(f"mpc.{name} must be one of {choices}, got {value!r}")
-    return value
-
-
-@dataclass(frozen=True)
-class MpcParameters:
-    """Horizon, reference, weights, limits, solver and watchdog of :class:`MpcCueing`.
-
-    Weights are per axis (a number applies to all three), on quantities integrated over the
-    horizon, so they do not depend on its sampling. Every field is a number, a tuple of
-    three numbers, a string or a flag, so a search can vary them by name
-    (``mpc.weight_force``).
-
-    Parameters
-    ----------
-    horizon : int
-        Intervals ``N`` of the horizon, >= 2.
-    step : float
-        Length of the intervals [s], > 0, rounded to whole samples (at least one); the first
-        interval runs from now to the next point of that grid.
-    prediction : {"hold", "decay", "preview"}
-        How the reference is predicted over the horizon: held at today's value, decaying
-        toward rest (what a piloted flight allows), or the flight's known future (``run``
-        has it; ``step`` takes ``preview=``).
-    prediction_time_force, prediction_time_rate : float or 3 floats
-        ``"decay"``'s time constants for the specific force (x, y, z) and the angular rate
-        (p, q, r) [s], > 0: how long a deviation from rest is expected to last.
-    tracking : {"physical", "perceived"}
-        Track the cue itself, or the cue as the otoliths and canals perceive it.
-    physical_share : float
-        ``"perceived"``: the share, in [0, 1], of the cost that tracks the physical cue (the
-        rest tracks the perceived one). Some is needed: the otoliths are a low-pass, and a
-        cost on the perceived cue alone lets the plan chatter between its intervals.
-    scale_force, scale_rate : float or 3 floats
-        The reference: the aircraft's specific force beyond gravity and its body rates times
-        these [1], >= 0.
-    weight_force, weight_rate : float or 3 floats
-        Error of the (perceived) specific force x, y, z [1/(m/s²)² s] and angular rate
-        p, q, r [1/(rad/s)² s], aircraft body axes.
-    weight_position, weight_velocity : float or 3 floats
-        Position away from neutral [1/m² s] and linear velocity [1/(m/s)² s].
-    weight_attitude, weight_angular_velocity : float or 3 floats
-        Roll, pitch, yaw away from neutral [1/rad² s]; their rates [1/(rad/s)² s].
-    weight_acceleration, weight_angular_acceleration : float or 3 floats
-        The control [1/(m/s²)² s], [1/(rad/s²)² s].
-    weight_jerk : float
-        Change of the acceleration from the previous sample's [1/(m/s² or rad/s²)²].
-    weight_terminal : float
-        Terminal pose cost, times ``weight_position`` and ``weight_attitude`` [s].
-    max_acceleration, max_angular_acceleration : float or 3 floats
-        Bounds of the commanded acceleration [m/s²] and Euler-angle acceleration [rad/s²],
-        > 0; the braking law's deceleration stays within them.
-    braking_time : float
-        ``T_b`` of the terminal condition [s], at least one interval: the platform must be
-        able to stop from the horizon's end along ``q + v T_b / 2``.
-    tilt_limit : float, optional
-        Largest combined tilt ``acos(cos roll cos pitch)`` [rad], in (0, pi/2); default
-        ``washout.tilt_limit``.
-    backoff : float
-        Extra distance [m], >= 0, kept from the stroke ends beyond ``washout.stroke_margin``,
-        so that the linearisation's error never reaches the safety layer's margin.
-    speed_backoff : float
-        Fraction of ``actuator.max_velocity`` kept in reserve, in [0, 1).
-    solver : {"daqp", "proxqp", "piqp"}
-        The QP solver (:mod:`hexamodel.cueing.mpc_qp`).
-    max_iterations : int
-        The QP solver's iteration cap, >= 1 (a capped solve fails: its sample falls back).
-    sqp_iterations : int
-        Most QPs per sample, >= 1: after each, the plan's constraints are evaluated, and
-        another Gauss-Newton step is taken from it while they are violated by more than
-        the margins kept for that (``backoff`` for a leg's length, ``speed_backoff`` of the
-        speed, a milliradian of tilt; most samples need one: real-time iteration).
-    trust_region : float
-        How far one QP may move each acceleration from the plan it was linearised about, as
-        a fraction of ``max_acceleration`` and ``max_angular_acceleration``, > 0: the
-        linearisation of the legs holds only near that plan.
-    tolerance : float
-        The QP solver's tolerance, > 0.
-    budget : float, optional
-        Wall time [s], >= 0, the linearisation and QP of one sample may take, or ``None`` for
-        no limit (deterministic, for tests and offline studies); a slower sample follows the
-        previous plan (see ``fallback_hold``).
-    fallback_hold : float
-        How long [s], >= 0, a failed or late sample keeps following the previous plan before
-        the command blends into the classical washout's.
-    fallback_blend : float
-        Duration [s], >= 0, of that blend (0: switch at once).
-    compiled : bool
-        Generate C code for the stage linearisations (CasADi's code generator) and compile it
-        with ``gcc -O2`` into a shared library cached on disk by a hash of the code (see
-        :class:`MpcCueing`'s ``cache_dir``): seconds the first time for a platform and these
-        parameters, then instant, and several times faster than CasADi's virtual machine
-        (the default, for tests).
-    """
-
-    horizon: int = 12
-    step: float = 0.15
-    prediction: str = "decay"
-    prediction_time_force: float | tuple[float, float, float] = 6.0
-    prediction_time_rate: float | tuple[float, float, float] = 6.0
-    tracking: str = "physical"
-    physical_share: float = 0.2
-    scale_force: float | tuple[float, float, float] = 1.0
-    scale_rate: float | tuple[float, float, float] = 1.0
-    weight_force: float | tuple[float, float, float] = (3.0, 0.9, 0.3)
-    weight_rate: float | tuple[float, float, float] = (180.0, 20.0, 600.0)
-    weight_position: float | tuple[float, float, float] = 0.6
-    weight_velocity: float | tuple[float, float, float] = 0.15
-    weight_attitude: float | tuple[float, float, float] = (0.0, 0.0, 0.6)
-    weight_angular_velocity: float | tuple[float, float, float] = 0.15
-    weight_acceleration: float | tuple[float, float, float] = 1e-3
-    weight_angular_acceleration: float | tuple[float, float, float] = 1e-3
-    weight_jerk: float = 1e-3
-    weight_terminal: float = 1.0
-    max_acceleration: float | tuple[float, float, float] = 10.0
-    max_angular_acceleration: float | tuple[float, float, float] = 30.0
-    braking_time: float = 0.8
-    tilt_limit: float | None = None
-    backoff: float = 3e-3
-    speed_backoff: float = 0.01
-    solver: str = "daqp"
-    max_iterations: int = 200
-    sqp_iterations: int = 4
-    trust_region: float = 0.2
-    tolerance: float = 1e-8
-    budget: float | None = 0.009
-    fallback_hold: float = 0.2
-    fallback_blend: float = 0.2
-    compiled: bool = False
-
-    def __post_init__(self) -> None:
-        for name in ("horizon", "max_iterations", "sqp_iterations"):
-            value, least = getattr(self, name), 2 if name == "horizon" else 1
-            if isinstance(value, bool) or not isinstance(value, int | np.integer) \
-                    or value < least:
-                raise ValueError(f"mpc.{name} must be an integer >= {least}, got {value!r}")
-            object.__setattr__(self, name, int(value))
-        for name in ("trust_region", "step", "braking_time", "tolerance"):
-            object.__setattr__(self, name, _validate.positive(f"mpc.{name}",
-                                                              getattr(self, name)))
-        for name in _AXES3:
-            object.__setattr__(self, name, _three(name, getattr(self, name),
-                                                  _validate.non_negative))
-        for name in _POSITIVE3:
-            object.__setattr__(self, name, _three(name, getattr(self, name),
-                                                  _validate.positive))
-        for name in ("weight_jerk", "weight_terminal", "backoff", "fallback_hold",
-                     "fallback_blend"):
-            object.__setattr__(self, name,
-                               _validate.non_negative(f"mpc.{name}", getattr(self, name)))
-        _choice("prediction", self.prediction, PREDICTIONS)
-        _choice("tracking", self.tracking, TRACKINGS)
-        _choice("solver", self.solver, SOLVERS)
-        if self.tilt_limit is not None:
-            limit = _validate.positive("mpc.tilt_limit", self.tilt_limit)
-            if limit >= math.pi / 2:
-                raise ValueError(f"mpc.tilt_limit must be below pi/2 rad, got {limit}")
-            object.__setattr__(self, "tilt_limit", limit)
-        share = _validate.non_negative("mpc.physical_share", self.physical_share)
-        if share > 1.0:
-            raise ValueError(f"mpc.physical_share must be at most 1, got {share}")
-        object.__setattr__(self, "physical_share", share)
-        backoff = _validate.non_negative("mpc.speed_backoff", self.speed_backoff)
-        if backoff >= 1.0:
-            raise ValueError(f"mpc.speed_backoff must be below 1, got {backoff}")
-        object.__setattr__(self, "speed_backoff", backoff)
-        if self.budget is not None:
-            object.__setattr__(self, "budget", _validate.non_negative("mpc.budget",
-                                                                      self.budget))
-        if not isinstance(self.compiled, bool):
-            raise ValueError(f"mpc.compiled must be True or False, got {self.compiled!r}")
-
-
-@dataclass(frozen=True)
-class MpcResult(CueingResult):
-    """A :class:`~hexamodel.cueing.pipeline.CueingResult` of :class:`MpcCueing`, plus:
-
-    Attributes
-    ----------
-    fallback : (T,) bool
-        Samples whose command is not a fresh solution (the QP failed or ran over its budget,
-        or no solve was attempted): the previous plan, the blend, or the classical washout.
-    solve_time : (T,)
-        Wall time of each sample's linearisation and QP [s] (0 where none was attempted).
-    iterations : (T,) int
-        The QP solver's iterations.
-    blend : (T,)
-        The classical washout's share of the command, 0 (the MPC's) to 1 (the classical's).
-    """
-
-    fallback: np.ndarray
-    solve_time: np.ndarray
-    iterations: np.ndarray
-    blend: np.ndarray
-
-
-@dataclass(frozen=True)
-class MpcPlan:
-    """The plan the next sample starts from (the last solution, shifted along the grid).
-
-    Attributes
-    ----------
-    time : (N + 1,)
-        The nodes' times ahead of the next sample [s] (0 first).
-    state : (N + 1, 12)
-        Pose and velocity relative to neutral at the nodes (the first is the next sample's).
-    control : (N, 6)
-        The acceleration held over each interval.
-    valid : bool
-        Whether it is a solution (False before the first one and after a fallback that
-        ended in the classical washout).
-    """
-
-    time: np.ndarray
-    state: np.ndarray
-    control: np.ndarray
-    valid: bool
+#: Re-exported: the parameters, the QP solvers and trackings they accept, the results.
+__all__ = ["SOLVERS", "TRACKINGS", "MpcCueing", "MpcParameters", "MpcPlan", "MpcResult"]
 
 
 class MpcCueing:
@@ -775,7 +541,7 @@ class MpcCueing:
                     progress(k + 1, total)
         if progress is not None and total == 0:
             progress(0, 0)
-        return _stack(samples)
+        return stack_results(samples)
 
 
 @contextlib.contextmanager
@@ -789,14 +555,3 @@ def _one_blas_thread():
         return
     with threadpool_limits(limits=1, user_api="blas"):
         yield
-
-
-def _stack(samples: list[MpcResult]) -> MpcResult:
-    """Time-first arrays from one-sample results."""
-    if not samples:
-        raise ValueError("run: no samples")
-    demand = WashoutOutput(*(np.array([getattr(s.demand, name) for s in samples])
-                             for name in ("pose", "velocity", "acceleration")))
-    fields = {f.name: np.array([getattr(s, f.name) for s in samples])
-              for f in dataclasses.fields(MpcResult) if f.name != "demand"}
-    return MpcResult(demand=demand, **fields)
