@@ -12,7 +12,8 @@ finishes (a run that is stopped keeps what it finished; one that is started agai
 frequencies already there). Then the classical washout's OMCT at the same frequencies
 (seconds), the cost (samples, CPU per sample, and the wall time two workers of a quiet
 machine would take: the frequencies' CPU times scheduled longest first on two cores, as
-``run_omct`` orders them), the gains of both, and with ``--png`` both overlaid
+``run_omct`` orders them; and the same for the whole OMCT, every frequency and test, at this
+run's CPU per sample), the gains of both, and with ``--png`` both overlaid
 (:func:`hexamodel.plotting.omct.omct_comparison_figure`); ``--docs PAGE.md`` writes the
 tables between the page's ``<!-- begin: omct_mpc -->`` and ``<!-- end: omct_mpc -->`` lines.
 ``--plot-only`` redraws from ``DIR``.
@@ -93,7 +94,16 @@ def tables(parts: list[dict], classical: omct.OmctResult, mpc: omct.OmctResult,
              "load average |", "|---|---:|---:|---:|---:|---:|---:|---:|",
              f"| {len(ran)} | {runs} | {samples} | {sum(cpu):.0f} | "
              f"{1e3 * sum(cpu) / max(samples, 1):.2f} | {makespan(cpu, 2):.0f} | {wall:.0f} | "
-             f"{'' if load is None else f'{load:.1f}'} |", ""]
+             f"{'' if load is None else f'{load:.1f}'} |"]
+    # The whole OMCT (every frequency, every test) at this run's CPU per sample: each
+    # frequency's runs one job, longest first on two workers (as run_omct orders them).
+    per_sample = sum(cpu) / max(samples, 1)
+    every = range(len(omct.FREQUENCIES))
+    whole = [samples_of(options, k, len(omct.TESTS)) * per_sample for k in every]
+    lines += [f"| all {len(omct.FREQUENCIES)} (projected) | {len(omct.TESTS)} | "
+              f"{sum(samples_of(options, k, len(omct.TESTS)) for k in every)} | "
+              f"{sum(whole):.0f} | {1e3 * per_sample:.2f} | {makespan(whole, 2):.0f} | | |",
+              ""]
     omegas = " | ".join(f"{omct.FREQUENCIES[k]:.3g}" for k in ran)
     lines += [f"| test | cueing | {omegas} |", "|---|---|" + "---:|" * len(ran)]
     for i, test in enumerate(omct.TESTS):

@@ -319,7 +319,7 @@ def test_a_fallback_continues_the_plan_and_blends_instead_of_jumping(platform, c
     bound = np.maximum(np.array(OFFLINE.max_acceleration + OFFLINE.max_angular_acceleration),
                        jumps(classical))
     assert np.all(jumps(blended) <= bound)
-    assert np.any(jumps(switched) > 3 * bound)  # where switching at once jumps
+    assert np.any(jumps(switched) > 1.5 * bound)  # where switching at once jumps
 
 
 def test_budget_zero_falls_back_on_every_sample_to_the_classical_washout(platform, cache):

@@ -328,12 +328,10 @@ DEFAULT_BOUNDS: dict[str, tuple[float, float]] = {
 #: the one table to extend: the MPC's own weights, prediction time constants and reference
 #: scales, a decade or so either side of the defaults. The surge force's weight stays as it
 #: is (scaling every weight alike changes nothing: the others are relative to it); the
-#: attitude's roll and pitch weights stay 0 (the cab free to tilt); the heave weight's upper
-#: bound is ten times the default (more was unstable at the stroke ends before the
-#: formulation's fixes).
+#: attitude's roll and pitch weights stay 0 (the cab free to tilt).
 MPC_BOUNDS: dict[str, tuple[float, float]] = {
     "mpc.weight_force[1]": (0.1, 10.0),
-    "mpc.weight_force[2]": (0.03, 3.0),
+    "mpc.weight_force[2]": (0.1, 10.0),
     "mpc.weight_rate[0]": (20.0, 2000.0),
     "mpc.weight_rate[1]": (2.0, 200.0),
     "mpc.weight_rate[2]": (60.0, 6000.0),
@@ -341,8 +339,8 @@ MPC_BOUNDS: dict[str, tuple[float, float]] = {
     "mpc.weight_velocity": (0.015, 1.5),
     "mpc.weight_attitude[2]": (0.06, 6.0),
     "mpc.weight_angular_velocity": (0.015, 1.5),
-    "mpc.weight_jerk": (1e-4, 0.1),
-    "mpc.prediction_time_force": (0.5, 20.0),
+    "mpc.weight_jerk": (0.01, 1.0),
+    "mpc.prediction_time_force": (0.15, 20.0),
     "mpc.prediction_time_rate": (0.5, 30.0),
     "mpc.scale_force": (0.5, 1.0),
     "mpc.scale_rate": (0.5, 1.0),

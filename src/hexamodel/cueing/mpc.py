@@ -26,9 +26,11 @@ plan of one sample, shifted, is a plan of the next one (see the terminal conditi
 *perceived* cue (``"perceived"``: the otolith and canal models of
 :mod:`hexamodel.cueing.perception` in the prediction model, started from the pilot's current
 perception of the cues and of the aircraft), plus the washout terms (pose, velocity,
-acceleration, the change of acceleration from the last sample) and a terminal pose cost.
+acceleration, the change of acceleration from the last sample and from one interval to the
+next) and a terminal pose cost.
 
-**Constraints** at every node after the current one: leg lengths inside the stroke less
+**Constraints** at points fixed in time (every node after the current one and the middle
+of every interval of the grid): leg lengths inside the stroke less
 ``washout.stroke_margin + backoff``, leg speeds within ``max_velocity (1 - speed_backoff)``,
 the combined tilt within its limit, the accelerations within ``max_acceleration`` and
 ``max_angular_acceleration``; and the **terminal condition**: from the last node the platform

@@ -44,7 +44,8 @@ def _choice(name: str, value: Any, choices: tuple[str, ...]) -> str:
 
 @dataclass(frozen=True)
 class MpcParameters:
-    """Horizon, reference, weights, limits, solver and watchdog of :class:`MpcCueing`.
+    """Horizon, reference, weights, limits, solver and watchdog of
+    :class:`~hexamodel.cueing.mpc.MpcCueing`.
 
     Weights are per axis (a number applies to all three), on quantities integrated over the
     horizon, so they do not depend on its sampling. Every field is a number, a tuple of
@@ -64,7 +65,9 @@ class MpcParameters:
         has it; ``step`` takes ``preview=``).
     prediction_time_force, prediction_time_rate : float or 3 floats
         ``"decay"``'s time constants for the specific force (x, y, z) and the angular rate
-        (p, q, r) [s], > 0: how long a deviation from rest is expected to last.
+        (p, q, r) [s], > 0: how long a deviation from rest is expected to last (the
+        defaults expect a vertical force to pass within half a second, a surge force within
+        two: a heave or surge onset is cued, not held against the stroke).
     tracking : {"physical", "perceived"}
         Track the cue itself, or the cue as the otoliths and canals perceive it.
     physical_share : float
@@ -84,7 +87,8 @@ class MpcParameters:
     weight_acceleration, weight_angular_acceleration : float or 3 floats
         The control [1/(m/s²)² s], [1/(rad/s²)² s].
     weight_jerk : float
-        Change of the acceleration from the previous sample's [1/(m/s² or rad/s²)²].
+        Change of the acceleration from the previous sample's and from each interval's to
+        the next [1/(m/s² or rad/s²)²]: executed, a grid point is a sample like any other.
     weight_terminal : float
         Terminal pose cost, times ``weight_position`` and ``weight_attitude`` [s].
     max_acceleration, max_angular_acceleration : float or 3 floats
@@ -136,13 +140,13 @@ class MpcParameters:
     horizon: int = 12
     step: float = 0.15
     prediction: str = "decay"
-    prediction_time_force: float | tuple[float, float, float] = 6.0
+    prediction_time_force: float | tuple[float, float, float] = (1.8, 6.0, 0.5)
     prediction_time_rate: float | tuple[float, float, float] = 6.0
     tracking: str = "physical"
     physical_share: float = 0.2
     scale_force: float | tuple[float, float, float] = 1.0
     scale_rate: float | tuple[float, float, float] = 1.0
-    weight_force: float | tuple[float, float, float] = (3.0, 0.9, 0.3)
+    weight_force: float | tuple[float, float, float] = (3.0, 0.9, 1.0)
     weight_rate: float | tuple[float, float, float] = (180.0, 20.0, 600.0)
     weight_position: float | tuple[float, float, float] = 0.6
     weight_velocity: float | tuple[float, float, float] = 0.15
@@ -150,7 +154,7 @@ class MpcParameters:
     weight_angular_velocity: float | tuple[float, float, float] = 0.15
     weight_acceleration: float | tuple[float, float, float] = 1e-3
     weight_angular_acceleration: float | tuple[float, float, float] = 1e-3
-    weight_jerk: float = 1e-3
+    weight_jerk: float = 0.09
     weight_terminal: float = 1.0
     max_acceleration: float | tuple[float, float, float] = 10.0
     max_angular_acceleration: float | tuple[float, float, float] = 30.0
