@@ -447,20 +447,28 @@ def test_importing_hexamodel_does_not_import_casadi():
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
-def test_omct_drives_the_mpc_at_one_frequency_and_one_test(platform, cache, monkeypatch):
+def test_omct_drives_the_mpc_and_its_defaults_give_a_heave_onset_cue(platform, cache,
+                                                                      monkeypatch):
     from hexamodel.cueing import omct
 
     monkeypatch.setenv("HEXAMODEL_CACHE", str(cache))
-    # Short fade and settling: a smoke test of the chain, not a measurement.
+    # The heave test (6, f_z to f_z) at 2.51 rad/s, short fade and settling (the gain agrees
+    # with the full run's to 1e-2 there). The defaults are meant to give a heave onset cue:
+    # gain above 0.3 at 1-6 rad/s (benchmarks/omct_mpc.py has them all); the earlier
+    # defaults (heave weight 0.3, the vertical force expected to last 6 s) gave 0.1.
     options = omct.OmctOptions(chain="commanded", algorithm="mpc", mpc=OFFLINE,
                                fade_time=1.0, settle_time=1.0, measure_time=0.1)
-    result = omct.run_omct(platform, options=options, workers=1, tests=(1,),
-                           frequencies=(11,))
+    k = 7
+    result = omct.run_omct(platform, options=options, workers=1, tests=(6,),
+                           frequencies=(k,))
+    row = [i for i, test in enumerate(omct.TESTS) if test.number == 6][0]
     assert result.algorithm == "mpc" and result.to_dict()["algorithm"] == "mpc"
-    assert np.isfinite(result.gain[0, 11]) and result.gain[0, 11] > 0
-    assert np.isfinite(result.phase_deg[0, 11]) and np.isfinite(result.distortion[0, 11])
-    assert np.isnan(result.gain[0, :11]).all() and np.isnan(result.gain[1:]).all()
-    assert set(result.limits[0][11]) <= {"safety", "fallback", "mpc_bound"}
+    assert 0.3 < result.gain[row, k] < 1.0
+    assert np.isfinite(result.phase_deg[row, k]) and np.isfinite(result.distortion[row, k])
+    measured = np.zeros(result.gain.shape, bool)
+    measured[row, k] = True
+    assert np.isnan(result.gain[~measured]).all()
+    assert set(result.limits[row][k]) <= {"safety", "fallback", "mpc_bound"}
     with pytest.raises(ValueError, match="algorithm"):
         omct.OmctOptions(algorithm="optimal")
 
