@@ -385,11 +385,11 @@ def test_the_mpc_variables_are_named_after_its_parameters(tmp_path):
     # The MPC's own parameters only: its reference's scales are its own, not the washout's
     # gains; one weight (the surge force's) stays fixed, the others being relative to it.
     assert all(v.name.startswith("mpc.") for v in variables)
-    assert {"mpc.scale_force", "mpc.scale_rate", "mpc.prediction_time_force",
-            "mpc.prediction_time_rate"} <= set(names)
+    assert {"mpc.scale_force", "mpc.scale_rate", "mpc.prediction_time_force[2]",
+            "mpc.prediction_time_rate"} <= set(names)   # per axis: the defaults differ
     assert "mpc.weight_force" not in names and "mpc.weight_force[0]" not in names
     by_name = {v.name: v for v in variables}
-    assert by_name["mpc.prediction_time_force"].log and not by_name["mpc.scale_force"].log
+    assert by_name["mpc.prediction_time_force[2]"].log and not by_name["mpc.scale_force"].log
     start = MpcParameters(budget=None)
     x = {v.name: v.high for v in variables if v.name.startswith("mpc.")}
     changed = tuning.mpc_parameters(x, start)
