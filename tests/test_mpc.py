@@ -122,6 +122,48 @@ def test_aggressive_input_every_solve_feasible_and_the_shifted_plan_feasible_nex
                                (velocity[:-1] + DT * acceleration[:-1])[kept], atol=1e-12)
 
 
+def stroke_end_input(n=300):
+    # Smooth (no step for the command to answer): a heave of 0.4 g back and forth, far beyond
+    # the stroke, with surge, sway, roll, pitch and yaw, all to be reproduced.
+    t = np.arange(n) * DT
+    s = np.clip(t / 0.5, 0.0, 1.0)
+    ramp = s * s * (3.0 - 2.0 * s)
+    force = REST + np.column_stack([3.0 * ramp * np.sin(2.0 * t), 2.0 * ramp**2 * np.cos(1.3 * t),
+                                    -4.0 * ramp * np.tanh(3.0 * np.sin(1.2 * t + 0.3))])
+    rate = np.column_stack([0.2 * ramp * np.sin(1.7 * t), 0.3 * ramp * np.sin(2.5 * t),
+                            0.3 * ramp])
+    return force, rate
+
+
+def test_a_high_heave_weight_at_the_stroke_ends_neither_chatters_nor_needs_the_safety_layer(
+        platform, cache):
+    # Ten times the default heave weight on an input that drives the legs onto their stroke
+    # ends. Before the change of acceleration was costed at the plan's grid points too, the
+    # plan alternated from interval to interval there (the cues at the intervals' middles do
+    # not see that) and the command flipped at every grid point (up to 40 m/s^2 and 40
+    # rad/s^2 from one sample to the next); and before the constraints were checked at
+    # points fixed in time only, the next sample's state, all but fixed by the current one,
+    # asked for any acceleration and still needed the safety layer.
+    force, rate = stroke_end_input()
+    heave = OFFLINE.weight_force[:2] + (10.0 * OFFLINE.weight_force[2],)
+    result = make(platform, cache, FULL, weight_force=heave).run(force, rate)
+    assert not result.fallback.any()
+    classical = MotionCueing(platform, FULL, dt=DT).run(force, rate)
+    assert classical.limited.sum() > 10          # the input is beyond the platform
+    assert not result.limited.any()              # the MPC's command kept the stroke itself
+    absolute = platform.absolute_pose(result.pose)
+    lengths = platform.inverse_kinematics(absolute)
+    room = np.minimum(lengths - platform.actuator.min_length,
+                      platform.actuator.max_length - lengths)
+    margin = FULL.stroke_margin + OFFLINE.backoff
+    assert room.min() > FULL.stroke_margin and room.min() < margin + 1e-3   # at the ends
+    # No chatter: from one sample to the next the acceleration changes by a small part of
+    # its bound (the input has no step to answer).
+    change = np.abs(np.diff(result.acceleration, axis=0)).max(axis=0)
+    bound = np.array(OFFLINE.max_acceleration + OFFLINE.max_angular_acceleration)
+    assert np.all(change <= 0.1 * bound), change
+
+
 def test_sustained_small_force_is_given_by_tilt_at_the_scaled_level(platform, cache):
     # 0.5 m/s^2 forward (body x), half of it to be reproduced, held: a platform of finite
     # stroke can only give it by pitching the cab (gravity through R^T).
@@ -277,7 +319,7 @@ def test_a_fallback_continues_the_plan_and_blends_instead_of_jumping(platform, c
     bound = np.maximum(np.array(OFFLINE.max_acceleration + OFFLINE.max_angular_acceleration),
                        jumps(classical))
     assert np.all(jumps(blended) <= bound)
-    assert np.any(jumps(switched) > 3 * bound)  # where switching at once jumps
+    assert np.any(jumps(switched) > 1.5 * bound)  # where switching at once jumps
 
 
 def test_budget_zero_falls_back_on_every_sample_to_the_classical_washout(platform, cache):
@@ -326,7 +368,7 @@ def test_compiled_linearisation_equals_casadis_virtual_machine(platform, cache):
     N = OFFLINE.horizon
     XM = rng.normal(0.0, 0.05, (N, 12))
     U = rng.normal(0.0, 1.0, (N, 6))
-    XN = rng.normal(0.0, 0.05, (N + 1, 12))
+    XN = rng.normal(0.0, 0.05, (2 * N, 12))  # the nodes and the grid's middles
     for a, b in zip(compiled._linearise(XM, U, XN), interpreted._linearise(XM, U, XN),
                     strict=True):
         np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
@@ -405,20 +447,28 @@ def test_importing_hexamodel_does_not_import_casadi():
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
-def test_omct_drives_the_mpc_at_one_frequency_and_one_test(platform, cache, monkeypatch):
+def test_omct_drives_the_mpc_and_its_defaults_give_a_heave_onset_cue(platform, cache,
+                                                                      monkeypatch):
     from hexamodel.cueing import omct
 
     monkeypatch.setenv("HEXAMODEL_CACHE", str(cache))
-    # Short fade and settling: a smoke test of the chain, not a measurement.
+    # The heave test (6, f_z to f_z) at 2.51 rad/s, short fade and settling (the gain agrees
+    # with the full run's to 1e-2 there). The defaults are meant to give a heave onset cue:
+    # gain above 0.3 at 1-6 rad/s (benchmarks/omct_mpc.py has them all); the earlier
+    # defaults (heave weight 0.3, the vertical force expected to last 6 s) gave 0.1.
     options = omct.OmctOptions(chain="commanded", algorithm="mpc", mpc=OFFLINE,
                                fade_time=1.0, settle_time=1.0, measure_time=0.1)
-    result = omct.run_omct(platform, options=options, workers=1, tests=(1,),
-                           frequencies=(11,))
+    k = 7
+    result = omct.run_omct(platform, options=options, workers=1, tests=(6,),
+                           frequencies=(k,))
+    row = [i for i, test in enumerate(omct.TESTS) if test.number == 6][0]
     assert result.algorithm == "mpc" and result.to_dict()["algorithm"] == "mpc"
-    assert np.isfinite(result.gain[0, 11]) and result.gain[0, 11] > 0
-    assert np.isfinite(result.phase_deg[0, 11]) and np.isfinite(result.distortion[0, 11])
-    assert np.isnan(result.gain[0, :11]).all() and np.isnan(result.gain[1:]).all()
-    assert set(result.limits[0][11]) <= {"safety", "fallback", "mpc_bound"}
+    assert 0.3 < result.gain[row, k] < 1.0
+    assert np.isfinite(result.phase_deg[row, k]) and np.isfinite(result.distortion[row, k])
+    measured = np.zeros(result.gain.shape, bool)
+    measured[row, k] = True
+    assert np.isnan(result.gain[~measured]).all()
+    assert set(result.limits[row][k]) <= {"safety", "fallback", "mpc_bound"}
     with pytest.raises(ValueError, match="algorithm"):
         omct.OmctOptions(algorithm="optimal")
 

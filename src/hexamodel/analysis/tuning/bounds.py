@@ -15,16 +15,23 @@ DEFAULT_BOUNDS: dict[str, tuple[float, float]] = {
 }
 
 #: The MPC's default free parameters: name and bounds (widened to hold the starting value),
-#: the one table to extend. The weights are relative to the specific force's (which stays
-#: 1: scaling every weight alike changes nothing), a decade either side of the defaults; the
-#: attitude's roll and pitch weights stay 0 (the cab free to tilt). The washout's gains are
-#: the scales of the MPC's reference (the aircraft's motion times ``washout.gain_*``).
+#: the one table to extend: the MPC's own weights, prediction time constants and reference
+#: scales, a decade or so either side of the defaults. The surge force's weight stays as it
+#: is (scaling every weight alike changes nothing: the others are relative to it); the
+#: attitude's roll and pitch weights stay 0 (the cab free to tilt).
 MPC_BOUNDS: dict[str, tuple[float, float]] = {
-    "mpc.weight_rate": (2.0, 200.0),
-    "mpc.weight_position": (0.02, 2.0),
-    "mpc.weight_velocity": (0.005, 0.5),
-    "mpc.weight_attitude[2]": (0.2, 20.0),
-    "mpc.weight_angular_velocity": (0.005, 0.5),
-    "mpc.weight_terminal": (0.1, 10.0),
-    **{f"washout.gain_{axis}": (0.1, 1.0) for axis in ("x", "y", "z", "roll", "pitch", "yaw")},
+    "mpc.weight_force[1]": (0.1, 10.0),
+    "mpc.weight_force[2]": (0.1, 10.0),
+    "mpc.weight_rate[0]": (20.0, 2000.0),
+    "mpc.weight_rate[1]": (2.0, 200.0),
+    "mpc.weight_rate[2]": (60.0, 6000.0),
+    "mpc.weight_position": (0.06, 6.0),
+    "mpc.weight_velocity": (0.015, 1.5),
+    "mpc.weight_attitude[2]": (0.06, 6.0),
+    "mpc.weight_angular_velocity": (0.015, 1.5),
+    "mpc.weight_jerk": (0.01, 1.0),
+    "mpc.prediction_time_force": (0.15, 20.0),
+    "mpc.prediction_time_rate": (0.5, 30.0),
+    "mpc.scale_force": (0.5, 1.0),
+    "mpc.scale_rate": (0.5, 1.0),
 }

@@ -34,9 +34,10 @@ TUNABLE = tuple(name for name in WashoutParameters.names()
 
 
 def log_scale(name: str) -> bool:
-    """Frequencies (breaks, returns) and the MPC's weights are searched on a log scale, the
-    rest linearly."""
-    return bool(re.match(r"washout\.(break_|return_|tilt_break$)|mpc\.weight_", name))
+    """Frequencies (breaks, returns), the MPC's weights and its prediction time constants are
+    searched on a log scale, the rest linearly."""
+    return bool(re.match(r"washout\.(break_|return_|tilt_break$)|mpc\.(weight_|prediction_time_)",
+                         name))
 
 
 # -- the MPC's parameters by name ----------------------------------------------------------

@@ -40,7 +40,8 @@ class TuningVariable:
     Attributes
     ----------
     log : bool
-        Searched on a log scale (the filters' break frequencies, the MPC's weights).
+        Searched on a log scale (the filters' break frequencies, the MPC's weights and
+        prediction time constants).
     """
 
     name: str
