@@ -26,10 +26,11 @@ def _pairs(items: list[str] | None, option: str) -> dict[str, float]:
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
-        "tune", help="tune the washout over a set of flights (perception score; optuna on "
-        "Dask)",
+        "tune", help="tune the washout or the MPC over a set of flights (perception score; "
+        "optuna on Dask)",
         description="Tune the classical washout's parameters (the [washout] table of --config "
-        "is the start; free parameters and bounds from --variables, or the default set) so "
+        "is the start; free parameters and bounds from --variables, or the default set), or "
+        "with --algorithm mpc the MPC's weights, prediction times and scales, so "
         "that the perceived cues over a set of flights (JSBSim scripts and aircraft-motion "
         "CSV files) score best, with no more safety-layer activity than the start and every "
         "leg inside its stroke, speed and force limits. optuna's TPE, seeded; each parameter "
