@@ -98,11 +98,13 @@ from hexamodel_gui.window import MainWindow
 app = application()
 window = MainWindow()
 window.show()
-window.workspace.compute(801)
 window.omct.chain.setCurrentText("platform")
 window.right.setCurrentWidget(window.omct)
 window.omct.compute()
 window.omct.compute()             # the first run is retired (and may still run)
+# Last, so that it is surely still running at the check below (the OMCT's two starts took
+# long enough for a slice started first to finish now and then).
+window.workspace.compute(801)
 assert window.omct.jobs.threads == 2 and window.omct.worker.isRunning()
 assert window.workspace.worker.isRunning()
 window.close()
