@@ -368,7 +368,8 @@ def test_compiled_linearisation_equals_casadis_virtual_machine(platform, cache):
     N = OFFLINE.horizon
     XM = rng.normal(0.0, 0.05, (N, 12))
     U = rng.normal(0.0, 1.0, (N, 6))
-    XN = rng.normal(0.0, 0.05, (2 * N, 12))  # the nodes and the grid's middles
+    # the nodes and the first intervals' middles
+    XN = rng.normal(0.0, 0.05, (N + OFFLINE.checked_middles, 12))
     for a, b in zip(compiled._linearise(XM, U, XN), interpreted._linearise(XM, U, XN),
                     strict=True):
         np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
@@ -419,6 +420,8 @@ def test_reference_hook_chooses_what_is_tracked(platform, cache):
     ("speed_backoff", 1.0, "mpc.speed_backoff"),
     ("solver", "snopt", "mpc.solver"),
     ("max_iterations", 0, "mpc.max_iterations"),
+    ("checked_middles", -1, "mpc.checked_middles"),
+    ("checked_middles", 13, "mpc.checked_middles must be at most mpc.horizon"),
     ("budget", -0.001, "mpc.budget"),
     ("fallback_blend", -1.0, "mpc.fallback_blend"),
     ("compiled", 1, "mpc.compiled"),

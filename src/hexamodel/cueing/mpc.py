@@ -162,12 +162,12 @@ class MpcCueing:
             actuator.max_velocity * (1.0 - m.speed_backoff),
             math.cos(p.tilt_limit if m.tilt_limit is None else m.tilt_limit))
         function = problem.linearisation(ca, platform, np.asarray(p.pilot_station, float),
-                                         m.horizon, m.braking_time)
+                                         m.horizon, m.checked_middles, m.braking_time)
         self._linearise = (problem.CompiledEvaluator(ca, function, m.horizon, self.cache_dir)
                            if m.compiled else problem.Evaluator(function, m.horizon))
         N = m.horizon
-        self._rows = (problem.NODE_ROWS * problem.checked_points(N) + problem.TERMINAL_ROWS
-                      + problem.NU)
+        points = problem.checked_points(N, m.checked_middles)
+        self._rows = problem.NODE_ROWS * points + problem.TERMINAL_ROWS + problem.NU
         self._qp = qp_solver(m.solver, problem.NU * N, self._rows, m.max_iterations,
                              m.tolerance)
         self._weights = problem.Weights(
@@ -184,7 +184,7 @@ class MpcCueing:
         node = np.concatenate([np.full(6, max(m.backoff, 1e-6)),
                                np.full(6, max(actuator.max_velocity * m.speed_backoff, 1e-6)),
                                [math.cos(tilt) - math.cos(tilt + 1e-3)]])
-        self._tolerance = np.tile(node, problem.checked_points(N) + len(problem.BRAKING_POINTS))
+        self._tolerance = np.tile(node, points + len(problem.BRAKING_POINTS))
         self._u_bound = np.tile(self._u_max, N)
         self._trust = np.tile(self._u_max * m.trust_region, N)
         self._perception_model = None
@@ -217,7 +217,8 @@ class MpcCueing:
                 self._condensings.clear()
             found = self._problem.Condensing((samples - phase) * self.dt, h, self.mpc.horizon,
                                              self._weights, self._perception_model,
-                                             self.mpc.physical_share, self._bounds)
+                                             self.mpc.physical_share, self._bounds,
+                                             self.mpc.checked_middles)
             self._condensings[key] = found
         return found
 

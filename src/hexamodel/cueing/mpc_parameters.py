@@ -107,6 +107,11 @@ class MpcParameters:
         Fraction of ``actuator.max_velocity`` kept in reserve, in [0, 1).
     solver : {"daqp", "proxqp", "piqp"}
         The QP solver (:mod:`hexamodel.cueing.mpc_qp`).
+    checked_middles : int
+        The intervals, from the first, in [0, ``horizon``], whose middles are constrained too
+        (the legs' lengths and speeds and the tilt; the nodes always are): where the plan is
+        executed. Each adds 13 rows to the QP; further out the plan is planned again before
+        it is executed.
     max_iterations : int
         The QP solver's iteration cap, >= 1 (a capped solve fails: its sample falls back).
     sqp_iterations : int
@@ -163,6 +168,7 @@ class MpcParameters:
     backoff: float = 3e-3
     speed_backoff: float = 0.01
     solver: str = "daqp"
+    checked_middles: int = 3
     max_iterations: int = 200
     sqp_iterations: int = 4
     trust_region: float = 0.2
@@ -173,12 +179,16 @@ class MpcParameters:
     compiled: bool = False
 
     def __post_init__(self) -> None:
-        for name in ("horizon", "max_iterations", "sqp_iterations"):
-            value, least = getattr(self, name), 2 if name == "horizon" else 1
+        for name in ("horizon", "max_iterations", "sqp_iterations", "checked_middles"):
+            value = getattr(self, name)
+            least = {"horizon": 2, "checked_middles": 0}.get(name, 1)
             if isinstance(value, bool) or not isinstance(value, int | np.integer) \
                     or value < least:
                 raise ValueError(f"mpc.{name} must be an integer >= {least}, got {value!r}")
             object.__setattr__(self, name, int(value))
+        if self.checked_middles > self.horizon:
+            raise ValueError(f"mpc.checked_middles must be at most mpc.horizon = "
+                             f"{self.horizon}, got {self.checked_middles}")
         for name in ("trust_region", "step", "braking_time", "tolerance"):
             object.__setattr__(self, name, _validate.positive(f"mpc.{name}",
                                                               getattr(self, name)))

@@ -46,11 +46,12 @@ BRAKING_POINTS = (0.5, 1.0)
 TERMINAL_ROWS = len(BRAKING_POINTS) * NODE_ROWS
 
 
-def checked_points(horizon: int) -> int:
+def checked_points(horizon: int, middles: int) -> int:
     """How many points' constraints are checked: the ``N`` nodes after now and the middles
-    of the ``N`` intervals of the grid (fixed in time, like the nodes: where the first
-    interval's middle has passed, its rows are left unbounded)."""
-    return 2 * horizon
+    of the first ``middles`` intervals of the grid, where the plan is executed (fixed in
+    time, like the nodes: where the first interval's middle has passed, its rows are left
+    unbounded)."""
+    return horizon + middles
 
 
 @dataclass(frozen=True)
@@ -133,16 +134,16 @@ def _legs(ca: Any, platform: Platform) -> Any:
 
 
 def linearisation(ca: Any, platform: Platform, station: np.ndarray, horizon: int,
-                  braking_time: float) -> Any:
+                  middles: int, braking_time: float) -> Any:
     """The CasADi function of all stage linearisations, one call per sample.
 
     ``linearise(XM (12, N), U (6, N), XN (12, P)) -> (y (6, N), Yx (6, 12 N),
     Yu (6, 6 N), c (13, P), Cx (13, 12 P), t (26, 1), Tx (26, 12))``: the cues at
     the intervals' midpoints ``XM`` with their Jacobians, the constraints at the
     ``P =`` :func:`checked_points` points ``XN`` (the nodes after the current one, then the
-    grid's middles) with theirs, and the terminal condition at the last node: the constraints at
-    the braking segment's points ``q + s v T_b / 2`` (``s`` in :data:`BRAKING_POINTS`)
-    moving at ``v``.
+    middles of the first ``middles`` intervals) with theirs, and the terminal condition at
+    the last node: the constraints at the braking segment's points ``q + s v T_b / 2``
+    (``s`` in :data:`BRAKING_POINTS`) moving at ``v``.
     """
     x = ca.SX.sym("x", NX)
     u = ca.SX.sym("u", NU)
@@ -156,9 +157,10 @@ def linearisation(ca: Any, platform: Platform, station: np.ndarray, horizon: int
     terminal = ca.Function("terminal", [x], [t, ca.jacobian(t, x)])
     XM = ca.MX.sym("XM", NX, horizon)
     U = ca.MX.sym("U", NU, horizon)
-    XN = ca.MX.sym("XN", NX, checked_points(horizon))
+    points = checked_points(horizon, middles)
+    XN = ca.MX.sym("XN", NX, points)
     ys = stage.map(horizon)(XM, U)
-    cs = node.map(checked_points(horizon))(XN)
+    cs = node.map(points)(XN)
     ts = terminal(XN[:, horizon - 1])
     outputs = [ca.densify(v) for v in (*ys, *cs, *ts)]
     return ca.Function("linearise", [XM, U, XN], outputs,
@@ -177,16 +179,18 @@ class Evaluator:
     def __init__(self, function: Any, horizon: int) -> None:
         self.function = function
         self.horizon = horizon
+        self.points = int(function.size2_in(2))
 
     def __call__(self, XM: np.ndarray, U: np.ndarray, XN: np.ndarray) -> tuple:
         out = self.function(XM.T, U.T, XN.T)
-        return _per_stage([np.asarray(v).reshape(-1, order="F") for v in out], self.horizon)
+        return _per_stage([np.asarray(v).reshape(-1, order="F") for v in out], self.horizon,
+                          self.points)
 
 
-def _per_stage(flat: list, N: int) -> tuple:
-    """The outputs' column-major values as per-stage arrays (views)."""
+def _per_stage(flat: list, N: int, P: int) -> tuple:
+    """The outputs' column-major values as per-stage arrays (views); ``P`` checked points."""
     y, Yx, Yu, c, Cx, t, Tx = flat
-    T, P = TERMINAL_ROWS, checked_points(N)
+    T = TERMINAL_ROWS
     return (y.reshape(N, NY), Yx.reshape(N, NX, NY).transpose(0, 2, 1),
             Yu.reshape(N, NU, NY).transpose(0, 2, 1), c.reshape(P, NODE_ROWS),
             Cx.reshape(P, NX, NODE_ROWS).transpose(0, 2, 1), t.reshape(T),
@@ -237,7 +241,7 @@ class CompiledEvaluator(Evaluator):
         self._iw = np.zeros(max(n_iw, 1), dtype=np.int64)
         self._w = np.zeros(max(n_w, 1))
         self._inputs = [np.zeros((horizon, NX)), np.zeros((horizon, NU)),
-                        np.zeros((checked_points(horizon), NX))]
+                        np.zeros((self.points, NX))]
         self._outputs = [np.zeros(function.nnz_out(i)) for i in range(function.n_out())]
         self._arg = (ctypes.c_void_p * max(n_arg, 3))(
             *[a.ctypes.data for a in self._inputs])
@@ -256,7 +260,7 @@ class CompiledEvaluator(Evaluator):
             buffer[...] = value
         if self._call(*self._addresses, self._memory) != 0:
             raise RuntimeError("the MPC's compiled linearisation failed")
-        return _per_stage([r.copy() for r in self._outputs], self.horizon)
+        return _per_stage([r.copy() for r in self._outputs], self.horizon, self.points)
 
 
 # -- the condensing (numpy) -----------------------------------------------------------------
@@ -299,6 +303,8 @@ class Condensing:
         Perceived tracking: the share of the physical cue's error in the cost.
     bounds : Bounds, optional
         The constraints' numbers, for ``low`` and ``high``.
+    middles : int, optional
+        The intervals, from the first, whose middles are checked too (default: all ``N``).
 
     Attributes
     ----------
@@ -306,15 +312,15 @@ class Condensing:
         Nodes 1..N: ``x_k = Phi_n[k-1] x0 + G_n[k-1] U``.
     Phi_m, G_m : (N, 12, 12), (N, 12, 6 N)
         The intervals' midpoints likewise.
-    Phi_c, G_c : (2 N, 12, 12), (2 N, 12, 6 N)
-        The points whose constraints are checked, all fixed in time (so that the last
-        sample's plan was checked at every one of them but those its shift appends): the
-        nodes 1..N, then the middles of the grid's intervals (the first one's, ``h / 2``
-        before node 1, even where it has passed: see ``checked``).
-    checked : (2 N,) bool
+    Phi_c, G_c : (P, 12, 12), (P, 12, 6 N)
+        The ``P = N + middles`` points whose constraints are checked, all fixed in time (so
+        that the last sample's plan was checked at every one of them but those its shift
+        appends): the nodes 1..N, then the middles of the first ``middles`` intervals (the
+        first one's, ``h / 2`` before node 1, even where it has passed: see ``checked``).
+    checked : (P,) bool
         Which of those points are ahead (the first interval's middle is not once it is
         less than half an interval long).
-    low, high : (13 (2 N) + 26,)
+    low, high : (13 P + 26,)
         With ``bounds``: the bounds of the constraints at those points (infinite where a
         point is not checked) and of the terminal condition's braking points.
     tau : (N,)
@@ -335,7 +341,7 @@ class Condensing:
 
     def __init__(self, h0: float, h: float, horizon: int, weights: Weights,
                  perception: tuple | None = None, physical_share: float = 1.0,
-                 bounds: Bounds | None = None) -> None:
+                 bounds: Bounds | None = None, middles: int | None = None) -> None:
         N = horizon
         n = NU * N
         steps = np.array([h0] + [h] * (N - 1))
@@ -359,18 +365,21 @@ class Condensing:
             G[:, columns] += B
             self.Phi_n[k] = Phi
             self.G_n[k] = G
-        # The points whose constraints are checked: the nodes and the grid's middles, fixed
-        # in time, so that a plan that kept them at one sample keeps them at the next. (Not
-        # the next sample's state: a point a sample or two ahead that the last plan did not
-        # look at is all but fixed by the current state, and a constraint there asks for
-        # any acceleration to move it by a fraction of a millimetre.) Between two of them,
-        # half an interval apart, a leg's length may pass its bound by at most its
-        # acceleration times (h / 2)^2 / 8; the backoff is kept for that.
-        middles = np.cumsum(steps) - 0.5 * h
-        self.checked = np.concatenate([np.ones(N, bool), middles > 1e-9])
-        extra = [self._state_at(max(t, 0.0), steps) for t in middles]
-        self.Phi_c = np.concatenate([self.Phi_n, [e[0] for e in extra]])
-        self.G_c = np.concatenate([self.G_n, [e[1] for e in extra]])
+        # The points whose constraints are checked: the nodes, and the middles of the first
+        # ``middles`` intervals, where the plan is executed (further out, a plan is planned
+        # again before it is executed, and its middles are checked once they come near; a
+        # check at every middle costs 70 % more QP rows). All fixed in time, so that a plan
+        # that kept them at one sample keeps them at the next. (Not the next sample's state:
+        # a point a sample or two ahead that the last plan did not look at is all but fixed
+        # by the current state, and a constraint there asks for any acceleration to move it
+        # by a fraction of a millimetre.) Between two of them, half an interval apart, a
+        # leg's length may pass its bound by at most its acceleration times (h / 2)^2 / 8;
+        # the backoff is kept for that.
+        centres = (np.cumsum(steps) - 0.5 * h)[:N if middles is None else middles]
+        self.checked = np.concatenate([np.ones(N, bool), centres > 1e-9])
+        extra = [self._state_at(max(t, 0.0), steps) for t in centres]
+        self.Phi_c = np.concatenate([self.Phi_n, np.reshape([e[0] for e in extra], (-1, NX, NX))])
+        self.G_c = np.concatenate([self.G_n, np.reshape([e[1] for e in extra], (-1, NX, n))])
         if bounds is not None:
             node_low, node_high = bounds.node()
             rows = np.concatenate([np.repeat(self.checked, NODE_ROWS),
