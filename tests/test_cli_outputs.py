@@ -1,5 +1,6 @@
 """Every command checks its arguments and output paths before any work, and never leaves half
-an output: cli.common.Outputs on a real file system, then the commands in a subprocess."""
+an output: cli.common.Outputs on a real file system, the refusals through the command line's
+main in this process, the runs in a subprocess."""
 
 from __future__ import annotations
 
@@ -226,14 +227,31 @@ REFUSED = [
 ]
 
 
+def main_in_process(args, cwd, monkeypatch, capfd) -> subprocess.CompletedProcess:
+    """``hexamodel ARGS`` as :func:`hexamodel.cli.main` in this process, in ``cwd``: what
+    it wrote to the file descriptors 1 and 2 (a logging handler's too) and its exit status,
+    without the second of an interpreter's start and the extras' imports that a subprocess
+    costs each refusal."""
+    from hexamodel.cli import main
+
+    monkeypatch.chdir(cwd)
+    capfd.readouterr()
+    try:
+        status = main([str(arg) for arg in args])
+    except SystemExit as exit_:  # argparse's own refusals
+        status = exit_.code
+    out, err = capfd.readouterr()
+    return subprocess.CompletedProcess(args, status, out, err)
+
+
 @pytest.mark.parametrize("args, message", REFUSED, ids=[" ".join(a) for a, _ in REFUSED])
-def test_refused_before_any_work_in_one_line(args, message, tmp_path):
+def test_refused_before_any_work_in_one_line(args, message, tmp_path, monkeypatch, capfd):
     (tmp_path / "a-file").write_text("x")
     (tmp_path / "full").mkdir()
     (tmp_path / "full" / "comparison.json").write_text("{}")
     flight_csv(tmp_path)
     before = listing(tmp_path)
-    run = hexamodel(*args, cwd=tmp_path)
+    run = main_in_process(args, tmp_path, monkeypatch, capfd)
     line = error_line(run)
     assert line.startswith(f"hexamodel {args[0]}: error: {message}"), line
     assert run.stdout == ""  # no header, no table: nothing began
