@@ -3,8 +3,11 @@ FMPy, the pythonfmu slave in this process as the reference, the FMUs built once 
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
+import io
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -210,4 +213,29 @@ def standalone_fmus(tmp_path_factory):
     from fmu_support import require_compiler
 
     require_compiler()
-    return build_once(tmp_path_factory, "standalone", standalone.build_fmus)
+    return build_once(tmp_path_factory, "standalone", build_recording_stderr)
+
+
+#: Beside the session's standalone FMUs: what their build wrote to stderr (and any Python
+#: warning it raised), for test_standalone_fmu.py's warning-free check of that very build.
+BUILD_STDERR = "build-stderr.txt"
+
+
+def build_recording_stderr(folder: Path) -> dict[str, Path]:
+    """The FMUs built into ``folder`` by ``standalone.main`` (the entry point of ``python -m
+    hexamodel.fmi.standalone``), by FMI version as it prints them; its stderr (the compilers'
+    warnings) and its warnings are kept in ``folder / BUILD_STDERR``."""
+    out, err = io.StringIO(), io.StringIO()
+    with (warnings.catch_warnings(record=True) as caught, contextlib.redirect_stdout(out),
+          contextlib.redirect_stderr(err)):
+        warnings.simplefilter("always")
+        status = standalone.main([str(folder)])
+    (folder / BUILD_STDERR).write_text(err.getvalue() + "".join(
+        f"{w.category.__name__}: {w.message}\n" for w in caught), encoding="utf-8")
+    assert status == 0, err.getvalue()
+    built = {}
+    for line in out.getvalue().splitlines():
+        label, _, path = line.partition(": ")
+        built[label.removeprefix("FMI ")] = Path(path)
+    assert sorted(built) == ["2.0", "3.0"], out.getvalue()
+    return built

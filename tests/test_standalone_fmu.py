@@ -14,6 +14,7 @@ from fmpy.fmi1 import FMICallException  # noqa: E402
 from fmpy.validation import validate_fmu  # noqa: E402
 from fmu_support import ON_CI  # noqa: E402
 from standalone_support import (  # noqa: E402
+    BUILD_STDERR,
     OUTPUTS,
     STEP,
     TABLE,
@@ -339,18 +340,11 @@ def test_outputs_in_initialisation_mode(fmu):
     c.free()
 
 
-def test_build_is_warning_free(tmp_path):
-    """The build (gcc and, where found, mingw; -Wall -Wextra) prints nothing on stderr."""
-    import subprocess
-    import sys
-
-    from fmu_support import checkout_env
-
-    completed = subprocess.run([sys.executable, "-m", "hexamodel.fmi.standalone",
-                                str(tmp_path)], capture_output=True, text=True,
-                               env=checkout_env())
-    assert completed.returncode == 0, completed.stderr
-    assert completed.stderr == ""
+def test_build_is_warning_free(standalone_fmus):
+    """The build (gcc and, where found, mingw; -Wall -Wextra) prints nothing on stderr: the
+    session's own build, by ``python -m hexamodel.fmi.standalone``'s main
+    (standalone_support.build_recording_stderr keeps what it wrote)."""
+    assert (standalone_fmus["2.0"].parent / BUILD_STDERR).read_text(encoding="utf-8") == ""
 
 
 def test_two_builds_are_byte_identical(standalone_fmus, tmp_path):
