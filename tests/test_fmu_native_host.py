@@ -83,7 +83,8 @@ def test_pythonfmu_reads_freed_memory_at_exit(built_fmu, tmp_path):
     description = read_model_description(str(built_fmu))
     refs = {v.name: v.valueReference for v in description.modelVariables}
     completed = subprocess.run(
-        ["valgrind", "--error-exitcode=99", "--num-callers=12", str(host),
+        ["valgrind", "--error-exitcode=99", "--num-callers=12",
+         "--undef-value-errors=no", str(host),  # only addressing errors matter here: -17% CPU
          str(unpacked / "binaries" / "linux64" / "HexaPlatform.so"),
          (unpacked / "resources").as_uri(), description.guid, "5", str(refs["pose.z"]),
          str(refs["leg.force[1]"]), "0.05", "exit"],
