@@ -1,5 +1,8 @@
 """``pip install .`` (not editable) is enough: the FMU builds and the demo runs outside the
-checkout, from the installed package alone (the slave ships as package data)."""
+checkout, from the installed package alone (the slave ships as package data). The wheel
+carries the FMUs' own sources (``fmu_src/``, mapped into the package as
+``hexamodel/fmu_src``). One wheel is built, looked into, and installed into one venv that
+every test here uses (a wheel build and an install are the slow part)."""
 
 from __future__ import annotations
 
@@ -12,6 +15,7 @@ import zipfile
 from pathlib import Path
 
 import pytest
+from fmu_support import require_compiler
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -29,8 +33,30 @@ def outer_site_packages() -> list[str]:
 
 
 @pytest.fixture(scope="module")
-def installed(tmp_path_factory) -> Path:
-    """A venv holding hexamodel installed, not editable, from a copy of this checkout; its
+def wheel(tmp_path_factory) -> Path:
+    """The wheel of a copy of this checkout's build inputs (``pip wheel --no-deps``;
+    setuptools isolated): the copy keeps the build's build/ and egg-info out of the checkout
+    and shows that nothing else is read."""
+    base = tmp_path_factory.mktemp("wheel")
+    source = base / "source"
+    source.mkdir()
+    for name in BUILD_INPUTS:
+        if (ROOT / name).is_dir():
+            shutil.copytree(ROOT / name, source / name, ignore=shutil.ignore_patterns(
+                "__pycache__", "*.egg-info", "_hexastep-*"))
+        else:
+            shutil.copy2(ROOT / name, source / name)
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w",
+                    str(base / "dist"), str(source)], check=True, timeout=600,
+                   capture_output=True,
+                   env={**without_pythonpath(), "PIP_DISABLE_PIP_VERSION_CHECK": "1"})
+    (built,) = (base / "dist").glob("hexamodel-*.whl")
+    return built
+
+
+@pytest.fixture(scope="module")
+def installed(wheel, tmp_path_factory) -> Path:
+    """A venv holding hexamodel installed, not editable, from :func:`wheel`; its
     dependencies are those of the interpreter running the tests.
 
     The venv sees them through a ``.pth`` file naming that interpreter's site-packages: from
@@ -40,24 +66,15 @@ def installed(tmp_path_factory) -> Path:
     named folders but not run: only a site folder's own ``.pth`` files are)."""
     pytest.importorskip("pythonfmu")
     pytest.importorskip("fmpy")
-    base = tmp_path_factory.mktemp("installed")
-    source = base / "source"  # a copy: the build's build/ and egg-info stay out of the checkout
-    source.mkdir()
-    for name in BUILD_INPUTS:
-        if (ROOT / name).is_dir():
-            shutil.copytree(ROOT / name, source / name, ignore=shutil.ignore_patterns(
-                "__pycache__", "*.egg-info", "_hexastep-*"))
-        else:
-            shutil.copy2(ROOT / name, source / name)
-    venv = base / "venv"
+    venv = tmp_path_factory.mktemp("installed") / "venv"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
     python = venv / "bin" / "python"
     own = subprocess.run([str(python), "-c", "import site; print(site.getsitepackages()[0])"],
                          capture_output=True, text=True, check=True).stdout.strip()
     (Path(own) / "outer-site-packages.pth").write_text(
         "".join(f"{path}\n" for path in outer_site_packages()), encoding="utf-8")
-    # The build runs isolated (pyproject's setuptools), the dependencies are the machine's.
-    subprocess.run([str(python), "-m", "pip", "install", "-q", "--no-deps", str(source)],
+    # The dependencies are the machine's.
+    subprocess.run([str(python), "-m", "pip", "install", "-q", "--no-deps", str(wheel)],
                    check=True, timeout=600,
                    env={**without_pythonpath(), "PIP_DISABLE_PIP_VERSION_CHECK": "1"})
     return venv
@@ -73,15 +90,31 @@ def run(venv: Path, cwd: Path, *args: str) -> subprocess.CompletedProcess:
                           env=without_pythonpath(), capture_output=True, text=True, timeout=600)
 
 
+def test_the_wheel_holds_the_fmu_sources(wheel):
+    names = set(zipfile.ZipFile(wheel).namelist())
+    expected = {f"hexamodel/fmu_src/{path.name}" for path in (ROOT / "fmu_src").iterdir()
+                if path.suffix in (".c", ".h", ".py")}
+    assert {"hexamodel/fmu_src/HexaPlatform.py", "hexamodel/fmu_src/fmi2.c",
+            "hexamodel/fmu_src/fmi3.c", "hexamodel/fmu_src/hexa_fmu.c",
+            "hexamodel/fmu_src/hexa_fmu.h"} <= expected <= names
+    assert "hexamodel/step/csrc/hexa_model.c" in names  # the physics stays in the package
+    assert "hexamodel/fmi/sources.py" in names
+    assert not any(name.startswith("fmu_src/") for name in names)  # no top-level package
+
+
 def test_the_installed_package_is_not_the_checkout(installed, tmp_path):
     out = subprocess.run([str(installed / "bin" / "python"), "-c",
-                          "import hexamodel; print(hexamodel.__file__)"], cwd=tmp_path,
+                          "import hexamodel, hexamodel.fmi.sources as s; "
+                          "print(hexamodel.__file__); print(s.FMU_SOURCE_DIR)"], cwd=tmp_path,
                          env=without_pythonpath(), capture_output=True, text=True,
-                         check=True).stdout.strip()
-    assert Path(out).is_relative_to(installed) and not Path(out).is_relative_to(ROOT)
+                         check=True).stdout.splitlines()
+    package, fmu_sources = map(Path, out)
+    assert package.is_relative_to(installed) and not package.is_relative_to(ROOT)
+    assert fmu_sources == package.parent / "fmu_src"  # the FMUs' sources: the package's own
 
 
 def test_build_fmu_from_the_installed_package(installed, tmp_path):
+    require_compiler()
     completed = run(installed, tmp_path, "build-fmu", "--out", "fmus")
     assert completed.returncode == 0, completed.stderr
     fmu = tmp_path / "fmus" / "HexaPlatform.fmu"
@@ -89,10 +122,11 @@ def test_build_fmu_from_the_installed_package(installed, tmp_path):
     assert "resources/HexaPlatform.py" in names
     assert "resources/hexamodel/step/contract.py" in names
     assert not any("/fmu_src/" in name for name in names)  # the slave once, at the top
-    for name in ("HexaPlatformC.fmu", "HexaPlatformC3.fmu"):  # the standalone C FMUs too
+    for name, own in (("HexaPlatformC.fmu", "fmi2.c"), ("HexaPlatformC3.fmu", "fmi3.c")):
         sources = [n for n in zipfile.ZipFile(tmp_path / "fmus" / name).namelist()
-                   if n.startswith("sources/")]
-        assert "sources/hexa_model.c" in sources and "sources/hexa_fmu.c" in sources
+                   if n.startswith("sources/")]  # the standalone C FMUs too
+        assert {"sources/hexa_model.c", "sources/hexa_fmu.c", f"sources/{own}"} <= set(
+            sources), name
 
 
 def test_demo_from_the_installed_package(installed, tmp_path):
