@@ -237,6 +237,21 @@ class Outputs:
         self._targets.append(_Target(option, path, stage))
         return stage
 
+    def plot(self, path: Path | None, option: str) -> Path | None:
+        """A figure to write, as :meth:`file`, whose suffix must be a format matplotlib
+        writes (the suffix chooses the format; matplotlib must be installed: :func:`require`
+        it first), so that ``--plot results`` or ``--plot results.txt`` is refused before
+        the work and not by matplotlib after it."""
+        if path is None:
+            return None
+        from hexamodel.plotting.base import picture_formats
+
+        stage = self.file(path, option)  # first what every file is checked for
+        if Path(path).suffix.lower().removeprefix(".") not in picture_formats():
+            raise ValueError(f"{option}: {path} has no suffix of a picture format "
+                             f"matplotlib writes (.png, .svg, .pdf, .jpg, ...)")
+        return stage
+
     def folder(self, path: Path, option: str, overwrite: bool = False, resume: bool = False,
                checkpoint: str | None = None, merge: bool = False) -> Path:
         """A result folder: returns the folder to write it in, beside ``path``.

@@ -71,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
                   else WashoutParameters.from_file(args.config))
     outputs = common.Outputs()
     out = outputs.file(args.out, "--out")
-    plot = outputs.file(args.plot, "--plot")
+    plot = outputs.plot(args.plot, "--plot")
     with outputs:
         code = cue(args, platform, parameters, out, plot)
     for kind, path in (("results", args.out), ("plot", args.plot)):

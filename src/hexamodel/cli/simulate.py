@@ -44,7 +44,7 @@ def run(args: argparse.Namespace) -> int:
         common.require("fmu", "matplotlib", purpose="--plot")
     outputs = common.Outputs()
     out = outputs.file(args.out, "--out")
-    plot = outputs.file(args.plot, "--plot")
+    plot = outputs.plot(args.plot, "--plot")
     platform = load_config(args)
     trajectory = load_trajectory(args.trajectory, platform, sample_rate=args.sample_rate)
     with outputs:

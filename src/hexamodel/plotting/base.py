@@ -18,6 +18,14 @@ def new_figure(**options):
     return Figure(**options)
 
 
+def picture_formats() -> frozenset[str]:
+    """The file suffixes (without the dot, lower case) of the formats a figure can be saved
+    in: matplotlib's, chosen by the file's suffix."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    return frozenset(FigureCanvasBase.get_supported_filetypes())
+
+
 def limit_lines(axis, low: float, high: float, label: str | None = "limit") -> None:
     """Dashed horizontal lines at ``low`` and ``high``, labelled once for the legend."""
     for k, value in enumerate((low, high)):
