@@ -8,6 +8,7 @@ import subprocess
 import urllib.error
 import urllib.request
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -258,15 +259,25 @@ def test_refused_before_any_work_in_one_line(args, message, tmp_path, monkeypatc
     assert listing(tmp_path) == before
 
 
-def test_a_failure_halfway_leaves_neither_output(tmp_path):
-    """The plot fails after the results CSV was written (matplotlib knows no .xyz): neither
-    is left, nor a temporary file."""
+def test_a_failure_halfway_leaves_neither_output(tmp_path, monkeypatch, capfd):
+    """The plot fails after the results CSV was written (a full disk, say: its writer
+    raises OSError): the command says so in one line, and neither output is left, nor a
+    temporary file."""
+    pytest.importorskip("matplotlib")
+    import hexamodel.plotting.cueing as cueing_plots
+
+    def full_disk(path, *args, **kwargs):
+        Path(path).write_bytes(b"half a picture")  # it began to write, then failed
+        raise OSError(28, "No space left on device", str(path))
+
     flight_csv(tmp_path)
     before = listing(tmp_path)
-    run = hexamodel("cue", "--motion", "flight.csv", "--out", "r.csv", "--plot", "p.xyz",
-                    cwd=tmp_path)
+    monkeypatch.setattr(cueing_plots, "plot_cueing", full_disk)
+    run = main_in_process(["cue", "--motion", "flight.csv", "--out", "r.csv", "--plot",
+                           "p.png"], tmp_path, monkeypatch, capfd)
     assert run.returncode == 2 and "Traceback" not in run.stderr
-    assert run.stderr.splitlines()[-1].startswith("hexamodel cue: error: Format 'xyz'")
+    assert run.stderr.splitlines()[-1].startswith("hexamodel cue: error:")
+    assert "No space left on device" in run.stderr
     assert "results: " not in run.stdout
     assert listing(tmp_path) == before
 
