@@ -184,11 +184,12 @@ REFUSED = [
      "--jsbsim ah1s_flight_test:9: the AH-1S flight test has variants 1 to 4"),
     (["tune", "--motion", "flight.csv", "--weight", "other=2", "--out", "run"],
      "--weight: no flight other (flights: flight)"),
-    (["tune", "--motion", "flight.csv", "--out", "full"], "--out: full holds a run already: "
-     "give --resume to continue it or --overwrite to replace it"),
+    (["tune", "--motion", "flight.csv", "--out", "full"], "--out: full exists and is not "
+     "empty (and holds no run to resume): give --overwrite to replace it, or another folder"),
     (["tune", "--motion", "flight.csv", "--out", "run", "--resume"],
      "--resume: no checkpoint to continue"),
-    (["design", "--out", "full"], "--out: full holds a run already: give --resume"),
+    (["design", "--out", "full"], "--out: full exists and is not empty (and holds no run "
+     "to resume): give --overwrite"),
     (["design", "--out", "run", "--generations", "0"], "--generations must be at least 1"),
     (["design", "--out", "run", "--population", "3"], "--population must be at least 4"),
     (["design", "--out", "run", "--resume"], "--resume: no checkpoint to continue"),

@@ -290,9 +290,13 @@ class Outputs:
             if interrupted:
                 raise ValueError(f"{option}: an interrupted run is in {stage}: give --resume "
                                  f"to continue it or --overwrite to start afresh")
-            if held:
+            if held and (path / checkpoint).is_file():
                 raise ValueError(f"{option}: {path} holds a run already: give --resume to "
                                  f"continue it or --overwrite to replace it")
+            if held:  # no run's checkpoint in it: --resume would have nothing to continue
+                raise ValueError(f"{option}: {path} exists and is not empty (and holds no "
+                                 f"run to resume): give --overwrite to replace it, or "
+                                 f"another folder")
         self._targets.append(_Target(option, path, stage, folder=True, checkpoint=checkpoint,
                                      resume=resume, previous=previous))
         return stage
