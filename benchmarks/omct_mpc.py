@@ -178,8 +178,7 @@ def main() -> None:
     if args.png is not None:
         from hexamodel.plotting.omct import omct_comparison_figure
 
-        title = (f"OMCT, commanded chain, default platform and washout: classical washout vs "
-                 f"MPC (amplitudes x {args.scale:g} of the shipped table)")
+        title = f"OMCT, commanded chain: classical washout vs MPC (amplitudes x {args.scale:g})"
         omct_comparison_figure({"classical washout": classical, "MPC": mpc},
                                title=title).savefig(args.png, dpi=70)
         print(f"plot: {args.png}")
