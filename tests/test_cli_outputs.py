@@ -373,7 +373,9 @@ def test_cue_shows_the_flight_and_the_legs_progress(tmp_path):
 @pytest.mark.xdist_group("dask-commands")
 def test_an_interrupted_design_is_kept_and_resumed(tmp_path):
     """Ctrl-C (SIGINT) during a design run on a real cluster: exit 130, no DIR, the
-    checkpoint kept in DIR.partial; --resume finishes it into DIR."""
+    checkpoint kept in DIR.partial; --resume finishes it into DIR. (100 generations of 4
+    designs, some 5 s: with 20, about 1 s, the run sometimes ended before a loaded machine
+    delivered the signal.)"""
     import signal
     import sys
     import time
@@ -382,7 +384,7 @@ def test_an_interrupted_design_is_kept_and_resumed(tmp_path):
 
     args = [sys.executable, "-m", "hexamodel", "design", "--manoeuvres", "pedal_turn",
             "--sample-rate", "10", "--objectives", "peak_force,condition", "--population", "4",
-            "--generations", "20", "--workers", "1", "--no-plot", "--out", "run"]
+            "--generations", "100", "--workers", "1", "--no-plot", "--out", "run"]
     env = hiding_env(tmp_path)
     run = subprocess.Popen(args, cwd=tmp_path, env=env, stdout=subprocess.PIPE,
                            stderr=subprocess.PIPE, text=True)
@@ -400,5 +402,5 @@ def test_an_interrupted_design_is_kept_and_resumed(tmp_path):
     resumed = subprocess.run([*args, "--resume"], cwd=tmp_path, env=env, capture_output=True,
                              text=True, timeout=600)
     assert resumed.returncode == 0, resumed.stderr
-    assert "over 20 generations" in resumed.stdout
+    assert "over 100 generations" in resumed.stdout
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
