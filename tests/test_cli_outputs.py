@@ -370,12 +370,22 @@ def test_cue_shows_the_flight_and_the_legs_progress(tmp_path):
     assert any(line.startswith("legs 201 samples [") and "100%" in line for line in bars)
 
 
+#: ``python -m hexamodel ARGS`` (as ``-c`` with ARGS after it) started as from a terminal:
+#: SIGINT unblocked and raising KeyboardInterrupt. A child inherits its parent's signal mask
+#: and ignored signals, and in the whole suite's worker processes the design never saw the
+#: signal (it ran to its end, exit 0), though the same test alone always did.
+AS_FROM_A_TERMINAL = ("import runpy, signal; "
+                      "signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT}); "
+                      "signal.signal(signal.SIGINT, signal.default_int_handler); "
+                      "runpy.run_module('hexamodel', run_name='__main__', alter_sys=True)")
+
+
 @pytest.mark.xdist_group("dask-commands")
 def test_an_interrupted_design_is_kept_and_resumed(tmp_path):
     """Ctrl-C (SIGINT) during a design run on a real cluster: exit 130, no DIR, the
     checkpoint kept in DIR.partial; --resume finishes it into DIR. (200 generations of 4
-    designs, some 10 s: with 20, about 1 s, the run sometimes ended before a loaded machine
-    delivered the signal.)"""
+    designs, some 10 s, so that it cannot end before the signal arrives on a loaded
+    machine.)"""
     import signal
     import sys
     import time
@@ -386,20 +396,14 @@ def test_an_interrupted_design_is_kept_and_resumed(tmp_path):
             "--sample-rate", "10", "--objectives", "peak_force,condition", "--population", "4",
             "--generations", "200", "--workers", "1", "--no-plot", "--out", "run"]
     env = hiding_env(tmp_path)
-    run = subprocess.Popen(args, cwd=tmp_path, env=env, stdout=subprocess.PIPE,
-                           stderr=subprocess.PIPE, text=True)
+    run = subprocess.Popen([sys.executable, "-c", AS_FROM_A_TERMINAL, *args[3:]], cwd=tmp_path,
+                           env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     checkpoint = tmp_path / "run.partial" / CHECKPOINT
     deadline = time.monotonic() + 300
     while not checkpoint.exists() and run.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)
     run.send_signal(signal.SIGINT)
-    try:
-        _, err = run.communicate(timeout=3)  # it stops within a second
-    except subprocess.TimeoutExpired:
-        # Once in a full suite's run the first signal went unanswered (not reproduced
-        # alone): a user presses Ctrl-C again, and so does the test.
-        run.send_signal(signal.SIGINT)
-        _, err = run.communicate(timeout=300)
+    _, err = run.communicate(timeout=300)
     assert run.returncode == 130, err
     assert "kept in run.partial: give --resume" in err and "Traceback" not in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.partial"]
