@@ -149,18 +149,28 @@ _lock = threading.Lock()
 _paths: dict[str, Path | None] = {}
 
 
-def shared_library_path() -> Path | None:
-    """The cached library for this process (built once per user and machine), or None where
-    ``HEXAMODEL_NO_NATIVE`` is set, there is no C compiler or the build fails."""
+def build_request() -> tuple[str, list[str]] | None:
+    """The library's cache key and the compiler to build it with, or None where
+    ``HEXAMODEL_NO_NATIVE`` is set, there is no C compiler or the sources cannot be read:
+    what both the step kernel and the batch core check before they build."""
     if native_disabled():
         return None
     compiler = find_compiler()
     if not compiler:
         return None
     try:
-        key = build_key(compiler)
+        return build_key(compiler), compiler
     except OSError:
         return None
+
+
+def shared_library_path() -> Path | None:
+    """The cached library for this process (built once per user and machine), or None where
+    ``HEXAMODEL_NO_NATIVE`` is set, there is no C compiler or the build fails."""
+    request = build_request()
+    if request is None:
+        return None
+    key, compiler = request
     with _lock:
         if key not in _paths:
             try:

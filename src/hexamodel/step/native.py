@@ -36,12 +36,12 @@ from hexamodel._compiled.build import (  # the build machinery, shared with the 
     SOURCE_DIR,
     KernelError,
     build_key,
+    build_request,
     cache_dir,
     cached_build,
     compile_kernel,
     find_compiler,
     kernel_filename,
-    native_disabled,
     sources,
 )
 from hexamodel.kinematics.conditioning import SINGULARITY_THRESHOLD
@@ -144,15 +144,10 @@ def shared_kernel() -> StepKernel | None:
         or the environment variable ``HEXAMODEL_NO_NATIVE`` is 1: callers then use numpy or
         plain Python.
     """
-    if native_disabled():
+    request = build_request()
+    if request is None:
         return None
-    compiler = find_compiler()
-    if not compiler:
-        return None
-    try:
-        key = build_key(compiler)
-    except OSError:
-        return None
+    key, compiler = request
     with _shared_lock:
         if key not in _shared:
             _shared[key] = _build_shared(key, compiler)
