@@ -21,17 +21,7 @@
 
 #include "fmi2Functions.h"
 
-#ifdef _WIN32
-#include <windows.h>
-#define OPEN(path) ((void *)LoadLibraryA(path))
-#define SYMBOL(library, name) ((void *)GetProcAddress((HMODULE)(library), name))
-#define CLOSE(library) FreeLibrary((HMODULE)(library))
-#else
-#include <dlfcn.h>
-#define OPEN(path) dlopen(path, RTLD_NOW | RTLD_LOCAL)
-#define SYMBOL(library, name) dlsym(library, name)
-#define CLOSE(library) dlclose(library)
-#endif
+#include "host_support.h"
 
 #define MAX_ITEMS 128
 #define STEP 1e-3
@@ -69,20 +59,8 @@ static fmi2SerializeFMUstateTYPE *serialize;
 static fmi2DeSerializeFMUstateTYPE *deserialize;
 static fmi2FreeInstanceTYPE *free_instance;
 
-/* The newest message the FMU logged, whatever its status. */
-static char last_message[4096];
 
-static void logger(fmi2ComponentEnvironment environment, fmi2String name, fmi2Status status,
-                   fmi2String category, fmi2String message, ...)
-{
-    (void)environment, (void)name, (void)status, (void)category;
-    va_list arguments;
-    va_start(arguments, message);
-    vsnprintf(last_message, sizeof last_message, message, arguments);
-    va_end(arguments);
-}
-
-static fmi2CallbackFunctions functions = {logger, calloc, free, NULL, NULL};
+static fmi2CallbackFunctions functions = {keep_message, calloc, free, NULL, NULL};
 
 static void check(int passed, const char *name, const char *format, ...)
 {

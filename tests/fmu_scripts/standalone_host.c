@@ -17,17 +17,8 @@
 
 #include "fmi2Functions.h"
 
-#ifdef _WIN32
-#include <windows.h>
-#define OPEN(path) ((void *)LoadLibraryA(path))
-#define SYMBOL(library, name) ((void *)GetProcAddress((HMODULE)(library), name))
-#define CLOSE(library) FreeLibrary((HMODULE)(library))
-#else
-#include <dlfcn.h>
-#define OPEN(path) dlopen(path, RTLD_NOW | RTLD_LOCAL)
-#define SYMBOL(library, name) dlsym(library, name)
-#define CLOSE(library) dlclose(library)
-#endif
+#define HOST_OWN_LOGGER
+#include "host_support.h"
 
 #define MAX_VARIABLES 64
 

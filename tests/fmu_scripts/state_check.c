@@ -15,28 +15,16 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <dlfcn.h>
-
 #include "fmi2Functions.h"
 #include "hexa_fmu.h"
+#include "host_support.h"
 #include "hexa_model_state.h"
 
 #define HEADER_SIZE 72           /* hexa_fmu.c's state_header */
 #define CHECKSUM_OFFSET 64       /* its last member, FNV-1a 64 of the payload */
 #define MODEL_OFFSET (HEADER_SIZE + sizeof(hexa_data))
 
-static char last_message[1024];
 static int checks, failures;
-
-static void logger(fmi2ComponentEnvironment environment, fmi2String name, fmi2Status status,
-                   fmi2String category, fmi2String message, ...)
-{
-    (void)environment, (void)name, (void)status, (void)category;
-    va_list arguments;
-    va_start(arguments, message);
-    vsnprintf(last_message, sizeof last_message, message, arguments);
-    va_end(arguments);
-}
 
 static void check(int good, const char *name, const char *detail)
 {
@@ -79,13 +67,13 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: state_check LIBRARY GUID\n");
         return 2;
     }
-    void *library = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    void *library = OPEN(argv[1]);
     if (!library) {
         fprintf(stderr, "cannot load %s\n", argv[1]);
         return 3;
     }
 #define LOAD(variable, name)                                                               \
-    name##TYPE *variable = (name##TYPE *)dlsym(library, #name);                            \
+    name##TYPE *variable = (name##TYPE *)SYMBOL(library, #name);                            \
     if (!variable) {                                                                       \
         fprintf(stderr, "missing %s\n", #name);                                            \
         return 3;                                                                          \
@@ -103,7 +91,7 @@ int main(int argc, char **argv)
     LOAD(deserialize, fmi2DeSerializeFMUstate)
     LOAD(free_instance, fmi2FreeInstance)
 
-    const fmi2CallbackFunctions functions = {logger, calloc, free, NULL, NULL};
+    const fmi2CallbackFunctions functions = {keep_message, calloc, free, NULL, NULL};
     fmi2Component c = instantiate("state", fmi2CoSimulation, argv[2], "", &functions, fmi2False,
                                   fmi2False);
     if (!c || setup_experiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) != fmi2OK
@@ -167,7 +155,7 @@ int main(int argc, char **argv)
     free_instance(c);
     free(bytes);
     free(copy);
-    dlclose(library);
+    CLOSE(library);
     printf("checks %d failures %d\n", checks, failures);
     return failures == 0 ? 0 : 1;
 }
