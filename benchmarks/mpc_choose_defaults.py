@@ -41,6 +41,7 @@ SEARCH = {
     **{f"weight_rate.{i}": (0.3, 3.0) for i in range(3)},
     **{f"prediction_time_force.{i}": (0.3, 3.0) for i in range(3)},
     **{f"prediction_time_rate.{i}": (0.3, 3.0) for i in range(3)},
+    "onset_time_force.2": (0.5, 2.0),
     "weight_position": (0.3, 3.0), "weight_velocity": (0.3, 3.0),
     "weight_attitude.2": (0.3, 3.0), "weight_angular_velocity": (0.3, 3.0),
     "weight_jerk": (0.3, 3.0), "physical_share": (0.5, 2.0),

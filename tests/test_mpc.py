@@ -16,7 +16,7 @@ pytest.importorskip("daqp")
 
 from hexamodel import MotionCueing, WashoutParameters  # noqa: E402
 from hexamodel.cueing.mpc import MpcCueing, MpcParameters, MpcResult  # noqa: E402
-from hexamodel.cueing.mpc_reference import predict  # noqa: E402
+from hexamodel.cueing.mpc_reference import OnsetFilter, predict  # noqa: E402
 from hexamodel.cueing.perception import perceive  # noqa: E402
 
 G = 9.80665
@@ -59,10 +59,12 @@ def constraint_excess(platform, cueing, state):
     absolute = platform.absolute_pose(state[..., :6])
     lengths = platform.inverse_kinematics(absolute)
     speeds = platform.leg_velocities(absolute, state[..., 6:])
-    tilt = np.arccos(np.clip(np.cos(absolute[..., 3]) * np.cos(absolute[..., 4]), -1, 1))
+    # the tilt's octagon, computed here: roll, pitch and their diagonals
+    roll, pitch = absolute[..., 3], absolute[..., 4]
+    rows = np.stack([roll, pitch, (roll + pitch) / np.sqrt(2), (roll - pitch) / np.sqrt(2)])
     return np.array([max(np.max(b.low - lengths), np.max(lengths - b.high)),
                      np.max(np.abs(speeds) - b.speed),
-                     np.max(tilt - np.arccos(b.cos_tilt))])
+                     np.max(np.abs(rows) - b.tilt)])
 
 
 def test_aggressive_input_every_solve_feasible_and_the_shifted_plan_feasible_next(platform,
@@ -167,7 +169,7 @@ def test_a_high_heave_weight_at_the_stroke_ends_neither_chatters_nor_needs_the_s
 def test_sustained_small_force_is_given_by_tilt_at_the_scaled_level(platform, cache):
     # 0.5 m/s^2 forward (body x), half of it to be reproduced, held: a platform of finite
     # stroke can only give it by pitching the cab (gravity through R^T).
-    n = 1200
+    n = 2000
     force, rate = constant_input(n, REST + [0.5, 0.0, 0.0])
     result = make(platform, cache, prediction="hold", tracking="physical",
                   scale_force=0.5).run(force, rate)
@@ -200,6 +202,48 @@ def test_predictions_hold_decay_and_preview_are_what_they_say():
     np.testing.assert_array_equal(preview[0], now)
     with pytest.raises(ValueError, match="preview"):
         predict("preview", now, REST6, tau, constant, DT)
+
+
+def test_onset_filter_is_the_exact_high_pass_of_an_input_linear_between_samples():
+    signal = pytest.importorskip("scipy.signal")
+    T = np.array([0.0, 1.3, 0.4])
+    rng = np.random.default_rng(3)
+    x = np.cumsum(rng.normal(size=(400, 3)), axis=0) * 0.05 + 0.7  # not at rest at first
+    onset = OnsetFilter(T, DT)
+    y = np.array([onset.update(v) for v in x])
+    assert np.all(y[0] == [x[0, 0], 0.0, 0.0])  # steady state: what is there is no onset
+    np.testing.assert_array_equal(y[:, 0], x[:, 0])  # T = 0: as flown
+    for axis in (1, 2):  # independently: scipy's first-order-hold discretisation of Ts/(Ts+1)
+        b, a, _ = signal.cont2discrete(([T[axis], 0.0], [T[axis], 1.0]), DT, method="foh")
+        expected = signal.lfilter(np.squeeze(b), a, x[:, axis] - x[0, axis])
+        np.testing.assert_allclose(y[:, axis], expected, atol=1e-12)
+    again = OnsetFilter(T, DT)
+    for v in x[:200]:
+        again.update(v)
+    ahead = again.ahead(x[200:380])  # what the preview sees: the same filter, run on
+    np.testing.assert_allclose(ahead, y[200:380], atol=1e-12)
+    np.testing.assert_allclose(again.update(x[200]), y[200], atol=1e-15)  # state unchanged
+
+
+def test_a_held_vertical_force_is_cued_at_its_onset_without_the_braking_cue_of_chasing_it(
+        platform, cache):
+    # 1 m/s^2 more upward push from 0.5 s on, held for 8.5 s: no stroke can give it. Chased
+    # (no onset filter), the platform climbs until it must brake, a cue of the other sign;
+    # high-passed, the onset is the same and the braking cue far smaller.
+    n = 900
+    force, rate = constant_input(n)
+    force[50:, 2] -= 1.0
+    cue = {}
+    for T in (0.0, 2.0):  # physical tracking: the error of the cue itself, as flown
+        result = make(platform, cache, onset_time_force=(0.0, 0.0, T), tracking="physical",
+                      weight_force=(3.0, 0.9, 1.0)).run(force, rate)
+        assert not result.fallback.any() and not result.limited.any()
+        cue[T] = result.cue_specific_force[:, 2] + G
+    onset = {T: -c[50:150].min() for T, c in cue.items()}
+    assert onset[0.0] > 0.3 and onset[2.0] > 0.9 * onset[0.0]  # m/s^2, in the step's sign
+    other = {T: c.max() for T, c in cue.items()}
+    assert other[0.0] > 0.15 and other[2.0] < 0.7 * other[0.0]
+    assert np.abs(cue[2.0][-100:]).max() < 0.05  # washed out (exp(-8.5 / 2) of the step)
 
 
 def test_preview_of_a_step_gives_an_onset_before_the_step(platform, cache):
@@ -414,6 +458,8 @@ def test_reference_hook_chooses_what_is_tracked(platform, cache):
     ("braking_time", 0.0, "mpc.braking_time"),
     ("prediction", "guess", "mpc.prediction"),
     ("prediction_time_force", 0.0, "mpc.prediction_time_force"),
+    ("onset_time_force", -0.5, "mpc.onset_time_force"),
+    ("onset_time_force", (1.0, 2.0), "mpc.onset_time_force"),
     ("tracking", "felt", "mpc.tracking"),
     ("physical_share", 1.5, "mpc.physical_share"),
     ("tilt_limit", 2.0, "mpc.tilt_limit"),

@@ -19,8 +19,10 @@ attitude, so tilt coordination is not a channel of its own.
 plan of one sample, shifted, is a plan of the next one (see the terminal condition).
 
 **Reference.** The aircraft's motion scaled by the MPC's own gains (``scale_force``,
-``scale_rate``; 1 = as flown), predicted over the horizon (``prediction``, see
-:mod:`hexamodel.cueing.mpc_reference`): held, decaying toward rest, or the known future.
+``scale_rate``; 1 = as flown), its specific force's onset kept by a high-pass where
+``onset_time_force`` asks (by default nowhere), predicted over the horizon
+(``prediction``, see :mod:`hexamodel.cueing.mpc_reference`): held, decaying toward rest, or
+the known future.
 
 **Cost.** Over the horizon, the squared error of the cue (``tracking="physical"``) or of the
 *perceived* cue (``"perceived"``: the otolith and canal models of
@@ -30,7 +32,7 @@ acceleration, the change of acceleration from the last sample and from one inter
 next) and a terminal pose cost.
 
 **Constraints** at points fixed in time (every node after the current one and the middle
-of every interval of the grid): leg lengths inside the stroke less
+of the first ``checked_middles`` intervals): leg lengths inside the stroke less
 ``washout.stroke_margin + backoff``, leg speeds within ``max_velocity (1 - speed_backoff)``,
 the combined tilt within its limit, the accelerations within ``max_acceleration`` and
 ``max_angular_acceleration``; and the **terminal condition**: from the last node the platform
@@ -71,7 +73,7 @@ import numpy as np
 from hexamodel import _validate
 from hexamodel.cueing.cues import pilot_cues
 from hexamodel.cueing.mpc_parameters import SOLVERS, TRACKINGS, MpcParameters
-from hexamodel.cueing.mpc_reference import PerceptionState, predict
+from hexamodel.cueing.mpc_reference import OnsetFilter, PerceptionState, predict
 from hexamodel.cueing.mpc_result import MpcPlan, MpcResult, stack_results
 from hexamodel.cueing.pipeline import CueingResult, MotionCueing
 from hexamodel.cueing.safety import limit_command
@@ -143,6 +145,7 @@ class MpcCueing:
         self._scale = np.array(m.scale_force + m.scale_rate)
         self._decay = np.array(m.prediction_time_force + m.prediction_time_rate)
         self._u_max = np.array(m.max_acceleration + m.max_angular_acceleration)
+        self._onset = OnsetFilter(m.onset_time_force, dt)
         self._cue_perception = PerceptionState(dt, perception)
         self._aircraft_perception = PerceptionState(dt, perception)
         self._build(ca)
@@ -160,13 +163,14 @@ class MpcCueing:
         self._bounds = problem.Bounds(
             actuator.min_length + margin, actuator.max_length - margin,
             actuator.max_velocity * (1.0 - m.speed_backoff),
-            math.cos(p.tilt_limit if m.tilt_limit is None else m.tilt_limit))
+            (p.tilt_limit if m.tilt_limit is None else m.tilt_limit) * problem.OCTAGON)
         function = problem.linearisation(ca, platform, np.asarray(p.pilot_station, float),
                                          m.horizon, m.checked_middles, m.braking_time)
         self._linearise = (problem.CompiledEvaluator(ca, function, m.horizon, self.cache_dir)
                            if m.compiled else problem.Evaluator(function, m.horizon))
         N = m.horizon
         points = problem.checked_points(N, m.checked_middles)
+        self._node_rows = problem.NODE_ROWS
         self._rows = problem.NODE_ROWS * points + problem.TERMINAL_ROWS + problem.NU
         self._qp = qp_solver(m.solver, problem.NU * N, self._rows, m.max_iterations,
                              m.tolerance)
@@ -179,11 +183,10 @@ class MpcCueing:
             m.weight_jerk)
         # What a plan's constraints may be off by before another Gauss-Newton step is taken
         # (the linearisation's error): the backoff [m] for a leg's length, the speed kept in
-        # reserve [m/s] for its speed, a milliradian for the tilt (in its cosine).
-        tilt = math.acos(self._bounds.cos_tilt)
+        # reserve [m/s] for its speed, a milliradian for the tilt's rows (exact: linear).
         node = np.concatenate([np.full(6, max(m.backoff, 1e-6)),
                                np.full(6, max(actuator.max_velocity * m.speed_backoff, 1e-6)),
-                               [math.cos(tilt) - math.cos(tilt + 1e-3)]])
+                               np.full(problem.TILT_ROWS, 1e-3)])
         self._tolerance = np.tile(node, points + len(problem.BRAKING_POINTS))
         self._u_bound = np.tile(self._u_max, N)
         self._trust = np.tile(self._u_max * m.trust_region, N)
@@ -237,6 +240,7 @@ class MpcCueing:
         self._qp.reset()
         self._failing = 0.0               # time since the last fresh solution [s]
         self._blend = 0.0
+        self._onset.reset()
         self._cue_perception.reset()
         self._aircraft_perception.reset()
         if self.reference is not None and hasattr(self.reference, "reset"):
@@ -247,8 +251,9 @@ class MpcCueing:
         """Where the command reaches one of the optimisation's constraints, per sample.
 
         A leg within ``length`` [m] of its end of the tightened stroke, a leg speed within
-        the fraction ``speed`` of its bound, or the combined tilt within ``tilt`` [rad] of its
-        limit: where the MPC is then constrained (and its response no longer linear).
+        the fraction ``speed`` of its bound, or roll, pitch or a diagonal of them within
+        ``tilt`` [rad] of the tilt's octagon: where the MPC is then constrained (and its
+        response no longer linear).
 
         Parameters
         ----------
@@ -259,16 +264,17 @@ class MpcCueing:
         -------
         (T,) bool
         """
+        from hexamodel.cueing import mpc_problem as problem
+
         b = self._bounds
         pose = np.atleast_2d(result.pose)
         absolute = self.platform.absolute_pose(pose)
         lengths = self.platform.inverse_kinematics(absolute)
         speeds = self.platform.leg_velocities(absolute, np.atleast_2d(result.velocity))
-        angles = absolute[:, 3:]
-        combined = np.arccos(np.clip(np.cos(angles[:, 0]) * np.cos(angles[:, 1]), -1.0, 1.0))
+        rows = np.abs(problem.tilt_rows(absolute[:, 3], absolute[:, 4]))
         return (np.any((lengths <= b.low + length) | (lengths >= b.high - length), axis=-1)
                 | np.any(np.abs(speeds) >= b.speed * (1.0 - speed), axis=-1)
-                | (combined >= math.acos(b.cos_tilt) - tilt))
+                | np.any(rows >= b.tilt - tilt, axis=-1))
 
     def scaled_reference(self, specific_force: np.ndarray,
                          angular_rate: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -308,6 +314,7 @@ class MpcCueing:
 
     def _reference_now(self, force: np.ndarray, rate: np.ndarray) -> np.ndarray:
         ref_force, ref_rate = self.scaled_reference(force, rate)
+        ref_force = self._rest[:3] + self._onset.update(ref_force - self._rest[:3])
         if self.reference is not None:
             ref_force, ref_rate = self.reference(ref_force, ref_rate)
         return np.concatenate([ref_force, ref_rate])
@@ -345,7 +352,7 @@ class MpcCueing:
         H = c.H_fixed + J.T @ QJ
         g = J.T @ (c.P_z @ z0 + c.Q @ error - QJ @ flat) + c.K_x @ x0 + c.K_u @ self._u_prev
         A = np.empty((self._rows, 6 * N))
-        nodes_rows = c.G_c.shape[0] * 13
+        nodes_rows = c.G_c.shape[0] * self._node_rows
         A[:nodes_rows] = (Cx @ c.G_c).reshape(nodes_rows, 6 * N)
         A[nodes_rows:-6] = Tx @ c.G_n[-1]
         A[-6:] = c.G_n[-1][6:]
@@ -361,7 +368,12 @@ class MpcCueing:
         backoff (most samples: one) or ``sqp_iterations`` are done."""
         start = time.perf_counter()
         plan, iterations = self._plan, 0
-        linearised, _ = self._linearised(condensing, plan)
+        linearised, violation = self._linearised(condensing, plan)
+        # Feasibility first: where no step brings the plan within its margins, the least
+        # violating of the plans seen stands (the shifted plan included), not the last one:
+        # near a constraint whose linearisation overestimates the room (the tilt's cone, a
+        # leg's length), a step can slide along it and end further outside.
+        best = (violation, plan)
         for step in range(self.mpc.sqp_iterations):
             H, g, A, lba, uba = self._qp_data(condensing, plan, linearised, reference)
             low, high = -self._u_bound, self._u_bound
@@ -386,6 +398,10 @@ class MpcCueing:
             linearised, violation = self._linearised(condensing, plan)
             if violation <= 1.0:
                 break
+            if violation < best[0]:
+                best = (violation, plan)
+        else:
+            plan = best[1]
         elapsed = time.perf_counter() - start
         budget = self.mpc.budget
         if budget is not None and elapsed > budget:
@@ -413,6 +429,7 @@ class MpcCueing:
         """
         if dt is not None and dt != self.dt:
             self.dt = _validate.positive("dt", dt)
+            self._onset.set_step(self.dt)
             self._cue_perception.set_step(self.dt)
             self._aircraft_perception.set_step(self.dt)
         force = np.asarray(specific_force, dtype=float)
@@ -430,6 +447,8 @@ class MpcCueing:
                 raise ValueError('mpc.prediction "preview": step() needs preview=')
             future = self._rest + self._scale * (np.asarray(preview, float).reshape(-1, 6)
                                                   - self._rest)
+            future[:, :3] = self._rest[:3] + self._onset.ahead(future[:, :3]
+                                                               - self._rest[:3])
         reference = predict(self.mpc.prediction, now, self._rest, condensing.tau,
                             self._decay, self.dt, future)
         plan, elapsed, iterations = self._solve(condensing, reference)

@@ -24,6 +24,7 @@ TRACKINGS = ("physical", "perceived")
 _AXES3 = ("weight_force", "weight_rate", "weight_position", "weight_velocity",
           "weight_attitude", "weight_angular_velocity", "weight_acceleration",
           "weight_angular_acceleration", "scale_force", "scale_rate")
+_NON_NEGATIVE3 = _AXES3 + ("onset_time_force",)
 _POSITIVE3 = ("max_acceleration", "max_angular_acceleration", "prediction_time_force",
               "prediction_time_rate")
 
@@ -68,6 +69,13 @@ class MpcParameters:
         (p, q, r) [s], > 0: how long a deviation from rest is expected to last (the
         defaults expect a vertical force to pass within half a second, a surge force within
         two: a heave or surge onset is cued, not held against the stroke).
+    onset_time_force : float or 3 floats
+        Time constants [s], >= 0, of a first-order high-pass on the reference's specific
+        force (x, y, z) beyond gravity, before it is predicted; 0 (the default) leaves an axis
+        as flown (:class:`~hexamodel.cueing.mpc_reference.OnsetFilter`). For a vertical
+        force that lasts: chased as flown, it ends at the stroke's end with a braking cue
+        of the other sign; high-passed, that cue is smaller, but a short pulse's high-pass
+        overshoots after it, a false cue in the reference itself.
     tracking : {"physical", "perceived"}
         Track the cue itself, or the cue as the otoliths and canals perceive it.
     physical_share : float
@@ -147,6 +155,7 @@ class MpcParameters:
     prediction: str = "decay"
     prediction_time_force: float | tuple[float, float, float] = (1.8, 6.0, 0.5)
     prediction_time_rate: float | tuple[float, float, float] = 6.0
+    onset_time_force: float | tuple[float, float, float] = (0.0, 0.0, 0.0)
     tracking: str = "physical"
     physical_share: float = 0.2
     scale_force: float | tuple[float, float, float] = 1.0
@@ -192,7 +201,7 @@ class MpcParameters:
         for name in ("trust_region", "step", "braking_time", "tolerance"):
             object.__setattr__(self, name, _validate.positive(f"mpc.{name}",
                                                               getattr(self, name)))
-        for name in _AXES3:
+        for name in _NON_NEGATIVE3:
             object.__setattr__(self, name, _three(name, getattr(self, name),
                                                   _validate.non_negative))
         for name in _POSITIVE3:

@@ -4,9 +4,9 @@ The platform's pose relative to neutral is a double integrator (state ``x = [q, 
 ``u = q''`` held over each interval), so the states over the horizon are exact linear
 functions of the controls, ``X = Phi x0 + G U``: the program is *condensed* onto the controls
 ``U`` (``6 N`` unknowns) without approximation. What is nonlinear — the cues at the pilot's
-head (rotations, gravity through the tilt) and the legs (lengths, speeds), the combined tilt —
-is linearised once per sample about the plan of the previous sample (shifted), and the cost
-is the Gauss-Newton approximation of the squared cue errors: one quadratic program per sample,
+head (rotations, gravity through the tilt) and the legs (lengths, speeds) — is linearised
+once per sample about the plan of the previous sample (shifted), and the cost is the
+Gauss-Newton approximation of the squared cue errors: one quadratic program per sample,
 warm started, solved by a maintained QP solver through CasADi's ``conic`` interface (the
 real-time iteration of Diehl, Bock and Schlöder).
 
@@ -39,7 +39,16 @@ if TYPE_CHECKING:
     from hexamodel.model.platform import Platform
 
 NX, NU, NY = 12, 6, 6          # state [q, q'], control q'', cue [f, omega]
-NODE_ROWS = 13                 # per point: 6 leg lengths, 6 leg speeds, the combined tilt
+#: The tilt's rows at each point: roll, pitch and the two diagonals ``(roll +- pitch)/sqrt 2``,
+#: each within ``Bounds.tilt`` -- a regular octagon inscribed in the circle of the tilt
+#: limit. Linear in the angles, so their linearisation is exact: the combined tilt's cone
+#: ``acos(cos roll cos pitch)``, linearised, overestimates the room beside it, and a plan
+#: pulled along it by the cost ends outside (3.3 degrees on the aggressive input with
+#: perceived tracking) however many Gauss-Newton steps it takes.
+TILT_ROWS = 4
+NODE_ROWS = 12 + TILT_ROWS     # per point: 6 leg lengths, 6 leg speeds, the tilt's rows
+#: The octagon's inradius as a fraction of the tilt limit (its circumradius).
+OCTAGON = math.cos(math.pi / 8.0)
 #: The braking segment's points checked by the terminal condition (fractions of the way to
 #: the stopping point).
 BRAKING_POINTS = (0.5, 1.0)
@@ -57,18 +66,30 @@ def checked_points(horizon: int, middles: int) -> int:
 @dataclass(frozen=True)
 class Bounds:
     """The constraints' numbers: leg length ``[low, high]`` [m], leg speed ``speed`` [m/s],
-    ``cos_tilt`` (the combined tilt's cosine may not fall below it)."""
+    ``tilt`` [rad]: the most each of roll, pitch and ``(roll +- pitch) / sqrt 2`` may be (the
+    octagon inscribed in the tilt limit, ``limit * OCTAGON``)."""
 
     low: float
     high: float
     speed: float
-    cos_tilt: float
+    tilt: float
 
     def node(self) -> tuple[np.ndarray, np.ndarray]:
-        """Lower and upper bounds of one node's 13 rows."""
+        """Lower and upper bounds of one node's rows."""
         return (np.concatenate([np.full(6, self.low), np.full(6, -self.speed),
-                                [self.cos_tilt]]),
-                np.concatenate([np.full(6, self.high), np.full(6, self.speed), [np.inf]]))
+                                np.full(TILT_ROWS, -self.tilt)]),
+                np.concatenate([np.full(6, self.high), np.full(6, self.speed),
+                                np.full(TILT_ROWS, self.tilt)]))
+
+
+def tilt_rows(roll, pitch):
+    """Roll, pitch and ``(roll +- pitch) / sqrt 2`` (numbers, arrays or CasADi symbols), in
+    the last axis for arrays: the tilt's rows of :data:`NODE_ROWS`."""
+    diagonal = 1.0 / math.sqrt(2.0)
+    rows = (roll, pitch, diagonal * (roll + pitch), diagonal * (roll - pitch))
+    if isinstance(roll, np.ndarray):
+        return np.stack(rows, axis=-1)
+    return rows
 
 
 # -- the CasADi model ------------------------------------------------------------------------
@@ -117,8 +138,8 @@ def _cues(ca: Any, platform: Platform, station: np.ndarray, x: Any, u: Any) -> A
 
 
 def _legs(ca: Any, platform: Platform) -> Any:
-    """``legs(q, v)``: the 13 constrained quantities at pose ``q`` moving at ``v``: leg lengths,
-    leg speeds ``dl/dq v``, ``cos(roll) cos(pitch)``."""
+    """``legs(q, v)``: the constrained quantities at pose ``q`` moving at ``v``: leg lengths,
+    leg speeds ``dl/dq v``, the tilt's rows (:func:`tilt_rows`)."""
     q = ca.SX.sym("q", 6)
     v = ca.SX.sym("v", 6)
     neutral = platform.neutral_pose
@@ -130,7 +151,7 @@ def _legs(ca: Any, platform: Platform) -> Any:
         for a, b in zip(platform.platform_joints, platform.base_joints, strict=True)])
     speeds = ca.jtimes(lengths, q, v)
     return ca.Function("legs", [q, v], [ca.vertcat(lengths, speeds,
-                                                   ca.cos(angles[0]) * ca.cos(angles[1]))])
+                                                   *tilt_rows(angles[0], angles[1]))])
 
 
 def linearisation(ca: Any, platform: Platform, station: np.ndarray, horizon: int,
@@ -138,8 +159,8 @@ def linearisation(ca: Any, platform: Platform, station: np.ndarray, horizon: int
     """The CasADi function of all stage linearisations, one call per sample.
 
     ``linearise(XM (12, N), U (6, N), XN (12, P)) -> (y (6, N), Yx (6, 12 N),
-    Yu (6, 6 N), c (13, P), Cx (13, 12 P), t (26, 1), Tx (26, 12))``: the cues at
-    the intervals' midpoints ``XM`` with their Jacobians, the constraints at the
+    Yu (6, 6 N), c (R, P), Cx (R, 12 P), t (2 R, 1), Tx (2 R, 12))`` (``R = NODE_ROWS``):
+    the cues at the intervals' midpoints ``XM`` with their Jacobians, the constraints at the
     ``P =`` :func:`checked_points` points ``XN`` (the nodes after the current one, then the
     middles of the first ``middles`` intervals) with theirs, and the terminal condition at
     the last node: the constraints at the braking segment's points ``q + s v T_b / 2``
@@ -172,7 +193,7 @@ class Evaluator:
 
     ``evaluator(XM (N, 12), U (N, 6), XN (P, 12))`` (stage-major rows, i.e. the
     function's column-major inputs) returns ``y (N, 6), Yx (N, 6, 12), Yu (N, 6, 6),
-    c (P, 13), Cx (P, 13, 12), t (26,), Tx (26, 12)``. Evaluated by CasADi's virtual machine
+    c (P, R), Cx (P, R, 12), t (2 R,), Tx (2 R, 12)``. Evaluated by CasADi's virtual machine
     (this class), or by the compiled C code (:class:`CompiledEvaluator`).
     """
 
@@ -320,7 +341,7 @@ class Condensing:
     checked : (P,) bool
         Which of those points are ahead (the first interval's middle is not once it is
         less than half an interval long).
-    low, high : (13 P + 26,)
+    low, high : (R P + 2 R,)
         With ``bounds``: the bounds of the constraints at those points (infinite where a
         point is not checked) and of the terminal condition's braking points.
     tau : (N,)

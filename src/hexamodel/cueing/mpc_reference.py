@@ -13,6 +13,17 @@ the times ``tau`` ahead (s):
 - ``"preview"``: the known future of a recorded or replayed flight, linearly interpolated
   between its samples and held past its end (the upper bound of what prediction can give).
 
+**Onset** (:class:`OnsetFilter`): before it is predicted, the reference's specific force may
+pass a first-order high-pass per axis, ``y' = -y / T + x'`` on the deviation from rest
+(``T = onset_time_force``; 0 leaves the axis as flown). What it keeps is the onset of a force:
+a vertical force that lasts longer than the stroke can follow is then not chased to the
+stroke's end and braked there (a false cue of the other sign), and a force held is washed out
+at the rate the filter sets. Held, the filter's input gives ``y(tau) = y(0) exp(-tau / T)``:
+``"decay"`` with the same time constant predicts exactly that. It is discretised exactly for
+an input linear between samples (first-order hold), ``y_k = a y_(k-1) + b (x_k - x_(k-1))``
+with ``a = exp(-dt / T)``, ``b = T (1 - a) / dt``, and starts in steady state (output 0: a
+force already there at the first sample is not an onset).
+
 **Perception** (:class:`PerceptionState`): the otolith and canal filters of
 :mod:`hexamodel.cueing.perception`, advanced one sample at a time exactly as
 :func:`~hexamodel.cueing.perception.perceive` advances them (first-order hold at the sampling
@@ -73,6 +84,72 @@ def predict(mode: str, now: np.ndarray, rest: np.ndarray, tau: np.ndarray,
     above = np.minimum(below + 1, samples.shape[0] - 1)
     weight = (position - below)[:, None]
     return (1.0 - weight) * samples[below] + weight * samples[above]
+
+
+class OnsetFilter:
+    """The first-order high-pass of the **Onset** paragraph, three axes, one sample at a time.
+
+    Parameters
+    ----------
+    time_constant : (3,)
+        ``T`` per axis [s], >= 0; 0: the axis passes unchanged.
+    dt : float
+        Sampling step [s], > 0.
+    """
+
+    def __init__(self, time_constant, dt: float) -> None:
+        self.time_constant = np.asarray(time_constant, dtype=float).reshape(3)
+        self.active = self.time_constant > 0.0
+        self.dt = None
+        self.set_step(dt)
+        self.reset()
+
+    def set_step(self, dt: float) -> None:
+        """Discretise at ``dt``."""
+        if dt == self.dt:
+            return
+        self.dt = dt
+        T = np.where(self.active, self.time_constant, 1.0)
+        self._a = np.where(self.active, np.exp(-dt / T), 0.0)
+        self._b = np.where(self.active, T * (1.0 - self._a) / dt, 1.0)
+        self._ahead: dict[int, np.ndarray] = {}
+
+    def reset(self) -> None:
+        """Before the first sample."""
+        self._input: np.ndarray | None = None
+        self._output = np.zeros(3)
+
+    def update(self, deviation: np.ndarray) -> np.ndarray:
+        """The filtered deviation (3,) of this sample, whose deviation from rest (3,) is
+        ``deviation``."""
+        x = np.asarray(deviation, dtype=float)
+        if self._input is None:
+            self._input = x.copy()
+        y = self._a * self._output + self._b * (x - self._input)
+        self._output = np.where(self.active, y, x)
+        self._input = x.copy()
+        return self._output.copy()
+
+    def ahead(self, deviation: np.ndarray) -> np.ndarray:
+        """The filter's output over the next samples (M, 3), whose deviations are
+        ``deviation`` (M, 3), from the current state, which is left unchanged."""
+        x = np.asarray(deviation, dtype=float).reshape(-1, 3)
+        M = x.shape[0]
+        if M == 0 or self._input is None:
+            return x.copy() if self._input is None else x[:0].copy()
+        toeplitz, powers = self._lower(M)                   # (3, M, M), (M, 3)
+        steps = np.diff(np.vstack([self._input[None, :], x]), axis=0)   # (M, 3)
+        # y_j = a^j y_0 + b sum_{i<=j} a^(j-i) dx_i
+        y = powers * self._output + self._b * np.einsum("aji,ia->ja", toeplitz, steps)
+        return np.where(self.active, y, x)
+
+    def _lower(self, M: int) -> tuple[np.ndarray, np.ndarray]:
+        """``a^(j-i)`` for ``j >= i`` (else 0) per axis, and ``a^j`` for j = 1..M."""
+        if M not in self._ahead:
+            lag = np.arange(M)[:, None] - np.arange(M)[None, :]
+            toeplitz = np.where(lag >= 0, self._a[:, None, None] ** np.maximum(lag, 0), 0.0)
+            self._ahead[M] = (toeplitz, self._a[None, :] ** np.arange(1, M + 1)[:, None])
+        return self._ahead[M]
 
 
 class PerceptionState:

@@ -32,6 +32,7 @@ MPC_BOUNDS: dict[str, tuple[float, float]] = {
     "mpc.weight_jerk": (0.01, 1.0),
     "mpc.prediction_time_force": (0.15, 20.0),
     "mpc.prediction_time_rate": (0.5, 30.0),
+    "mpc.onset_time_force[2]": (0.25, 8.0),
     "mpc.scale_force": (0.5, 1.0),
     "mpc.scale_rate": (0.5, 1.0),
 }
