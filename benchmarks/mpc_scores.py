@@ -9,11 +9,13 @@ default platform with
 - the classical washout with its default parameters;
 - the classical washout tuned by ``hexamodel tune`` on the training windows (40 trials,
   seed 1, 2 workers: ``DIR/tuned.toml``; run first, into ``DIR``, when it is not there);
-- the MPC with its default parameters (``prediction="decay"``: what a piloted flight allows),
-  compiled, ``budget=None`` (every solve used, so the numbers do not depend on the load);
+- the MPC with its default parameters (``prediction="decay"``: what a piloted flight allows;
+  ``tracking="perceived"``), compiled, ``budget=None`` (every solve used, so the numbers do
+  not depend on the load);
 - the MPC with ``prediction="preview"``: the recorded flight's future known, the upper bound;
-- both again with ``tracking="perceived"``: the perceived cue tracked instead of the physical
-  one, with ``--perceived FIELD=VALUE ...`` (that mode's own weights) on top of the rest.
+- both again with ``tracking="physical"``: the physical cue tracked instead of the perceived
+  one, every other parameter the same (like for like), with ``--physical FIELD=VALUE ...``
+  on top of the rest.
 
 Per window and cueing: the perception score's total and per-axis normalised errors, the
 perceived-``f_z`` correlation, the safety layer's activity, the fallbacks and the legs' largest
@@ -41,8 +43,8 @@ from mpc_flights import HELD_OUT, TRAINING, flight, judge  # noqa: E402
 
 from hexamodel.cueing.perception import AXES  # noqa: E402
 
-CUEINGS = ("classical, default", "classical, tuned", "MPC, piloted (decay)",
-           "MPC, preview", "MPC, piloted, perceived tracking", "MPC, preview, perceived tracking")
+CUEINGS = ("classical, default", "classical, tuned", "MPC, defaults (decay, perceived)",
+           "MPC, preview", "MPC, decay, physical tracking", "MPC, preview, physical tracking")
 MPCS = CUEINGS[2:]
 BLOCK = "mpc_scores"
 
@@ -63,7 +65,7 @@ def tune(directory: Path) -> Path:
 
 
 def cue_window(window, tuned: str, cache: str, overrides: dict | None = None,
-               perceived: dict | None = None) -> list[dict]:
+               physical: dict | None = None) -> list[dict]:
     """All the cueings of one window: rows of :func:`mpc_flights.judge`."""
     from hexamodel import MotionCueing, Platform, WashoutParameters
     from hexamodel.cueing.mpc import MpcCueing, MpcParameters
@@ -80,12 +82,11 @@ def cue_window(window, tuned: str, cache: str, overrides: dict | None = None,
             result = MotionCueing(platform, washout, dt=motion.step).run(force, rate)
         else:
             prediction = "preview" if "preview" in cueing else "decay"
-            tracking = "perceived" if cueing.endswith("perceived tracking") else "physical"
             fields = dict(overrides or {})
-            if tracking == "perceived":
-                fields.update(perceived or {})
+            if cueing.endswith("physical tracking"):
+                fields.update(physical or {}, tracking="physical")
             mpc = MpcParameters(**dict(fields, compiled=True, budget=None,
-                                       prediction=prediction, tracking=tracking))
+                                       prediction=prediction))
             result = MpcCueing(platform, dt=motion.step, mpc=mpc).run(force, rate)
         rows.append(dict(judge(platform, motion, result), window=name, cueing=cueing,
                          held_out=window in HELD_OUT))
@@ -167,8 +168,8 @@ def main() -> None:
                         help="the flown windows are kept here")
     parser.add_argument("--mpc", nargs="*", default=[], metavar="FIELD=VALUE",
                         help="MpcParameters fields (Python literals) instead of the defaults")
-    parser.add_argument("--perceived", nargs="*", default=[], metavar="FIELD=VALUE",
-                        help="more MpcParameters fields for the perceived-tracking rows")
+    parser.add_argument("--physical", nargs="*", default=[], metavar="FIELD=VALUE",
+                        help="more MpcParameters fields for the physical-tracking rows")
     parser.add_argument("--table", type=Path)
     parser.add_argument("--docs", type=Path, help="write the tables into this page's block")
     parser.add_argument("--json", type=Path)
@@ -185,11 +186,11 @@ def main() -> None:
 
     overrides = {key: ast.literal_eval(value) for key, value in
                  (item.split("=", 1) for item in args.mpc)}
-    perceived = {key: ast.literal_eval(value) for key, value in
-                 (item.split("=", 1) for item in args.perceived)}
+    physical = {key: ast.literal_eval(value) for key, value in
+                (item.split("=", 1) for item in args.physical)}
     with ProcessPoolExecutor(max_workers=2) as pool:
         futures = [pool.submit(cue_window, w, str(tuned), str(args.cache), overrides,
-                               perceived) for w in windows]
+                               physical) for w in windows]
         rows = []
         for window, future in zip(windows, futures, strict=True):
             rows += future.result()
@@ -227,7 +228,7 @@ def figure(window, tuned: str, cache: Path):
             ("classical, default", MotionCueing(platform, dt=motion.step)),
             ("classical, tuned", MotionCueing(platform, WashoutParameters.from_file(tuned),
                                               dt=motion.step)),
-            ("MPC, piloted", MpcCueing(platform, dt=motion.step,
+            ("MPC, defaults", MpcCueing(platform, dt=motion.step,
                                        mpc=MpcParameters(compiled=True, budget=None)))):
         result = cueing.run(force, rate)
         series[label] = perceive(result.cue_specific_force, result.cue_angular_rate,

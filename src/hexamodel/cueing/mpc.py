@@ -25,7 +25,7 @@ plan of one sample, shifted, is a plan of the next one (see the terminal conditi
 the known future.
 
 **Cost.** Over the horizon, the squared error of the cue (``tracking="physical"``) or of the
-*perceived* cue (``"perceived"``: the otolith and canal models of
+*perceived* cue (``"perceived"``, the default: the otolith and canal models of
 :mod:`hexamodel.cueing.perception` in the prediction model, started from the pilot's current
 perception of the cues and of the aircraft), plus the washout terms (pose, velocity,
 acceleration, the change of acceleration from the last sample and from one interval to the

@@ -67,8 +67,8 @@ class MpcParameters:
     prediction_time_force, prediction_time_rate : float or 3 floats
         ``"decay"``'s time constants for the specific force (x, y, z) and the angular rate
         (p, q, r) [s], > 0: how long a deviation from rest is expected to last (the
-        defaults expect a vertical force to pass within half a second, a surge force within
-        two: a heave or surge onset is cued, not held against the stroke).
+        defaults expect a vertical force to pass within half a second and the others to
+        last some 6 s: a heave onset is cued, not held against the stroke).
     onset_time_force : float or 3 floats
         Time constants [s], >= 0, of a first-order high-pass on the reference's specific
         force (x, y, z) beyond gravity, before it is predicted; 0 (the default) leaves an axis
@@ -153,14 +153,14 @@ class MpcParameters:
     horizon: int = 12
     step: float = 0.15
     prediction: str = "decay"
-    prediction_time_force: float | tuple[float, float, float] = (1.8, 6.0, 0.5)
+    prediction_time_force: float | tuple[float, float, float] = (5.4, 6.0, 0.5)
     prediction_time_rate: float | tuple[float, float, float] = 6.0
     onset_time_force: float | tuple[float, float, float] = (0.0, 0.0, 0.0)
-    tracking: str = "physical"
-    physical_share: float = 0.2
+    tracking: str = "perceived"
+    physical_share: float = 0.4
     scale_force: float | tuple[float, float, float] = 1.0
     scale_rate: float | tuple[float, float, float] = 1.0
-    weight_force: float | tuple[float, float, float] = (3.0, 0.9, 1.0)
+    weight_force: float | tuple[float, float, float] = (9.0, 0.9, 1.0)
     weight_rate: float | tuple[float, float, float] = (180.0, 20.0, 600.0)
     weight_position: float | tuple[float, float, float] = 0.6
     weight_velocity: float | tuple[float, float, float] = 0.15
