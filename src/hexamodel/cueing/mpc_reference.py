@@ -86,7 +86,25 @@ def predict(mode: str, now: np.ndarray, rest: np.ndarray, tau: np.ndarray,
     return (1.0 - weight) * samples[below] + weight * samples[above]
 
 
-class OnsetFilter:
+class _SampledFilter:
+    """A filter advanced one sample at a time: discretised again only when the step changes."""
+
+    dt: float | None = None
+
+    def set_step(self, dt: float) -> None:
+        """Discretise at ``dt`` (the next update spans ``dt``)."""
+        if dt != self.dt:
+            self.dt = dt
+            self._discretise(dt)
+
+    def _discretise(self, dt: float) -> None:
+        raise NotImplementedError
+
+    def reset(self) -> None:
+        raise NotImplementedError
+
+
+class OnsetFilter(_SampledFilter):
     """The first-order high-pass of the **Onset** paragraph, three axes, one sample at a time.
 
     Parameters
@@ -100,15 +118,10 @@ class OnsetFilter:
     def __init__(self, time_constant, dt: float) -> None:
         self.time_constant = np.asarray(time_constant, dtype=float).reshape(3)
         self.active = self.time_constant > 0.0
-        self.dt = None
         self.set_step(dt)
         self.reset()
 
-    def set_step(self, dt: float) -> None:
-        """Discretise at ``dt``."""
-        if dt == self.dt:
-            return
-        self.dt = dt
+    def _discretise(self, dt: float) -> None:
         T = np.where(self.active, self.time_constant, 1.0)
         self._a = np.where(self.active, np.exp(-dt / T), 0.0)
         self._b = np.where(self.active, T * (1.0 - self._a) / dt, 1.0)
@@ -152,7 +165,7 @@ class OnsetFilter:
         return self._ahead[M]
 
 
-class PerceptionState:
+class PerceptionState(_SampledFilter):
     """Otolith (force axes) and canal (rate axes) filter states, one sample at a time.
 
     Parameters
@@ -175,15 +188,10 @@ class PerceptionState:
         self._B = np.array([otolith[1][:, 0]] * 3 + [canal[1][:, 0]] * 3)  # (6, 2)
         self._C = np.array([otolith[2][0]] * 3 + [canal[2][0]] * 3)    # (6, 2)
         self._D = np.array([otolith[3]] * 3 + [canal[3]] * 3)           # (6,)
-        self.dt = None
         self.set_step(dt)
         self.reset()
 
-    def set_step(self, dt: float) -> None:
-        """Discretise at ``dt`` (the next :meth:`update` spans ``dt``)."""
-        if dt == self.dt:
-            return
-        self.dt = dt
+    def _discretise(self, dt: float) -> None:
         holds = [first_order_hold(A, B[:, None], dt) for A, B in zip(self._A, self._B,
                                                                      strict=True)]
         self._Phi = np.array([h[0] for h in holds])
