@@ -11,6 +11,7 @@ leg lengths (FK failures), NaN and infinite inputs. Whether the compiled path is
 
 from __future__ import annotations
 
+import ctypes
 import dataclasses
 import json
 import os
@@ -181,6 +182,75 @@ def test_simulate_agrees_and_a_non_finite_pose_fails_as_in_numpy(monkeypatch):
     for compiled in (None, False):
         with pytest.raises(np.linalg.LinAlgError):
             kinematics.condition_number(platform, pose, compiled=compiled)
+
+
+def gram_condition():
+    """The step library's condition number of a 6x6 matrix given by its rows (hexa_eigen.h:
+    the Gram matrix's extreme eigenvalues, as the step and the batch core compute it)."""
+    function = _batch.library(True).hexastep_condition_of_rows
+    function.restype, function.argtypes = ctypes.c_double, [ctypes.c_void_p]
+    return lambda rows: function(np.ascontiguousarray(rows, dtype=float).ctypes.data)
+
+
+def with_singular_values(rng, values):
+    """A random 6x6 matrix U diag(values) V^T (U, V random orthogonal)."""
+    u, _ = np.linalg.qr(rng.normal(size=(6, 6)))
+    v, _ = np.linalg.qr(rng.normal(size=(6, 6)))
+    return u @ np.diag(values) @ v.T
+
+
+def test_the_gram_condition_number_is_the_svd_s():
+    """Against numpy.linalg.cond (LAPACK's SVD, an independent method) on random matrices and
+    on singular values in equal or nearly equal pairs and triples at either end, as a
+    symmetric platform has them: an iteration that settled on the second smallest or the
+    second largest eigenvalue, or swapped them, would be off by far more than 1e-12."""
+    condition_of = gram_condition()
+    rng = np.random.default_rng(3)
+    spectra = [np.sort(rng.uniform(0.2, 3.0, 6))[::-1] for _ in range(200)]
+    for split in (0.0, 1e-13, 1e-10, 1e-7, 1e-4, 1e-2):
+        for _ in range(20):
+            values = np.sort(rng.uniform(0.3, 3.0, 6))[::-1]
+            values[-2] = values[-1] * (1 + split)           # a pair at the bottom
+            spectra.append(values.copy())
+            values[1] = values[0] * (1 - split)             # and at the top
+            spectra.append(values.copy())
+            values[-3] = values[-1] * (1 + 2 * split)       # a triple at the bottom
+            spectra.append(values)
+    spectra += [np.ones(6), np.array([2.0, 1, 1, 1, 1, 1]), np.array([1.0, 1, 1, 1, 1, 0.5]),
+                np.array([29.0, 20, 9, 5, 1.5, 1.0])]
+    for values in spectra:
+        matrix = with_singular_values(rng, values)
+        want = np.linalg.cond(matrix)
+        # The Gram matrix loses about eps * condition^2 relatively; below 30 that is < 1e-12.
+        assert condition_of(matrix) == pytest.approx(want, rel=1e-12), values
+    # The platform's own Jacobians: at rest (exactly paired singular values), within 1e-10 to
+    # 1e-3 of it (pairs split by about as much), far out.
+    platform = Platform.default()
+    poses = [platform.neutral_pose, *(platform.neutral_pose + 10.0**-digits * SPAN
+                                      * rng.uniform(-1, 1, (20, 6)) for digits in range(3, 11)),
+             *(platform.neutral_pose + rng.uniform(-1, 1, (50, 6)) * SPAN)]
+    for pose in np.vstack(poses):
+        jacobian = kinematics.twist_jacobian(platform, pose, compiled=False)
+        jacobian[:, 3:] /= platform.geometry.platform_scale
+        want = np.linalg.cond(jacobian)
+        assert condition_of(jacobian) == pytest.approx(want, rel=1e-13 * max(1.0, want**2))
+
+
+def test_the_gram_condition_number_near_and_at_the_singular_limit():
+    condition_of = gram_condition()
+    rng = np.random.default_rng(8)
+    for smallest in (1e-1, 1e-2, 1e-3, 1e-4):
+        matrix = with_singular_values(rng, [1.0, 0.9, 0.7, 0.5, 0.3, smallest])
+        want = np.linalg.cond(matrix)
+        assert condition_of(matrix) == pytest.approx(want, rel=4e-16 * want**2)
+    singular = with_singular_values(rng, [1.0, 0.9, 0.7, 0.5, 0.3, 0.0])
+    assert condition_of(singular) > 1e7           # rounding noise of the squared matrix: huge
+    assert condition_of(np.zeros((6, 6))) == np.inf or np.isnan(condition_of(np.zeros((6, 6))))
+    rows = with_singular_values(rng, np.ones(6))
+    rows[2, 4] = np.nan
+    assert np.isnan(condition_of(rows))
+    rows[2, 4] = np.inf
+    assert np.isnan(condition_of(rows))
 
 
 def test_the_workspace_checks_agree_with_numpy():

@@ -452,31 +452,21 @@ static void scaled_twist(const motion *m, double scale, double J[6][6])
             J[i][r] /= scale;
 }
 
-/* The condition numbers of count (1 or 2) scaled twist Jacobians, the Gram form's QR runs
-   advanced in turn (hexa_eigen.h); at or above HB_GRAM_CONDITION, one-sided Jacobi. refused[l]:
-   1 where a Jacobian is not finite (numpy's SVD decides there), else 0. */
-static void conditions_of(double J[2][6][6], int count, double condition[2], int refused[2])
+/* The condition number of a scaled twist Jacobian (hexa_eigen.h); at or above
+   HB_GRAM_CONDITION, one-sided Jacobi. Returns 1 where the Jacobian is not finite (numpy's SVD
+   decides there; *condition is then NaN), else 0. */
+static int condition_of_twist(const double J[6][6], double *condition)
 {
-    hexa_eigen run[2];
-    for (int l = 0; l < count; ++l) {
-        hexa_gram_tridiagonal(RO6(J[l]), run[l].d, run[l].e);
-        hexa_eigen_start(&run[l]);
+    const double quick = hexa_gram_condition(J);
+    if (quick < HB_GRAM_CONDITION) {
+        *condition = quick;
+        return 0;
     }
-    int first = 1, second = count > 1;
-    while (first || second) {
-        if (first)
-            first = hexa_eigen_advance(&run[0]);
-        if (second)
-            second = hexa_eigen_advance(&run[1]);
+    if (condition_of(J, condition)) {
+        *condition = NAN;
+        return 1;
     }
-    for (int l = 0; l < count; ++l) {
-        const double quick = hexa_eigen_condition(&run[l]);
-        refused[l] = 0;
-        if (quick < HB_GRAM_CONDITION)
-            condition[l] = quick;
-        else
-            refused[l] = condition_of(RO6(J[l]), &condition[l]);
-    }
+    return 0;
 }
 
 void hexa_batch_legs(const double *c, size_t n, const double *pose, const double *rate,
@@ -529,19 +519,11 @@ size_t hexa_batch_condition(const double *c, size_t n, const double *pose, doubl
 {
     motion m;
     size_t refused = 0;
-    for (size_t s = 0; s < n; s += 2) {
-        const int count = s + 1 < n ? 2 : 1;
-        double J[2][6][6], value[2];
-        int bad[2];
-        for (int l = 0; l < count; ++l) {
-            geometry(c, pose + 6 * (s + l), &m);
-            scaled_twist(&m, scale, J[l]);
-        }
-        conditions_of(J, count, value, bad);
-        for (int l = 0; l < count; ++l) {
-            condition[s + l] = bad[l] ? NAN : value[l];
-            refused += (size_t)bad[l];
-        }
+    for (size_t s = 0; s < n; ++s) {
+        double J[6][6];
+        geometry(c, pose + 6 * s, &m);
+        scaled_twist(&m, scale, J);
+        refused += (size_t)condition_of_twist(RO6(J), condition + s);
     }
     return refused;
 }
@@ -567,25 +549,18 @@ size_t hexa_batch_simulate(const double *c, size_t n, const double *pose, const 
 {
     motion m;
     size_t refused = 0;
-    for (size_t pair = 0; pair < n; pair += 2) {  /* two samples' condition numbers at once */
-        const int count = pair + 1 < n ? 2 : 1;
-        double J[2][6][6];
-        int bad[2];
-        for (int l = 0; l < count; ++l) {
-            const size_t s = pair + (size_t)l;
-            dynamics_of(c, pose + 6 * s, rate + 6 * s, acceleration + 6 * s, &m);
-            for (int i = 0; i < 6; ++i) {
-                lengths[6 * s + i] = m.length[i];
-                speeds[6 * s + i] = m.speed[i];
-                accelerations[6 * s + i] = m.acceleration[i];
-            }
-            refused += (size_t)forces_of(c, &m, 1, 1, forces + 6 * s);
-            scaled_twist(&m, scale, J[l]);
-            angles_of(c, &m, base + 6 * s, top + 6 * s, base_cosine + 6 * s,
-                      top_cosine + 6 * s);
+    for (size_t s = 0; s < n; ++s) {
+        double J[6][6];
+        dynamics_of(c, pose + 6 * s, rate + 6 * s, acceleration + 6 * s, &m);
+        for (int i = 0; i < 6; ++i) {
+            lengths[6 * s + i] = m.length[i];
+            speeds[6 * s + i] = m.speed[i];
+            accelerations[6 * s + i] = m.acceleration[i];
         }
-        conditions_of(J, count, condition + pair, bad);
-        refused += (size_t)(bad[0] + (count > 1 ? bad[1] : 0));
+        refused += (size_t)forces_of(c, &m, 1, 1, forces + 6 * s);
+        scaled_twist(&m, scale, J);
+        angles_of(c, &m, base + 6 * s, top + 6 * s, base_cosine + 6 * s, top_cosine + 6 * s);
+        refused += (size_t)condition_of_twist(RO6(J), condition + s);
     }
     return refused;
 }

@@ -1,18 +1,67 @@
 /* The condition number of a 6x6 matrix from its rows' Gram matrix G = rows rows^T: the square
    root of the ratio of G's extreme eigenvalues (as StepModel does with LAPACK; relative error
    about eps * condition^2). Shared by the single-sample step (hexastep.c) and the batch core
-   (hexa_batch.c), inlined into both.
+   (hexa_batch.c), inlined into both: hexa_gram_condition.
 
-   G is reduced to tridiagonal form by Householder reflections (hexa_gram_tridiagonal), whose
-   eigenvalues implicit QR steps with Wilkinson shifts then find. The QR iteration is written
-   as a resumable run (hexa_eigen: hexa_eigen_start, then hexa_eigen_advance until it returns
-   0, one short unit of work per call), so that a batch can advance two samples' runs in turn:
-   each rotation waits on the one before it (a square root and a division), and two
-   independent runs fill each other's waits. */
+   G is reduced to tridiagonal form T by Householder reflections (hexa_gram_tridiagonal). Only
+   T's two extreme eigenvalues are needed, so they are found as the outermost roots of its
+   characteristic polynomial (hexa_extremes), by Laguerre's iteration from outside the spectrum
+   (Gershgorin's bounds): for a polynomial whose roots are all real, an iterate outside them
+   moves monotonically to the nearest root without passing it, cubically for a simple root.
+   The three-term recurrence gives p(x) = det(T - xI), p' and p'' at once, and its sign changes
+   count the eigenvalues below x (Sturm), which keeps every iterate honest. A symmetric platform
+   has pairs of equal or nearly equal singular values, where plain Laguerre slows to linear
+   convergence: the smallest eigenvalue is approached with the step for a double root, and when
+   that step lands between the pair (the count says so) the iteration turns round and takes the
+   nearest root from above, then checks by a count just beyond it that nothing lies further out.
+   About ten evaluations of the recurrence in all, against some forty-five steps of the full
+   QR iteration.
+
+   Where the iteration does not settle (not seen in tests; a safeguard), the eigenvalues are
+   found by implicit QR steps with Wilkinson shifts, written as a resumable run (hexa_eigen:
+   hexa_eigen_start, then hexa_eigen_advance until it returns 0, one short unit of work per
+   call). */
 #ifndef HEXA_EIGEN_H
 #define HEXA_EIGEN_H
 
 #include <math.h>
+
+/* One Householder reflection of the symmetric g: column k below the subdiagonal onto e[k].
+   Called with k = 0..3 as constants, so that each call's loops unroll. */
+static inline void hexa_householder(double g[6][6], double e[6], const int k)
+{
+    double v[6], norm2 = 0.0;
+    for (int i = k + 1; i < 6; ++i) {
+        v[i] = g[i][k];
+        norm2 += v[i] * v[i];
+    }
+    const double norm = sqrt(norm2), head = v[k + 1];
+    const double alpha = head > 0.0 ? -norm : norm;
+    const double vv = 2.0 * norm * (norm + fabs(head));  /* v^T v once v[k+1] -= alpha */
+    if (vv == 0.0) {
+        e[k] = head;
+        return;
+    }
+    e[k] = alpha;
+    v[k + 1] = head - alpha;
+    /* g <- H g H on the trailing block, H = I - 2 v v^T / (v^T v):
+       p = 2 g v / vv, q = p - (v^T p / vv) v, g <- g - v q^T - q v^T. */
+    const double twice = 2.0 / vv;
+    double p[6], vp = 0.0;
+    for (int i = k + 1; i < 6; ++i) {
+        double sum = 0.0;
+        for (int j = k + 1; j < 6; ++j)
+            sum += g[i][j] * v[j];
+        p[i] = twice * sum;
+        vp += v[i] * p[i];
+    }
+    const double factor = 0.5 * twice * vp;
+    for (int i = k + 1; i < 6; ++i)
+        p[i] -= factor * v[i];
+    for (int i = k + 1; i < 6; ++i)
+        for (int j = i; j < 6; ++j)
+            g[j][i] = g[i][j] = g[i][j] - (v[i] * p[j] + p[i] * v[j]);
+}
 
 /* G = rows rows^T as tridiagonal: diagonal d, off-diagonal e[0..4] (e[5] unused). */
 static inline void hexa_gram_tridiagonal(const double rows[6][6], double d[6], double e[6])
@@ -25,44 +74,12 @@ static inline void hexa_gram_tridiagonal(const double rows[6][6], double d[6], d
                 sum += rows[i][k] * rows[j][k];
             g[i][j] = g[j][i] = sum;
         }
-    for (int i = 0; i < 6; ++i)
-        e[i] = 0.0;
-    /* Householder: column k below the subdiagonal reflected onto e[k] = alpha. */
-    for (int k = 0; k < 4; ++k) {
-        double v[6], norm = 0.0;
-        for (int i = k + 1; i < 6; ++i) {
-            v[i] = g[i][k];
-            norm += v[i] * v[i];
-        }
-        norm = sqrt(norm);
-        const double alpha = v[k + 1] > 0.0 ? -norm : norm;
-        v[k + 1] -= alpha;
-        double vv = 0.0;
-        for (int i = k + 1; i < 6; ++i)
-            vv += v[i] * v[i];
-        e[k] = alpha;
-        if (vv == 0.0) {
-            e[k] = g[k + 1][k];
-            continue;
-        }
-        /* A <- H A H on the trailing block, H = I - 2 v v^T / (v^T v):
-           p = 2 A v / vv, q = p - (v^T p / vv) v, A <- A - v q^T - q v^T. */
-        double p[6], vp = 0.0;
-        for (int i = k + 1; i < 6; ++i) {
-            double sum = 0.0;
-            for (int j = k + 1; j < 6; ++j)
-                sum += g[i][j] * v[j];
-            p[i] = 2.0 * sum / vv;
-            vp += v[i] * p[i];
-        }
-        const double factor = vp / vv;
-        for (int i = k + 1; i < 6; ++i)
-            p[i] -= factor * v[i];
-        for (int i = k + 1; i < 6; ++i)
-            for (int j = k + 1; j < 6; ++j)
-                g[i][j] -= v[i] * p[j] + p[i] * v[j];
-    }
+    hexa_householder(g, e, 0);
+    hexa_householder(g, e, 1);
+    hexa_householder(g, e, 2);
+    hexa_householder(g, e, 3);
     e[4] = g[5][4];
+    e[5] = 0.0;
     for (int i = 0; i < 6; ++i)
         d[i] = g[i][i];
 }
@@ -153,6 +170,163 @@ static inline double hexa_eigen_condition(const hexa_eigen *s)
             smallest = s->d[i];
     }
     return smallest > 0.0 ? sqrt(largest / smallest) : INFINITY;
+}
+
+/* p(x) = det(T - xI) of the tridiagonal (d, b = the off-diagonal squared) by the three-term
+   recurrence, with S = p'/p and H = S^2 - p''/p = sum 1 / (x - lambda)^2; *below: how many
+   eigenvalues lie below x (the sign changes of the leading minors). Returns 0 if p(x) = 0. */
+static inline int hexa_characteristic(const double d[6], const double b[5], double x,
+                                      double *S, double *H, int *below)
+{
+    double p2 = 0.0, p1 = 1.0, q2 = 0.0, q1 = 0.0, r2 = 0.0, r1 = 0.0;
+    int changes = 0;
+    for (int k = 0; k < 6; ++k) {
+        const double a = d[k] - x, bk = k > 0 ? b[k - 1] : 0.0;
+        const double p = a * p1 - bk * p2;
+        const double q = a * q1 - p1 - bk * q2;
+        const double r = a * r1 - 2.0 * q1 - bk * r2;
+        changes += (p < 0.0) != (p1 < 0.0);
+        p2 = p1;
+        p1 = p;
+        q2 = q1;
+        q1 = q;
+        r2 = r1;
+        r1 = r;
+    }
+    *below = changes;
+    if (p1 == 0.0)
+        return 0;
+    const double inverse = 1.0 / p1;
+    *S = q1 * inverse;
+    *H = *S * *S - r1 * inverse;
+    return 1;
+}
+
+/* One extreme eigenvalue's search. x: the next point; want: how many eigenvalues must lie
+   below it; up: it moves up (else down); double_step: it takes the step for a double root;
+   turned: it crossed into a pair and approaches the extreme from the inside. */
+typedef struct {
+    double x, safe, last, tolerance;
+    int want, up, double_step, turned, state;
+} hexa_extreme;
+
+enum { HEXA_RUNNING, HEXA_FOUND, HEXA_FAILED, HEXA_CHECK_BEYOND, HEXA_CHECK_BACK };
+
+#define HEXA_EPSILON 2.220446049250313e-16
+
+/* One evaluation of the recurrence and what follows from it. */
+static inline void hexa_extreme_advance(hexa_extreme *s, const double d[6], const double b[5])
+{
+    double S = 0.0, H = 0.0;
+    int below;
+    if (s->state == HEXA_CHECK_BEYOND) {  /* nothing within tolerance beyond the limit */
+        hexa_characteristic(d, b, s->up ? s->x + s->tolerance : s->x - s->tolerance, &S, &H,
+                            &below);
+        s->state = below == s->want + (s->up ? 1 : -1) ? HEXA_FOUND : HEXA_FAILED;
+        return;
+    }
+    if (s->state == HEXA_CHECK_BACK) {    /* crossed it by rounding: within tolerance back? */
+        const double back = s->up ? s->x - s->tolerance : s->x + s->tolerance;
+        hexa_characteristic(d, b, back, &S, &H, &below);
+        s->state = below == s->want ? HEXA_FOUND : HEXA_FAILED;
+        s->x = 0.5 * (s->x + back);
+        return;
+    }
+    const int nonzero = hexa_characteristic(d, b, s->x, &S, &H, &below);
+    if (below != s->want) {
+        const int next = below == s->want + (s->up ? 1 : -1);
+        if (s->double_step && next) {     /* between the extreme and its neighbour */
+            s->want = below;
+            s->up = !s->up;
+            s->double_step = 0;
+            s->turned = 1;
+            s->last = INFINITY;
+        } else if (s->double_step) {      /* past more than one: the single step from before */
+            s->double_step = 0;
+            s->x = s->safe;
+            return;
+        } else {
+            s->state = next ? HEXA_CHECK_BACK : HEXA_FAILED;
+            return;
+        }
+    }
+    if (!nonzero) {                       /* x is an eigenvalue: the extreme unless turned */
+        s->state = s->turned ? HEXA_FAILED : HEXA_FOUND;
+        return;
+    }
+    if (!(fabs(S) < INFINITY) || !(H == H)) {
+        s->state = HEXA_FAILED;
+        return;
+    }
+    double spread = 6.0 * H - S * S;
+    spread = spread > 0.0 ? spread : 0.0;
+    const double root = sqrt(5.0 * spread);
+    const double step = 6.0 / (s->up ? S - root : S + root);
+    /* Done when the step is rounding, or when it is small and the last one showed cubic
+       convergence (the next would change nothing). */
+    if (fabs(step) <= 4.0 * HEXA_EPSILON * fabs(s->x)
+        || (!s->double_step && fabs(step) <= 1e-8 * fabs(s->x) && s->last < INFINITY
+            && fabs(step) <= 1e-3 * s->last)) {
+        s->x -= step;
+        s->state = s->turned ? HEXA_CHECK_BEYOND : HEXA_FOUND;
+        return;
+    }
+    s->last = fabs(step);
+    s->safe = s->x - step;
+    if (s->double_step) {
+        const double pair = sqrt(2.0 * spread);
+        s->x -= 6.0 / (s->up ? S - pair : S + pair);
+    } else
+        s->x = s->safe;
+}
+
+/* The square root of the ratio of the tridiagonal (d, e[0..4])'s extreme eigenvalues
+   (infinity if the smallest is not positive), or NaN if the search does not settle. */
+static inline double hexa_extremes_condition(const double d[6], const double e[6])
+{
+    double b[5], lower = 0.0, upper = 0.0;
+    for (int i = 0; i < 5; ++i)
+        b[i] = e[i] * e[i];
+    for (int i = 0; i < 6; ++i) {
+        const double radius = (i > 0 ? fabs(e[i - 1]) : 0.0) + (i < 5 ? fabs(e[i]) : 0.0);
+        const double high = d[i] + radius, low = d[i] - radius;
+        upper = i == 0 || high > upper ? high : upper;
+        lower = i == 0 || low < lower ? low : lower;
+    }
+    const double tolerance = 4.0 * HEXA_EPSILON * upper;
+    /* G is positive semi-definite: 0 bounds it below. The largest eigenvalue is taken with
+       the single step (it is simple for the platforms seen), the smallest with the double. */
+    hexa_extreme small = {lower > 0.0 ? lower : 0.0, 0.0, INFINITY, tolerance, 0, 1, 1, 0,
+                          HEXA_RUNNING};
+    hexa_extreme large = {upper, upper, INFINITY, tolerance, 6, 0, 0, 0, HEXA_RUNNING};
+    small.safe = small.x;
+    for (int evaluations = 0; evaluations < 40; ++evaluations) {
+        const int a = small.state != HEXA_FOUND && small.state != HEXA_FAILED;
+        const int c = large.state != HEXA_FOUND && large.state != HEXA_FAILED;
+        if (!a && !c)
+            break;
+        if (a)
+            hexa_extreme_advance(&small, d, b);
+        if (c)
+            hexa_extreme_advance(&large, d, b);
+    }
+    if (small.state != HEXA_FOUND || large.state != HEXA_FOUND)
+        return NAN;
+    return small.x > 0.0 ? sqrt(large.x / small.x) : INFINITY;
+}
+
+/* The condition number of the 6x6 matrix with these rows (NaN where they are not finite). */
+static inline double hexa_gram_condition(const double rows[6][6])
+{
+    hexa_eigen run;
+    hexa_gram_tridiagonal(rows, run.d, run.e);
+    const double condition = hexa_extremes_condition(run.d, run.e);
+    if (condition == condition)
+        return condition;
+    hexa_eigen_start(&run);
+    while (hexa_eigen_advance(&run))
+        ;
+    return hexa_eigen_condition(&run);
 }
 
 #endif

@@ -36,12 +36,7 @@ int hexastep_layout(void) { return HEXA_LAYOUT; }
 /* The condition number of the 6x6 matrix with these rows (hexa_eigen.h). */
 double hexastep_condition_of_rows(const double rows[6][6])
 {
-    hexa_eigen run;
-    hexa_gram_tridiagonal(rows, run.d, run.e);
-    hexa_eigen_start(&run);
-    while (hexa_eigen_advance(&run))
-        ;
-    return hexa_eigen_condition(&run);
+    return hexa_gram_condition(rows);
 }
 
 /* Solve sum_i x_i rows[i] = rhs (the transpose of `rows` times x) by Gaussian elimination
