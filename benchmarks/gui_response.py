@@ -4,9 +4,10 @@ Run with ``python benchmarks/gui_response.py``: on the display there is, or unde
 ``DISPLAY=:99 QT_QPA_PLATFORM=xcb`` (the 3D view on). With no display (neither ``DISPLAY`` nor
 ``WAYLAND_DISPLAY``) and ``QT_QPA_PLATFORM`` unset, it chooses Qt's offscreen platform itself
 and says so (the 3D view is then off, so frames cost less than on a screen). An edit is timed
-from the new value to the repainted window: the core's batch simulation, the ``setData`` of
-every curve and the repaint of the plots. The target is 50 ms per edit (issue 21; 0.2 s in
-issue 6). Each edit is made twice, with the compiled batch core and with the numpy core
+as a user sees it, from the new value to the end of the paint that shows it: the core's batch
+simulation, the ``setData`` of every curve, then Qt's event loop until it has painted every
+widget the edit changed (events are processed until a pass paints nothing more). The target is
+50 ms per edit (issue 21; 0.2 s in issue 6). Each edit is made twice, with the compiled batch core and with the numpy core
 (``HEXAMODEL_NO_NATIVE_CORE=1``), alternating, so that both see the same load.
 """
 
@@ -22,6 +23,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT / "src"), str(ROOT / "gui")]
 
 import numpy as np  # noqa: E402
+from PySide6.QtCore import QEvent, QObject  # noqa: E402
 
 from hexamodel import Platform, simulate  # noqa: E402
 from hexamodel.trajectories.trajectory import sine  # noqa: E402
@@ -38,9 +40,30 @@ def sixty_seconds(platform: Platform):
                 [0.21, 0.27, 0.5, 0.33, 0.41, 0.17], DURATION, RATE, name="60 s sines")
 
 
-def repaint(app, window) -> None:
-    window.repaint()
-    app.processEvents()
+class PaintCounter(QObject):
+    """Counts the paint events of every widget of the application."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.paints = 0
+
+    def eventFilter(self, watched, event) -> bool:  # noqa: N802 - Qt's name
+        if event.type() == QEvent.Type.Paint:
+            self.paints += 1
+        return False
+
+
+def settle(app, counter: PaintCounter) -> int:
+    """Process events until a pass paints nothing (what was changed is on screen); returns
+    how many widgets were painted."""
+    painted = 0
+    for _ in range(20):
+        before = counter.paints
+        app.processEvents()
+        if counter.paints == before:
+            break
+        painted += counter.paints - before
+    return painted
 
 
 def main() -> None:
@@ -53,48 +76,56 @@ def main() -> None:
     session = Session(platform, TrajectorySource("60 s sines", sixty_seconds))
     window = MainWindow(session)
     window.show()
+    counter = PaintCounter()
+    app.installEventFilter(counter)
     for _ in range(5):
-        repaint(app, window)
+        settle(app, counter)
     samples = len(session.trajectory)
 
     core = {"compiled": [], "numpy": []}
     edits = {"compiled": [], "numpy": []}
+    paints = {"compiled": [], "numpy": []}
     for mass in np.linspace(1200.0, 1800.0, 12):
         for mode in core:
             if mode == "numpy":
                 os.environ["HEXAMODEL_NO_NATIVE_CORE"] = "1"
             else:
                 os.environ.pop("HEXAMODEL_NO_NATIVE_CORE", None)
-            start = time.perf_counter()
+            start, start_cpu = time.perf_counter(), time.process_time()
             simulate(session.platform.replace(**{"payload.mass": float(mass) + 0.25}),
                      session.trajectory)
-            core[mode].append(time.perf_counter() - start)
-            start = time.perf_counter()
+            core[mode].append((time.perf_counter() - start, time.process_time() - start_cpu))
+            start, start_cpu = time.perf_counter(), time.process_time()
             # a new value every time (the numpy edit half a kilogram on), so each recomputes
             value = float(mass) + (0.5 if mode == "numpy" else 0.0)
             window.parameters.leaf("payload.mass").setValue(value)
-            repaint(app, window)
-            edits[mode].append(time.perf_counter() - start)
+            paints[mode].append(settle(app, counter))
+            edits[mode].append((time.perf_counter() - start, time.process_time() - start_cpu))
     os.environ.pop("HEXAMODEL_NO_NATIVE_CORE", None)
 
     frames = []
     for index in np.linspace(0, samples - 1, 60).astype(int):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         session.set_index(int(index))
-        app.processEvents()  # Qt repaints what changed: the cursors and the 3D view
-        frames.append(time.perf_counter() - start)
+        settle(app, counter)  # Qt repaints what changed: the cursors and the 3D view
+        frames.append((time.perf_counter() - start, time.process_time() - start_cpu))
 
     print(f"trajectory: {samples} samples ({DURATION:g} s at {RATE:g} Hz), "
           f"Qt platform {app.platformName()}, 3D view: "
           f"{'on' if window.view.gl is not None else 'off'}")
-    print(f"load average {os.getloadavg()[0]:.1f}")
-    print(f"{'step':<44} {'median [ms]':>12} {'max [ms]':>10}")
+    print(f"load average {os.getloadavg()[0]:.1f}; widgets painted per edit (median): "
+          f"{statistics.median(paints['compiled']):g}")
+    # CPU time: this process's, all threads (on a loaded machine, what the wall time would be
+    # on a quiet one, as long as the work runs on one thread)
+    print(f"{'step':<44} {'median [ms]':>12} {'max [ms]':>10} {'median CPU [ms]':>16}")
     for label, times in (("core simulate() alone", core["compiled"]),
                          ("core simulate() alone, numpy core", core["numpy"]),
                          ("parameter edit -> window repainted", edits["compiled"]),
                          ("the same, numpy core", edits["numpy"]),
                          ("playback frame (move time, repaint)", frames)):
-        print(f"{label:<44} {1e3 * statistics.median(times):>12.1f} {1e3 * max(times):>10.1f}")
+        wall, cpu = zip(*times, strict=True)
+        print(f"{label:<44} {1e3 * statistics.median(wall):>12.1f} {1e3 * max(wall):>10.1f} "
+              f"{1e3 * statistics.median(cpu):>16.1f}")
     window.close()
 
 

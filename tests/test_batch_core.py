@@ -25,13 +25,14 @@ from fmu_support import require_compiler
 
 from hexamodel import Platform, dynamics, kinematics, simulate
 from hexamodel._compiled import batch as _batch
-from hexamodel.analysis import simulation
+from hexamodel.analysis import simulation, singularities
 from hexamodel.analysis.workspace import leg_clearances, reachability
 from hexamodel.cueing.perception import perceive
 from hexamodel.dynamics.control import PDGravity
 from hexamodel.kinematics.platform_motion import leg_accelerations
 from hexamodel.model.parts import JointLimits
 from hexamodel.trajectories import manoeuvre
+from hexamodel.trajectories.trajectory import Trajectory
 
 SPAN = np.array([0.25, 0.25, 0.2, 0.3, 0.3, 0.6])
 
@@ -251,6 +252,34 @@ def test_the_gram_condition_number_near_and_at_the_singular_limit():
     assert np.isnan(condition_of(rows))
     rows[2, 4] = np.inf
     assert np.isnan(condition_of(rows))
+
+
+@pytest.mark.parametrize("name", list(platforms()))
+def test_jacobian_determinants_and_singularity_crossings_agree_with_numpy(name):
+    """det J against numpy's (LAPACK's LU) on the random states, singular ones included; and
+    the crossings of det J = 0 found along a yaw sweep through the singular 90 degrees, where
+    a wrong sign (or a determinant of the pose Jacobian instead) would move or lose them."""
+    platform = platforms()[name]
+    pose = states(platform)[0][:-1]    # (a NaN pose sends the whole batch to numpy)
+    want = singularities.jacobian_determinants(platform, pose, compiled=False)
+    got = singularities.jacobian_determinants(platform, pose)
+    # det is a sum of products of six rows' entries: held to 1e-12 of the product of the
+    # rows' norms (Hadamard's bound on |det|)
+    jacobian = kinematics.twist_jacobian(platform, pose, compiled=False)
+    bound = np.prod(np.linalg.norm(jacobian, axis=-1), axis=-1)
+    assert np.all(np.abs(got - want) <= 1e-12 * bound)
+    assert np.min(np.abs(want) / bound) < 1e-3 and np.all(np.sign(got) == np.sign(want))
+    with np.errstate(invalid="ignore"):   # numpy's det of a NaN matrix says so
+        assert np.isnan(singularities.jacobian_determinants(platform, states(platform)[0])[-1])
+    yaw = np.linspace(0.0, 3.0, 301)
+    sweep = np.tile(platform.neutral_pose, (len(yaw), 1))
+    sweep[:, 5] = yaw
+    trajectory = Trajectory(yaw / 3.0, sweep, np.zeros_like(sweep), np.zeros_like(sweep),
+                            platform.neutral_pose)
+    got = singularities.singularity_crossings(platform, trajectory)
+    want = singularities.singularity_crossings(platform, trajectory, compiled=False)
+    assert len(want) >= 1 and np.any(np.abs(want * 3.0 - np.pi / 2) < 0.05)
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
 
 
 def test_the_workspace_checks_agree_with_numpy():

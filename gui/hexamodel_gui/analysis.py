@@ -38,6 +38,7 @@ class TablePanel(QWidget):
     def __init__(self, fit_contents: bool = False, parent=None) -> None:
         super().__init__(parent)
         self.fit_contents = fit_contents
+        self._shown: reports.Table | None = None
         self.verdict = QLabel("")
         self.verdict.setWordWrap(True)
         self.table = QTableWidget()
@@ -54,9 +55,14 @@ class TablePanel(QWidget):
         layout.addWidget(self.table)
 
     def show_table(self, table: reports.Table) -> None:
+        if table == self._shown:  # the same cells: nothing to lay out again
+            return
+        self._shown = table
         self.verdict.setText(table.verdict)
         colour = "#1b7f3b" if table.ok else "#c0201e"
-        self.verdict.setStyleSheet(f"font-weight: bold; color: {colour};")
+        style = f"font-weight: bold; color: {colour};"
+        if self.verdict.styleSheet() != style:  # a new style sheet restyles the panel
+            self.verdict.setStyleSheet(style)
         self.table.setColumnCount(len(table.headers))
         self.table.setHorizontalHeaderLabels(table.headers)
         self.table.setRowCount(len(table.rows))

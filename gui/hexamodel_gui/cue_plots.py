@@ -185,6 +185,7 @@ class CuePanel(QWidget):
 
     def __init__(self, parent=None) -> None:
         super().__init__(parent)
+        self._empty = False  # showing no aircraft motion
         self.canvas = pg.GraphicsLayoutWidget()
         self.canvas.setBackground("w")
         self.info = QLabel("")
@@ -346,6 +347,9 @@ class CuePanel(QWidget):
         ``fallback``) also says how many samples fell back, and the one played shades them.
         With None, empty plots and a hint."""
         if motion is None or cueing is None:
+            if self._empty:  # already so (every platform edit of a trajectory comes here)
+                return
+            self._empty = True
             for key in self.items:
                 for curves in (self.aircraft_curves, self.cue_curves,
                                self.perceived_aircraft_curves, self.perceived_cue_curves):
@@ -359,6 +363,7 @@ class CuePanel(QWidget):
             self.info.setText("  No aircraft motion: load a flight CSV or fly JSBSim "
                               "(Trajectory menu or Aircraft… below) to see the cues.")
             return
+        self._empty = False
         time = motion.time
         flight = self.flight_values(motion.specific_force, motion.angular_rate)
         felt = self.flight_values(cueing.cue_specific_force, cueing.cue_angular_rate)

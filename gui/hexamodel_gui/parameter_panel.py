@@ -191,6 +191,7 @@ class ParameterPanel(QWidget):
         self._syncing = False
         self._pending = 0
         self._messages: set[str] = set()  # names whose message column is not empty
+        self._leaves: dict[str, Parameter] = {}
         self.root = Parameter.create(name="platform", type="group",
                                      children=tree_structure(_values(session), _defaults()))
         self.tree = ParameterTree(showHeader=True)
@@ -218,7 +219,10 @@ class ParameterPanel(QWidget):
     def leaf(self, name: str) -> Parameter:
         """The tree's parameter of dotted name ``name`` (a :data:`TABLE` or :data:`DERIVED`
         name)."""
-        return self.root.child(_group_of(name) or "general", name)
+        leaf = self._leaves.get(name)
+        if leaf is None:  # (looked up by name some hundred times an edit)
+            leaf = self._leaves[name] = self.root.child(_group_of(name) or "general", name)
+        return leaf
 
     def message(self, name: str) -> str:
         """The message shown beside ``name`` ("" when none)."""
@@ -250,9 +254,10 @@ class ParameterPanel(QWidget):
             self.refusal.setText(f"Refused: {text}")
             self.refusal.show()
         item = self._item(name)
-        item.setText(MESSAGE_COLUMN, text)
-        item.setToolTip(MESSAGE_COLUMN, text)
-        item.setForeground(MESSAGE_COLUMN, QBrush(QColor(200, 30, 30)))
+        if item.text(MESSAGE_COLUMN) != text:  # (every field is shown again after each edit)
+            item.setText(MESSAGE_COLUMN, text)
+            item.setToolTip(MESSAGE_COLUMN, text)
+            item.setForeground(MESSAGE_COLUMN, QBrush(QColor(200, 30, 30)))
         had_messages = bool(self._messages)
         (self._messages.add if text else self._messages.discard)(name)
         if bool(self._messages) != had_messages:

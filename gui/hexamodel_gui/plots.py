@@ -107,7 +107,7 @@ class PlotPanel(QWidget):
             item.setLabel("bottom", "time", units="s")
         # ~1 sample per pixel (peak-preserving): a 60 s, 100 Hz trajectory repaints quickly
         curves = [item.plot(pen=pg.mkPen(colour, width=1.0), name=name,
-                            autoDownsampleFactor=1.0)
+                            autoDownsampleFactor=1.0, antialias=False)
                   for colour, name in zip(LEG_COLOURS if len(names) == 6 else POSE_COLOURS,
                                           names, strict=False)]
         if len(names) == 1:
@@ -160,8 +160,11 @@ class PlotPanel(QWidget):
         }
         for key, plot in self.plots.items():
             values = self._values[key]
+            # pyqtgraph's own checks for NaN and infinity, per curve and again at each paint,
+            # cost more than this one
+            finite = bool(np.isfinite(values).all())
             for curve, column in zip(plot.curves, values.T, strict=True):
-                curve.setData(self._time, column)
+                curve.setData(self._time, column, skipFiniteCheck=finite)
             for line, value in zip(plot.limits, limits.get(key, ()), strict=True):
                 line.setValue(value)
             if key in within:

@@ -84,6 +84,8 @@ class MainWindow(QMainWindow):
         self.analysis.addTab(summary_tab, "Trajectory summary")
         self.analysis.addTab(self.envelope, "Motion envelope")
         self.analysis.addTab(self.workspace, "Workspace slice")
+        self._envelope_of = None  # the platform whose envelope the table shows
+        self.analysis.currentChanged.connect(lambda _index: self._show_envelope())
         self._lay_out()
         self._make_menus()
 
@@ -176,13 +178,22 @@ class MainWindow(QMainWindow):
     # -- showing the session -----------------------------------------------------------------
 
     def _show_platform(self, platform) -> None:
+        self._show_envelope()
+        self.workspace.set_platform(platform)
+        self.omct.set_configuration(platform, self.session.washout)
+
+    def _show_envelope(self) -> None:
+        """The motion envelope of the session's platform, computed only while its tab is
+        shown (some 15 ms a platform: not on every edit made with the tab hidden)."""
+        platform = self.session.platform
+        if self.analysis.currentWidget() is not self.envelope or self._envelope_of is platform:
+            return
         try:
             table = reports.envelope_table(platform)
         except ValueError as error:  # the core finds no envelope for this platform
             table = reports.Table([], [], f"No motion envelope: {error}.", ok=False)
         self.envelope.show_table(table)
-        self.workspace.set_platform(platform)
-        self.omct.set_configuration(platform, self.session.washout)
+        self._envelope_of = platform
 
     def _show_washout(self, washout) -> None:
         self.omct.set_configuration(self.session.platform, washout)

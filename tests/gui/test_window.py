@@ -44,7 +44,9 @@ def test_a_force_limit_below_every_load_marks_every_leg_and_fails(window):
     assert not result.feasible
     assert "NOT feasible" in window.summary.verdict.text()
     assert "force" in window.summary.verdict.text()
-    # the core finds no acceleration envelope when the static load alone is too much
+    # the core finds no acceleration envelope when the static load alone is too much (the
+    # envelope is computed when its tab is shown)
+    window.show_tab("Motion envelope")
     assert "No motion envelope" in window.envelope.verdict.text()
     # every leg is beyond the limit from the first sample on: one crossing mark per leg at t=0
     marks = window.plots.plots["forces"].marks
@@ -61,13 +63,22 @@ def test_the_envelope_table_shows_the_cores_envelope_and_follows_the_platform(wi
         return float(window.envelope.cell(row, column))
 
     envelope = motion_envelope(window.session.platform)
+    assert window.envelope.table.rowCount() == 0    # not computed while its tab is hidden
+    window.show_tab("Motion envelope")
     assert window.envelope.table.rowCount() == 6
     assert shown(2, 2) == pytest.approx(envelope.max[2], abs=5e-4)       # heave up [m]
     assert shown(3, 1) == pytest.approx(np.degrees(envelope.min[3]), abs=5e-4)  # roll [deg]
-    window.parameters.leaf("actuator.max_length").setValue(2.3)
+    window.parameters.leaf("actuator.max_length").setValue(2.3)   # shown: follows at once
     longer = motion_envelope(window.session.platform)
     assert longer.max[2] > envelope.max[2]
     assert shown(2, 2) == pytest.approx(longer.max[2], abs=5e-4)
+    window.show_tab("Trajectory summary")     # hidden: an edit leaves the table as it was,
+    window.parameters.leaf("actuator.max_length").setValue(2.2)
+    assert shown(2, 2) == pytest.approx(longer.max[2], abs=5e-4)
+    window.show_tab("Motion envelope")        # and showing it brings it up to date
+    shorter = motion_envelope(window.session.platform)
+    assert shorter.max[2] < longer.max[2]
+    assert shown(2, 2) == pytest.approx(shorter.max[2], abs=5e-4)
 
 
 def test_hovering_shows_the_values_at_that_time(window, qtbot):

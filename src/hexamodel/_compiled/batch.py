@@ -52,6 +52,7 @@ _SIGNATURES = (
     ("hexa_batch_jacobian", None, [_POINTER, _SIZE, _POINTER, ctypes.c_int, _POINTER]),
     ("hexa_batch_joint_angles", None, [_POINTER, _SIZE] + [_POINTER] * 5),
     ("hexa_batch_condition", _SIZE, [_POINTER, _SIZE, _POINTER, _DOUBLE, _POINTER]),
+    ("hexa_batch_determinant", _SIZE, [_POINTER, _SIZE, _POINTER, _POINTER]),
     ("hexa_batch_inverse_dynamics", _SIZE, [_POINTER, _SIZE] + [_POINTER] * 3
      + [ctypes.c_int] * 2 + [_POINTER]),
     ("hexa_batch_simulate", _SIZE, [_POINTER, _SIZE] + [_POINTER] * 3 + [_DOUBLE]
@@ -220,6 +221,16 @@ def condition(lib, platform, pose, scale: float) -> np.ndarray:
     out = np.empty(pose.shape[0])
     if lib.hexa_batch_condition(platform_constants(platform).ctypes.data, pose.shape[0],
                                 pose.ctypes.data, float(scale), out.ctypes.data):
+        raise Refused
+    return out.reshape(shape)
+
+
+def determinant(lib, platform, pose) -> np.ndarray:
+    """``det`` of the twist Jacobian (...,); :class:`Refused` for a non-finite Jacobian."""
+    shape, (pose,) = _flat(pose)
+    out = np.empty(pose.shape[0])
+    if lib.hexa_batch_determinant(platform_constants(platform).ctypes.data, pose.shape[0],
+                                  pose.ctypes.data, out.ctypes.data):
         raise Refused
     return out.reshape(shape)
 

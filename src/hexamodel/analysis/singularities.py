@@ -14,6 +14,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hexamodel._arrays import pose_array
+from hexamodel._compiled import batch as _batch
 from hexamodel.kinematics.legs import twist_jacobian
 
 if TYPE_CHECKING:
@@ -36,20 +38,34 @@ def intervals(time: np.ndarray, flags: np.ndarray) -> tuple[tuple[float, float],
     return tuple((float(time[a]), float(time[b])) for a, b in zip(starts, ends, strict=True))
 
 
-def jacobian_determinants(platform: Platform, poses: np.ndarray) -> np.ndarray:
-    """``det`` of the twist Jacobian (rows ``[u_i, (R a_i) x u_i]``), shape (...,) [m³]."""
-    return np.linalg.det(twist_jacobian(platform, poses))
+def jacobian_determinants(platform: Platform, poses: np.ndarray, *,
+                          compiled: bool | None = None) -> np.ndarray:
+    """``det`` of the twist Jacobian (rows ``[u_i, (R a_i) x u_i]``), shape (...,) [m³].
+
+    ``compiled`` as in :func:`hexamodel.kinematics.legs.inverse_kinematics` (the compiled
+    path: Gaussian elimination with partial pivoting, as LAPACK's, in C).
+    """
+    poses = pose_array(poses)
+    lib = _batch.library(compiled)
+    if lib is not None:
+        try:
+            return _batch.determinant(lib, platform, poses)
+        except _batch.Refused:   # a non-finite Jacobian: numpy decides
+            pass
+    return np.linalg.det(twist_jacobian(platform, poses, compiled=False))
 
 
-def singularity_crossings(platform: Platform, trajectory: Trajectory) -> np.ndarray:
-    """Times [s] where ``det J`` changes sign between two samples (linearly interpolated).
+def singularity_crossings(platform: Platform, trajectory: Trajectory, *,
+                          compiled: bool | None = None) -> np.ndarray:
+    """Times [s] where ``det J`` changes sign between two samples (linearly interpolated);
+    ``compiled`` as in :func:`jacobian_determinants`.
 
     Returns
     -------
     numpy.ndarray, shape (K,)
         Empty when the trajectory never crosses a singularity (between samples or at one).
     """
-    det = jacobian_determinants(platform, trajectory.pose)
+    det = jacobian_determinants(platform, trajectory.pose, compiled=compiled)
     time = trajectory.time
     sign = np.sign(det)
     index = np.flatnonzero(sign[:-1] * sign[1:] < 0)

@@ -504,6 +504,63 @@ void hexa_batch_jacobian(const double *c, size_t n, const double *pose, int twis
     }
 }
 
+/* det of a 6x6 matrix by Gaussian elimination with partial pivoting (as LAPACK's getrf, which
+   numpy's det calls): the pivots' product, its sign flipped at each row exchange. */
+static double determinant_of(const double J[6][6])
+{
+    double a[6][6];
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+            a[i][j] = J[i][j];
+    double det = 1.0;
+    for (int k = 0; k < 6; ++k) {
+        int p = k;
+        double largest = fabs(a[k][k]);
+        for (int i = k + 1; i < 6; ++i)
+            if (fabs(a[i][k]) > largest) {
+                largest = fabs(a[i][k]);
+                p = i;
+            }
+        if (largest == 0.0)
+            return 0.0;
+        if (p != k) {
+            for (int j = 0; j < 6; ++j) {
+                const double t = a[k][j];
+                a[k][j] = a[p][j];
+                a[p][j] = t;
+            }
+            det = -det;
+        }
+        det *= a[k][k];
+        const double inverse = 1.0 / a[k][k];
+        for (int i = k + 1; i < 6; ++i) {
+            const double factor = a[i][k] * inverse;
+            for (int j = k + 1; j < 6; ++j)
+                a[i][j] -= factor * a[k][j];
+        }
+    }
+    return det;
+}
+
+size_t hexa_batch_determinant(const double *c, size_t n, const double *pose, double *det)
+{
+    motion m;
+    size_t refused = 0;
+    for (size_t s = 0; s < n; ++s) {
+        double J[6][6];
+        int finite = 1;
+        geometry(c, pose + 6 * s, &m);
+        rate_matrix(&m);
+        jacobian_rows(&m, 1, J);
+        for (int i = 0; i < 6; ++i)
+            for (int j = 0; j < 6; ++j)
+                finite &= isfinite(J[i][j]) != 0;
+        det[s] = finite ? determinant_of(RO6(J)) : NAN;
+        refused += (size_t)!finite;
+    }
+    return refused;
+}
+
 void hexa_batch_joint_angles(const double *c, size_t n, const double *pose, double *base,
                              double *top, double *base_cosine, double *top_cosine)
 {

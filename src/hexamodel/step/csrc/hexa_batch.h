@@ -45,6 +45,10 @@ void hexa_batch_jacobian(const double *c, size_t n, const double *pose, int twis
 void hexa_batch_joint_angles(const double *c, size_t n, const double *pose, double *base,
                              double *top, double *base_cosine, double *top_cosine);
 
+/* det of the twist Jacobian (analysis.singularities); returns the samples it could not take
+   (a non-finite Jacobian: numpy decides there). */
+size_t hexa_batch_determinant(const double *c, size_t n, const double *pose, double *det);
+
 /* Condition numbers of the scaled twist Jacobian; returns the samples it could not take
    (a non-finite Jacobian: numpy's SVD fails or warns there). */
 size_t hexa_batch_condition(const double *c, size_t n, const double *pose, double scale,
