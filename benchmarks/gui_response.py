@@ -7,8 +7,9 @@ and says so (the 3D view is then off, so frames cost less than on a screen). An 
 as a user sees it, from the new value to the end of the paint that shows it: the core's batch
 simulation, the ``setData`` of every curve, then Qt's event loop until it has painted every
 widget the edit changed (events are processed until a pass paints nothing more). The target is
-50 ms per edit (issue 21; 0.2 s in issue 6). Each edit is made twice, with the compiled batch core and with the numpy core
-(``HEXAMODEL_NO_NATIVE_CORE=1``), alternating, so that both see the same load.
+50 ms per edit (issue 21; 0.2 s in issue 6). Each edit is made twice, with the compiled batch
+core and with the numpy core (``HEXAMODEL_NO_NATIVE_CORE=1``), alternating, so that both see
+the same load.
 """
 
 from __future__ import annotations
