@@ -80,6 +80,7 @@ class PlatformView(QWidget):
         layout.setContentsMargins(0, 0, 0, 0)
         self.unavailable = opengl_unavailable_reason()
         self.gl = None
+        self._drawn: tuple | None = None  # what the scene shows (see show_state)
         if self.unavailable is None:
             self._build_scene()
             layout.addWidget(self.gl, stretch=1)
@@ -146,6 +147,15 @@ class PlatformView(QWidget):
         legs = leg_geometry(platform, pose)
         base = platform.base_joints
         top = pose[:3] + legs.arms
+        colours = np.repeat(usage_colours(usage), 2, axis=0)
+        com = pose[:3] + legs.rotation @ platform.payload_com
+        # The joints, the legs' colours and the centre of mass decide the whole picture: an
+        # edit that leaves them (most edits, at most times) needs no new (software) GL frame.
+        drawn = (np.ascontiguousarray(base).tobytes(), top.tobytes(), colours.tobytes(),
+                 com.tobytes())
+        if drawn == self._drawn:
+            return
+        self._drawn = drawn
         for mesh, edge, points in ((self._base, self._base_edge, base),
                                    (self._top, self._top_edge, top)):
             ring = _outline(points)
@@ -153,13 +163,11 @@ class PlatformView(QWidget):
             mesh.setMeshData(vertexes=vertices, faces=faces)
             edge.setData(pos=np.vstack([ring, ring[:1]]))
         segments = np.stack([base, top], axis=1).reshape(12, 3)
-        colours = np.repeat(usage_colours(usage), 2, axis=0)
         self._legs.setData(pos=segments, color=colours)
         for ball, position in zip(self._joints, np.vstack([base, top]), strict=True):
             _place(ball, position)
         for text, position in zip(self._numbers, 0.45 * base + 0.55 * top, strict=True):
             text.setData(pos=position + np.array([0.0, 0.0, 0.05]))
-        com = pose[:3] + legs.rotation @ platform.payload_com
         _place(self._com, com)
         self._com_arm.setData(pos=np.vstack([pose[:3], com]))
         scale = max(float(np.max(np.linalg.norm(base[:, :2], axis=1))), 0.5)

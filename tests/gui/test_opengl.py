@@ -17,8 +17,26 @@ window.show()
 ok = play_once_and_save(window, sys.argv[1], frames=8)
 gl = window.view.gl
 corner = gl.mapTo(window, QPoint(0, 0)) if gl is not None else QPoint(0, 0)
+usage = window.usage.tolist()
+# Redrawn only when the picture changes: not for a kilogram more at rest (the legs stay
+# green), but for another base radius and another time.
+drawn = []
+legs = window.view._legs
+set_data = legs.setData
+legs.setData = lambda *args, **kwargs: (drawn.append(1), set_data(*args, **kwargs))
+redraws = []
+window.session.set_index(0)
+for change in (lambda: window.parameters.leaf("payload.mass").setValue(
+                   window.session.platform.payload.mass + 1.0),
+               lambda: window.parameters.leaf("base.radius").setValue(
+                   window.session.platform.geometry.base_radius + 0.01),
+               lambda: window.session.set_index(len(window.session.trajectory) // 2)):
+    before = len(drawn)
+    change()
+    redraws.append(len(drawn) - before)
 print(json.dumps({
-    "ok": ok, "unavailable": window.view.unavailable, "usage": window.usage.tolist(),
+    "ok": ok, "unavailable": window.view.unavailable, "usage": usage, "redraws": redraws,
+    "usage_at_rest": window.usage_history[0].tolist(),
     "rect": [corner.x(), corner.y(), gl.width(), gl.height()] if gl is not None else None,
 }))
 window.close()
@@ -51,3 +69,4 @@ def test_the_3d_view_draws_the_platform_under_xvfb(xvfb_display, child_env, tmp_
     red, green, blue = pixels[..., 0], pixels[..., 1], pixels[..., 2]
     greenish = (green > 150) & (red < 120) & (blue < 140)
     assert np.count_nonzero(greenish) > 50
+    assert max(report["usage_at_rest"]) < 0.5 and report["redraws"] == [0, 1, 1]
