@@ -71,6 +71,7 @@ class PlotPanel(QWidget):
         self.plots: dict[str, _Plot] = {}
         self._time = np.zeros(1)
         self._values: dict[str, np.ndarray] = {}
+        self._within: dict[str, np.ndarray] = {}  # the limit flags the marks show
         for number, (key, title, unit, names, limits) in enumerate(self.LAYOUT):
             row, column = divmod(number, 2)
             self.plots[key] = self._make_plot(row + 1, column, title, unit, names, limits)
@@ -137,6 +138,8 @@ class PlotPanel(QWidget):
         """Plot ``result`` (with ``platform``'s limits)."""
         actuator = platform.actuator
         relative = result.trajectory.relative_pose
+        same_time = np.array_equal(result.time, self._time)
+        before = self._values
         self._time = result.time
         self._values = {
             "lengths": result.lengths,
@@ -160,16 +163,24 @@ class PlotPanel(QWidget):
         }
         for key, plot in self.plots.items():
             values = self._values[key]
-            # pyqtgraph's own checks for NaN and infinity, per curve and again at each paint,
-            # cost more than this one
-            finite = bool(np.isfinite(values).all())
-            for curve, column in zip(plot.curves, values.T, strict=True):
-                curve.setData(self._time, column, skipFiniteCheck=finite)
             for line, value in zip(plot.limits, limits.get(key, ()), strict=True):
-                line.setValue(value)
-            if key in within:
+                if float(line.value()) != value:
+                    line.setValue(value)
+            # An edit changes some plots only (the payload's mass: the forces alone; a limit:
+            # its marks alone): the others keep their curves and marks.
+            same = same_time and key in before and np.array_equal(values, before[key],
+                                                                   equal_nan=True)
+            if not same:
+                # pyqtgraph's own checks for NaN and infinity, per curve and again at each
+                # paint, cost more than this one
+                finite = bool(np.isfinite(values).all())
+                for curve, column in zip(plot.curves, values.T, strict=True):
+                    curve.setData(self._time, column, skipFiniteCheck=finite)
+            if key in within and not (same and np.array_equal(within[key],
+                                                              self._within.get(key))):
                 samples, legs = crossings(within[key])
                 plot.marks.setData(self._time[samples], values[samples, legs])
+        self._within = within
         self._autorange()
 
     def _autorange(self) -> None:

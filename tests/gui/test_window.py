@@ -56,6 +56,26 @@ def test_a_force_limit_below_every_load_marks_every_leg_and_fails(window):
     np.testing.assert_allclose(np.sort(y), np.sort(result.forces[0] / 1000))
 
 
+def test_an_edit_sets_the_data_of_the_plots_it_changes_only(window):
+    plots = window.plots.plots
+    kept = {key: plots[key].curves[0].yData for key in ("lengths", "speeds", "condition")}
+    forces = plots["forces"].curves[0].yData
+    window.parameters.leaf("payload.mass").setValue(window.session.platform.payload.mass + 300)
+    result = window.session.result
+    for key, data in kept.items():      # the kinematics do not depend on the mass
+        assert plots[key].curves[0].yData is data, key
+    assert not np.array_equal(plots["forces"].curves[0].yData, forces)
+    np.testing.assert_array_equal(plots["forces"].curves[5].yData, result.forces[:, 5] / 1000)
+    np.testing.assert_array_equal(plots["lengths"].curves[2].yData, result.lengths[:, 2])
+    # another stroke: the same lengths, new limit lines (and marks where a leg leaves them)
+    window.parameters.leaf("actuator.max_length").setValue(
+        float(np.max(result.lengths)) - 0.01)
+    assert plots["lengths"].curves[0].yData is kept["lengths"]
+    assert plots["lengths"].limits[1].value() == pytest.approx(float(np.max(result.lengths))
+                                                               - 0.01)
+    assert len(plots["lengths"].marks.getData()[0]) >= 1
+
+
 def test_the_envelope_table_shows_the_cores_envelope_and_follows_the_platform(window):
     from hexamodel.analysis.envelope import motion_envelope
 
