@@ -44,7 +44,9 @@ def test_a_force_limit_below_every_load_marks_every_leg_and_fails(window):
     assert not result.feasible
     assert "NOT feasible" in window.summary.verdict.text()
     assert "force" in window.summary.verdict.text()
-    # the core finds no acceleration envelope when the static load alone is too much
+    # the core finds no acceleration envelope when the static load alone is too much (the
+    # envelope is computed when its tab is shown)
+    window.show_tab("Motion envelope")
     assert "No motion envelope" in window.envelope.verdict.text()
     # every leg is beyond the limit from the first sample on: one crossing mark per leg at t=0
     marks = window.plots.plots["forces"].marks
@@ -54,6 +56,26 @@ def test_a_force_limit_below_every_load_marks_every_leg_and_fails(window):
     np.testing.assert_allclose(np.sort(y), np.sort(result.forces[0] / 1000))
 
 
+def test_an_edit_sets_the_data_of_the_plots_it_changes_only(window):
+    plots = window.plots.plots
+    kept = {key: plots[key].curves[0].yData for key in ("lengths", "speeds", "condition")}
+    forces = plots["forces"].curves[0].yData
+    window.parameters.leaf("payload.mass").setValue(window.session.platform.payload.mass + 300)
+    result = window.session.result
+    for key, data in kept.items():      # the kinematics do not depend on the mass
+        assert plots[key].curves[0].yData is data, key
+    assert not np.array_equal(plots["forces"].curves[0].yData, forces)
+    np.testing.assert_array_equal(plots["forces"].curves[5].yData, result.forces[:, 5] / 1000)
+    np.testing.assert_array_equal(plots["lengths"].curves[2].yData, result.lengths[:, 2])
+    # another stroke: the same lengths, new limit lines (and marks where a leg leaves them)
+    window.parameters.leaf("actuator.max_length").setValue(
+        float(np.max(result.lengths)) - 0.01)
+    assert plots["lengths"].curves[0].yData is kept["lengths"]
+    assert plots["lengths"].limits[1].value() == pytest.approx(float(np.max(result.lengths))
+                                                               - 0.01)
+    assert len(plots["lengths"].marks.getData()[0]) >= 1
+
+
 def test_the_envelope_table_shows_the_cores_envelope_and_follows_the_platform(window):
     from hexamodel.analysis.envelope import motion_envelope
 
@@ -61,13 +83,22 @@ def test_the_envelope_table_shows_the_cores_envelope_and_follows_the_platform(wi
         return float(window.envelope.cell(row, column))
 
     envelope = motion_envelope(window.session.platform)
+    assert window.envelope.table.rowCount() == 0    # not computed while its tab is hidden
+    window.show_tab("Motion envelope")
     assert window.envelope.table.rowCount() == 6
     assert shown(2, 2) == pytest.approx(envelope.max[2], abs=5e-4)       # heave up [m]
     assert shown(3, 1) == pytest.approx(np.degrees(envelope.min[3]), abs=5e-4)  # roll [deg]
-    window.parameters.leaf("actuator.max_length").setValue(2.3)
+    window.parameters.leaf("actuator.max_length").setValue(2.3)   # shown: follows at once
     longer = motion_envelope(window.session.platform)
     assert longer.max[2] > envelope.max[2]
     assert shown(2, 2) == pytest.approx(longer.max[2], abs=5e-4)
+    window.show_tab("Trajectory summary")     # hidden: an edit leaves the table as it was,
+    window.parameters.leaf("actuator.max_length").setValue(2.2)
+    assert shown(2, 2) == pytest.approx(longer.max[2], abs=5e-4)
+    window.show_tab("Motion envelope")        # and showing it brings it up to date
+    shorter = motion_envelope(window.session.platform)
+    assert shorter.max[2] < longer.max[2]
+    assert shown(2, 2) == pytest.approx(shorter.max[2], abs=5e-4)
 
 
 def test_hovering_shows_the_values_at_that_time(window, qtbot):
