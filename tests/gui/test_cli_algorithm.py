@@ -45,9 +45,9 @@ def out(tmp_path):
 
 @pytest.mark.parametrize(("argv", "expected"), [
     ((), ("classical", MpcParameters().prediction, MpcParameters().tracking)),
-    # neither is the default (decay, physical), so each choice is seen to arrive
-    (("--algorithm", "mpc", "--prediction", "hold", "--tracking", "perceived"),
-     ("mpc", "hold", "perceived")),
+    # neither is the default (decay, perceived), so each choice is seen to arrive
+    (("--algorithm", "mpc", "--prediction", "hold", "--tracking", "physical"),
+     ("mpc", "hold", "physical")),
 ])
 def test_the_algorithm_and_the_mpcs_mode_reach_the_motion_cues_tab(qapp, argv, expected):
     if "mpc" in argv:

@@ -191,12 +191,12 @@ def test_the_mpc_runs_in_the_chosen_mode_beside_both_washouts(window, flight, qt
     session = window.session
     classical = session.cueing
     cues = window.cues
-    assert cues.algorithm_key == "classical" and cues.mpc_mode == ("decay", "physical")
+    assert cues.algorithm_key == "classical" and cues.mpc_mode == ("decay", "perceived")
     tip = Qt.ItemDataRole.ToolTipRole
     for box in (cues.algorithm, cues.prediction, cues.tracking):  # every choice explained
         assert box.toolTip() and all(box.itemData(i, tip) for i in range(box.count()))
     cues.prediction.setCurrentIndex(cues.prediction.findData("hold"))
-    cues.tracking.setCurrentIndex(cues.tracking.findData("perceived"))
+    cues.tracking.setCurrentIndex(cues.tracking.findData("physical"))
     assert not window.mpc_pending  # the classical washout is played: no MPC is run
     stages = []
     cues.mpc.jobs.stage.connect(stages.append)
@@ -209,12 +209,12 @@ def test_the_mpc_runs_in_the_chosen_mode_beside_both_washouts(window, flight, qt
     qtbot.waitUntil(lambda: session.cueing is not classical, timeout=5000)
     # the mode reached MpcParameters: the played command is the core's MPC in that mode...
     expected = independent_mpc(session, motion, offline(prediction="hold",
-                                                        tracking="perceived"))
+                                                        tracking="physical"))
     played = session.cueing
     np.testing.assert_allclose(played.pose, expected.pose, atol=1e-9)
     np.testing.assert_allclose(session.trajectory.relative_pose, expected.pose, atol=1e-9)
     # ... which differs from the other modes' (so neither choice was lost on the way)
-    for other in (offline(), offline(prediction="hold"), offline(tracking="perceived")):
+    for other in (offline(), offline(prediction="hold"), offline(tracking="physical")):
         assert np.abs(independent_mpc(session, motion, other).pose - expected.pose).max() \
             > 1e-4, other
     assert session.classical_cueing is classical
@@ -222,20 +222,20 @@ def test_the_mpc_runs_in_the_chosen_mode_beside_both_washouts(window, flight, qt
     tuned_cueing = MotionCueing(session.platform, shipped_washout(), dt=motion.step).run(
         motion.specific_force, motion.angular_rate)
     scores = expected_scores(motion, {"classical": classical, "tuned classical": tuned_cueing,
-                                      "MPC (hold, perceived)": expected})
+                                      "MPC (hold, physical)": expected})
     assert_table_shows(cues.scores, scores)
     assert_cells_fit(cues.scores.table)
     grid = cues.scores.table
     for row in range(grid.rowCount()):  # all twelve rows in view
         assert grid.visualItemRect(grid.item(row, 0)).bottom() <= grid.viewport().height()
     assert f"no sample of {len(motion.time)} fell back" in cues.scores.verdict.text()
-    assert "Playing the command of the MPC (hold, perceived)" in cues.info.text()
+    assert "Playing the command of the MPC (hold, physical)" in cues.info.text()
     np.testing.assert_allclose(cues.cue_curves["f_x"].yData, expected.cue_specific_force[:, 0],
                                atol=1e-9)
     # back to the classical washout: its command, at once; the MPC's score stays shown
     cues.algorithm.setCurrentIndex(0)
     assert session.cueing is classical
-    assert set(cues.score) == {"classical", "tuned classical", "MPC (hold, perceived)"}
+    assert set(cues.score) == {"classical", "tuned classical", "MPC (hold, physical)"}
     # and to the MPC again: the result is kept for this configuration and mode
     cues.algorithm.setCurrentIndex(1)
     assert session.cueing is played and not window.mpc_pending
@@ -285,7 +285,7 @@ def test_a_change_while_the_mpc_runs_replaces_it_and_cancel_stops_it(window, fli
     cues.mpc.cancel.click()
     assert not window.mpc_pending and "cancelled" in cues.mpc.label.text()
     assert session.cueing is session.classical_cueing
-    assert "MPC (preview, physical): not computed yet" in cues.scores.verdict.text()
+    assert "MPC (preview, perceived): not computed yet" in cues.scores.verdict.text()
 
 
 def test_the_mpcs_fallbacks_are_counted_and_shaded(window, flight, qtbot, monkeypatch):
