@@ -4,7 +4,7 @@ What is checked is true of any run: a design reported feasible passes ``hexamode
 --strict`` on its own file; a design reported to dominate the start does so when its
 objectives are computed again from its file; a resumed run ends where an uninterrupted one
 does; the constraints are the simulation summary's margins. The command runs on a real Dask
-LocalCluster of two workers, with small sizes.
+LocalCluster of two workers (the session's), with small sizes.
 """
 
 from __future__ import annotations
@@ -34,12 +34,6 @@ from hexamodel.io.trajectory_files import load_trajectory  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 MANOEUVRES = ("pedal_turn", "cyclic_roll_doublet")
 RATE = 20.0
-
-
-def command(*args: str, timeout: float = 120.0) -> subprocess.CompletedProcess:
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), str(ROOT / "gui")])}
-    return subprocess.run([sys.executable, "-m", "hexamodel", *args], capture_output=True,
-                          text=True, env=env, timeout=timeout, check=False)
 
 
 def problem(objectives=("peak_force", "workspace_volume"), platform=None, variables=None):
@@ -270,12 +264,29 @@ def test_a_crafted_checkpoint_runs_no_code_and_is_refused(tmp_path):
     assert not marker.exists()
 
 
-def test_command_on_a_local_cluster_and_the_designs_recheck(tmp_path):
+def in_process(capsys, *args: str) -> tuple[int, str, str]:
+    """``hexamodel ARGS`` run by the command line's main in this process: its exit status,
+    stdout and stderr."""
+    from hexamodel.cli import main
+
+    capsys.readouterr()
+    status = main([str(arg) for arg in args])
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+def test_command_on_a_cluster_and_the_designs_recheck(dask_client, tmp_path, capsys):
+    """On the session's cluster of two workers (tests/dask_support.py; starting a local one
+    with --workers is test_cli_outputs'), every design of the front rechecked from its file:
+    feasible by ``simulate --strict``, its objectives as computed here."""
+    from dask_support import scheduler_address
+
     out = tmp_path / "run"
-    run = command("design", "--manoeuvres", ",".join(MANOEUVRES), "--sample-rate", str(RATE),
-                  "--objectives", "peak_force,workspace_volume", "--generations", "3",
-                  "--population", "8", "--workers", "2", "--seed", "3", "--out", str(out))
-    assert run.returncode == 0, run.stderr
+    status, _, err = in_process(
+        capsys, "design", "--manoeuvres", ",".join(MANOEUVRES), "--sample-rate", str(RATE),
+        "--objectives", "peak_force,workspace_volume", "--generations", "3", "--population",
+        "8", "--scheduler", scheduler_address(dask_client), "--seed", "3", "--out", str(out))
+    assert status == 0, err
     rows = (out / "pareto.csv").read_text().splitlines()
     header = rows[0].split(",")
     assert header[0] == "design" and header[-3:] == ["peak_force", "workspace_volume",
@@ -289,9 +300,10 @@ def test_command_on_a_local_cluster_and_the_designs_recheck(tmp_path):
         platform = Platform.from_file(path)
         assert entry["feasible"]
         for name in MANOEUVRES:  # feasible by the simulate command too
-            check = command("simulate", "--config", str(path), "--trajectory", name,
-                            "--sample-rate", str(RATE), "--strict")
-            assert check.returncode == 0, (entry["file"], name, check.stdout)
+            status, stdout, _ = in_process(capsys, "simulate", "--config", str(path),
+                                           "--trajectory", name, "--sample-rate", str(RATE),
+                                           "--strict")
+            assert status == 0, (entry["file"], name, stdout)
         peak = max(float(np.max(np.abs(simulate(platform, load_trajectory(
             name, platform, RATE)).forces))) for name in MANOEUVRES)
         volume = constant_orientation_workspace(platform, points=21).volume
@@ -302,16 +314,20 @@ def test_command_on_a_local_cluster_and_the_designs_recheck(tmp_path):
         assert better == entry["dominates_start"]
 
 
-def test_resume_through_the_command(tmp_path):
+def test_resume_through_the_command(dask_client, tmp_path, capsys):
+    from dask_support import scheduler_address
+
     out = tmp_path / "run"
     options = ["design", "--manoeuvres", "pedal_turn", "--sample-rate", "10", "--population",
-               "4", "--workers", "1", "--seed", "2", "--out", str(out), "--no-plot"]
-    assert command(*options, "--generations", "1").returncode == 0
-    resumed = command(*options, "--generations", "2", "--resume")
-    assert resumed.returncode == 0, resumed.stderr
-    assert "over 2 generations" in resumed.stdout
-    bad = command(*options, "--generations", "2", "--resume", "--seed", "9")
-    assert bad.returncode == 2 and "another problem" in bad.stderr
+               "4", "--scheduler", scheduler_address(dask_client), "--seed", "2", "--out",
+               str(out), "--no-plot"]
+    assert in_process(capsys, *options, "--generations", "1")[0] == 0
+    status, stdout, err = in_process(capsys, *options, "--generations", "2", "--resume")
+    assert status == 0, err
+    assert "over 2 generations" in stdout
+    status, _, err = in_process(capsys, *options, "--generations", "2", "--resume", "--seed",
+                                "9")
+    assert status == 2 and "another problem" in err
 
 
 def test_import_hexamodel_stays_light():

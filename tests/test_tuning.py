@@ -20,7 +20,6 @@ pytest.importorskip("jsbsim")
 
 from hexamodel import Platform, WashoutParameters  # noqa: E402
 from hexamodel.analysis import cluster, tuning  # noqa: E402
-from hexamodel.analysis.cluster import local_cluster  # noqa: E402
 from hexamodel.analysis.simulation import simulate  # noqa: E402
 from hexamodel.analysis.tuning.parameters import (  # noqa: E402
     mpc_parameters,
@@ -58,13 +57,10 @@ def held(cache):
     return tuning.load_flights(HELD_OUT, **WINDOW, cache=cache)
 
 
-@pytest.fixture(scope="module")
-def client():
-    client = local_cluster(2)
-    yield client
-    cluster = client.cluster
-    client.close()
-    cluster.close()
+@pytest.fixture
+def client(dask_client):
+    """The session's cluster of two worker processes (tests/dask_support.py)."""
+    return dask_client
 
 
 def problem_for(flights):
@@ -184,15 +180,18 @@ def test_a_resumed_run_ends_where_the_uninterrupted_one_does(flights, client, tm
                         storage=tmp_path / "cut", resume=True)
 
 
-def test_the_command_line(flights, tmp_path, capsys):
+def test_the_command_line(flights, client, tmp_path, capsys):
+    from dask_support import scheduler_address
+
     from hexamodel.cli import main
     from hexamodel.io.aircraft_files import write_aircraft_motion
 
     csv = tmp_path / "hover.csv"                # 10 s of the first window, scored whole
     write_aircraft_motion(csv, cut(flights[0].window, 110.0, 120.0))
     out = tmp_path / "run"
-    code = main(["tune", "--motion", str(csv), "--trials", "3", "--batch", "3", "--workers",
-                 "1", "--seed", "2", "--axis-weight", "r=2", "--out", str(out), "--no-plot"])
+    code = main(["tune", "--motion", str(csv), "--trials", "3", "--batch", "3", "--scheduler",
+                 scheduler_address(client), "--seed", "2", "--axis-weight", "r=2", "--out",
+                 str(out), "--no-plot"])
     assert code == 0
     text = capsys.readouterr().out
     assert "objective" in text and "tuned:" in text
@@ -446,10 +445,12 @@ def test_an_mpc_that_always_falls_back_is_the_classical_washout_and_limited():
     assert not got.feasible
 
 
-def test_the_mpc_is_tuned_on_dask_from_the_command_line(flights, tmp_path, capsys):
-    """A tiny MPC run (2 sets, 1 s of the flight test's hover, one Dask worker): what it
-    writes, not which weights win."""
+def test_the_mpc_is_tuned_on_dask_from_the_command_line(flights, client, tmp_path, capsys):
+    """A tiny MPC run (2 sets, 1 s of the flight test's hover, on the session's cluster):
+    what it writes, not which weights win."""
     pytest.importorskip("casadi")
+    from dask_support import scheduler_address
+
     from hexamodel.cli import main
     from hexamodel.cueing.mpc import MpcParameters
     from hexamodel.io.aircraft_files import write_aircraft_motion
@@ -458,8 +459,8 @@ def test_the_mpc_is_tuned_on_dask_from_the_command_line(flights, tmp_path, capsy
     write_aircraft_motion(csv, cut(flights[0].window, 110.0, 111.0))
     out = tmp_path / "mpc-run"
     code = main(["tune", "--algorithm", "mpc", "--motion", str(csv), "--trials", "2",
-                 "--batch", "2", "--workers", "1", "--seed", "3", "--out", str(out),
-                 "--no-plot"])
+                 "--batch", "2", "--scheduler", scheduler_address(client), "--seed", "3",
+                 "--out", str(out), "--no-plot"])
     assert code == 0
     text = capsys.readouterr()
     assert "none feasible yet" not in text.err and "fallback" in text.out
