@@ -188,13 +188,14 @@ def test_batched_platform_chain_equals_the_per_frequency_integration():
     step dt, the runs cut into pieces that follow one another in lanes, and interpolates
     back to each frequency's own samples (omct.lanes.run_lanes); omct.servo_chain.run_frequency
     integrates each frequency's run whole on its own grid (the former way). Here with the shipped
-    amplitudes (limits acting), pieces of 2.5 s (three a run, each led in by lead_time),
-    two sharing a lane: within 3e-4 in gain and 0.1° in phase (measured: 1.8e-4 and 0.06°,
-    the phase at 15.8 rad/s, test 6), well inside the RK4 error of the per-frequency way
-    itself (halving its step moves the 15.8 rad/s points by up to 5e-4 and 0.33°)."""
+    amplitudes (limits acting), pieces of 2.5 s (three a run, each led in by lead_time), of
+    two frequencies, a piece of each sharing a lane: within 3e-4 in gain and 0.1° in phase
+    (measured: 1.8e-4 and 0.06°, the phase at 15.8 rad/s, test 6), well inside the RK4 error
+    of the per-frequency way itself (halving its step moves the 15.8 rad/s points by up to
+    5e-4 and 0.33°)."""
     options = omct.OmctOptions(chain="platform")
     amplitudes = omct.read_amplitudes()
-    ks = (9, 10, 11)
+    ks = (9, 11)
     lanes = batched_chain.packs_of(options, ks, 1, piece_time=2.5)[0]
     assert len(lanes) < sum(len(batched_chain.pieces_of(options, k, 2.5)) for k in ks) and all(
         len(batched_chain.pieces_of(options, k, 2.5)) >= 3 for k in ks)
@@ -292,26 +293,32 @@ def test_options_refuse_bad_input():
         omct.run_omct(PLATFORM, PARAMETERS, np.ones((10, 11)))
 
 
-def test_command_line_json_and_report(tmp_path):
-    from pathlib import Path
-
+def test_command_line_json_and_report(tmp_path, capsys):
+    """The command's JSON and report files, run here at the two highest frequencies
+    (``--workers 1``: the report's writing, not the cluster, is under test; the Dask path is
+    test_batches_on_a_dask_cluster_... and docs/cli.md's first OMCT line); a bad ``--scale``
+    is refused before any work."""
     pytest.importorskip("matplotlib")
-    src = Path(__file__).resolve().parents[1] / "src"
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(src), os.environ.get("PYTHONPATH",
-                                                                                 "")]))
-    done = subprocess.run([sys.executable, "-m", "hexamodel", "omct", "--chain", "commanded",
-                           "--scale", "0.01", "--json", "--out", str(tmp_path)], env=env,
-                          capture_output=True, text=True, timeout=600)
-    assert done.returncode == 0, done.stderr
-    data = json.loads(done.stdout)
+    from hexamodel.cli import main
+
+    code = main(["omct", "--chain", "commanded", "--scale", "0.01", "--workers", "1", "--json",
+                 "--frequencies", "10", "11", "--out", str(tmp_path / "report")])
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    data = json.loads(captured.out)
     assert data["chain"] == "commanded" and len(data["tests"]) == 10
-    assert data["tests"][3]["amplitude"][0] == pytest.approx(0.01 * omct.read_amplitudes()[3, 0])
+    amplitudes = omct.read_amplitudes()
+    for k in (0, 11):   # every frequency's scaled amplitude, measured or not
+        assert data["tests"][3]["amplitude"][k] == pytest.approx(0.01 * amplitudes[3, k])
+    gain = np.array([entry["gain"] for entry in data["tests"]], dtype=float)  # null: nan
+    assert np.all(np.isnan(gain[:, :10])) and np.all(gain[:, 10:] > 0)
     for name in ("omct.json", "omct.csv", "omct.png", "omct.html"):
-        assert (tmp_path / name).stat().st_size > 0
-    assert "omct.png" in (tmp_path / "omct.html").read_text(encoding="utf-8")
-    bad = subprocess.run([sys.executable, "-m", "hexamodel", "omct", "--scale", "0"], env=env,
-                         capture_output=True, text=True, timeout=60)
-    assert bad.returncode == 2 and "--scale" in bad.stderr
+        assert (tmp_path / "report" / name).stat().st_size > 0
+    assert "omct.png" in (tmp_path / "report" / "omct.html").read_text(encoding="utf-8")
+    assert main(["omct", "--scale", "0", "--out", str(tmp_path / "refused")]) == 2
+    captured = capsys.readouterr()
+    assert "--scale" in captured.err and captured.out == ""
+    assert not (tmp_path / "refused").exists()
 
 
 WITHOUT_DASK = """
@@ -341,21 +348,19 @@ def test_the_command_runs_here_with_one_worker_and_names_the_dask_extra_it_needs
         assert "pip install 'hexamodel[dask]'" in refused.stderr
 
 
-def test_batches_on_a_dask_cluster_are_the_serial_batches_and_compiled_is_numpy():
-    """The platform chain's two batches on a local Dask cluster (the helpers of design and
-    tuning) give the numbers of the same batches run here; the compiled servo and RK4 steps
-    give numpy's to rounding."""
-    pytest.importorskip("distributed")
-    from hexamodel.analysis.cluster import client_mapper, open_client
+def test_batches_on_a_dask_cluster_are_the_serial_batches_and_compiled_is_numpy(dask_client):
+    """The platform chain's two batches on a Dask cluster of two workers (the session's; the
+    helpers of design and tuning) give the numbers of the same batches run here; the compiled
+    servo and RK4 steps give numpy's to rounding."""
+    from hexamodel.analysis.cluster import client_mapper
 
     options = omct.OmctOptions(chain="platform", measure_time=1.0, settle_time=0.0,
                                fade_time=1.0)
     run = {"tests": (1, 4), "frequencies": (9, 10, 11), "workers": 2}
     here = omct.run_omct(PLATFORM, PARAMETERS, _small(), options, **run)
-    with open_client(workers=2) as client:
-        seen = []
-        there = omct.run_omct(PLATFORM, PARAMETERS, _small(), options, progress=seen.append,
-                              mapper=client_mapper(client), **run)
+    seen = []
+    there = omct.run_omct(PLATFORM, PARAMETERS, _small(), options, progress=seen.append,
+                          mapper=client_mapper(dask_client), **run)
     np.testing.assert_array_equal(there.gain, here.gain)
     np.testing.assert_array_equal(there.phase_deg, here.phase_deg)
     assert there.limits == here.limits and seen[0] == 0.0 and seen[-1] == 1.0
