@@ -15,6 +15,12 @@ how it runs; the markers are documented in docs/development.md:
   page's folder gets these files of :data:`FILES` (the reader's own files in the examples:
   a platform, a trajectory, a flight, bounds).
 
+A page whose blocks (as run) name ``$SCHEDULER`` gets it in their environment: the address
+of a running Dask scheduler, the test process's shared cluster (tests/dask_support.py), so
+that its searches run on one cluster (``--workers 2 => --scheduler "$SCHEDULER"``) instead
+of starting a local one each. Two commands still start one, as written: docs/cli.md's first
+OMCT line and docs/gui.md's design run.
+
 The folder also holds links to the checkout's ``examples/`` and ``tests/`` and its
 ``build_fmu.py``, as a checkout does, and an empty ``docs/``.
 """
@@ -245,11 +251,19 @@ def _page_id(page: Path) -> str:
 RUN = [page for page in PAGES if any(example.run for example in collect(page)[0])]
 
 
+#: The environment variable of the shared cluster's scheduler address (see above).
+SCHEDULER = "SCHEDULER"
+
+
 @pytest.mark.parametrize("page", RUN, ids=_page_id)
-def test_the_examples_of_the_page_run(page, tmp_path):
+def test_the_examples_of_the_page_run(page, tmp_path, request):
     examples, files = collect(page)
     prepare(tmp_path, files)
     env = example_env(tmp_path)
+    if any(SCHEDULER in example.runnable_code() for example in examples if example.run):
+        from dask_support import scheduler_address
+
+        env[SCHEDULER] = scheduler_address(request.getfixturevalue("dask_client"))
     for number, example in enumerate(examples):
         if not example.run:
             continue
