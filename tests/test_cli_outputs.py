@@ -381,16 +381,19 @@ AS_FROM_A_TERMINAL = ("import runpy, signal; "
 
 
 @pytest.mark.xdist_group("dask-commands")
-def test_an_interrupted_design_is_kept_and_resumed(tmp_path):
+def test_an_interrupted_design_is_kept_and_resumed(tmp_path, dask_client, monkeypatch, capfd):
     """Ctrl-C (SIGINT) during a design run on a real cluster: exit 130, no DIR, the
-    checkpoint kept in DIR.partial; --resume finishes it into DIR. (200 generations of 4
-    designs, some 10 s, so that it cannot end before the signal arrives on a loaded
-    machine.)"""
+    checkpoint kept in DIR.partial; a new run is refused; --resume finishes it into DIR.
+    (200 generations of 4 designs, some 10 s, so that it cannot end before the signal
+    arrives on a loaded machine; it is resumed to one generation more than it kept, in this
+    process on the session's cluster.)"""
+    import json
     import signal
     import sys
     import time
 
     from cli_support import hiding_env
+    from dask_support import scheduler_address
 
     args = [sys.executable, "-m", "hexamodel", "design", "--manoeuvres", "pedal_turn",
             "--sample-rate", "10", "--objectives", "peak_force,condition", "--population", "4",
@@ -407,10 +410,15 @@ def test_an_interrupted_design_is_kept_and_resumed(tmp_path):
     assert run.returncode == 130, err
     assert "kept in run.partial: give --resume" in err and "Traceback" not in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.partial"]
-    refused = subprocess.run(args, cwd=tmp_path, env=env, capture_output=True, text=True)
+    refused = main_in_process(args[3:], tmp_path, monkeypatch, capfd)
     assert refused.returncode == 2 and "an interrupted run is in run.partial" in refused.stderr
-    resumed = subprocess.run([*args, "--resume"], cwd=tmp_path, env=env, capture_output=True,
-                             text=True, timeout=600)
+    kept = len(json.loads(checkpoint.read_text())["generation_sizes"])
+    assert 1 <= kept < 200
+    here = [*args[3:], "--resume"]
+    here[here.index("--generations") + 1] = str(kept + 1)
+    here[here.index("--workers"):here.index("--workers") + 2] = [
+        "--scheduler", scheduler_address(dask_client)]
+    resumed = main_in_process(here, tmp_path, monkeypatch, capfd)
     assert resumed.returncode == 0, resumed.stderr
-    assert "over 200 generations" in resumed.stdout
+    assert f"over {kept + 1} generations" in resumed.stdout
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
