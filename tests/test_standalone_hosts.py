@@ -9,7 +9,6 @@ import shutil
 import subprocess
 import sys
 import zipfile
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -203,32 +202,52 @@ def test_fmpy_ssp_runner(fmu2, tmp_path):
     assert result["platform.leg.force[1]"][-1] == pytest.approx(expected, rel=1e-9)
 
 
-_PROCESS = """
-import fmpy, sys
-result = fmpy.simulate_fmu(sys.argv[1], stop_time=0.05, output_interval=1e-3,
-                           start_values={"pose.z": 0.05}, output=["leg.force[1]"])
-assert result["time"][-1] > 0.049
+_PROCESSES = """
+import os
+import sys
+
+import fmpy
+
+
+def child(path):
+    result = fmpy.simulate_fmu(path, stop_time=0.05, output_interval=1e-3,
+                               start_values={"pose.z": 0.05}, output=["leg.force[1]"])
+    assert result["time"][-1] > 0.049
+
+
+def parent(path, count):
+    failed = []
+    for k in range(count):
+        pid = os.fork()
+        if pid == 0:
+            return child(path)   # then this script ends, as any would: finalisation, exit
+        status = os.waitstatus_to_exitcode(os.waitpid(pid, 0)[1])
+        if status != 0:
+            failed.append(f"process {k}: exit {status}")
+    print(f"{count - len(failed)} of {count} exited 0")
+    if failed:
+        sys.exit("; ".join(failed))
+
+
+parent(sys.argv[1], int(sys.argv[2]))
 """
 
 
 #: Processes of test_many_processes: enough for an exit-time fault of a few per cent to show
-#: (1 - 0.95**40 = 87 %), few enough for the suite (each is a Python start and FMPy's import).
+#: (1 - 0.95**40 = 87 %).
 PROCESSES = 40
 
 
 def test_many_processes(fmu2):
-    """Consecutive Python processes simulating the FMU all exit 0 (two at a time)."""
+    """Consecutive Python processes simulating the FMU all exit 0: each forked from one that
+    imported FMPy (the interpreter's start is not under test, so it is paid once), each loads
+    the FMU, simulates it and ends as a script does (the interpreter's finalisation, the
+    library's unloading at exit, exit status 0, no signal)."""
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-
-    def one(_):
-        return subprocess.run([sys.executable, "-c", _PROCESS, str(fmu2)], env=env,
-                              capture_output=True, text=True, timeout=120)
-
-    with ThreadPoolExecutor(max_workers=2) as pool:
-        results = list(pool.map(one, range(PROCESSES)))
-    failed = [r for r in results if r.returncode != 0]
-    assert not failed, f"{len(failed)} failed; first: rc {failed[0].returncode} " \
-                       f"{failed[0].stderr[-2000:]}"
+    done = subprocess.run([sys.executable, "-c", _PROCESSES, str(fmu2), str(PROCESSES)],
+                          env=env, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout[-1000:] + done.stderr[-3000:]
+    assert f"{PROCESSES} of {PROCESSES} exited 0" in done.stdout
 
 
 @pytest.mark.parametrize("version", ["2.0", "3.0"])
