@@ -1,4 +1,5 @@
-"""Running the ``hexamodel`` command in a subprocess, optionally with packages hidden.
+"""Running the ``hexamodel`` command in a subprocess, optionally with packages hidden, or
+through the command line's main in the test's process (:func:`main_in_process`).
 
 A hidden package fails to import for real in that process and in every process it starts
 (Dask's workers, multiprocessing's spawned children): a ``sitecustomize`` module put first on
@@ -74,3 +75,21 @@ def error_line(run: subprocess.CompletedProcess) -> str:
     lines = [line for line in run.stderr.splitlines() if line.strip()]
     assert len(lines) == 1, run.stderr
     return lines[0]
+
+
+def main_in_process(args, cwd, monkeypatch, capfd) -> subprocess.CompletedProcess:
+    """``hexamodel ARGS`` as :func:`hexamodel.cli.main` in this process, in ``cwd``: what
+    it wrote to the file descriptors 1 and 2 (a logging handler's too) and its exit status,
+    without the second of an interpreter's start and the extras' imports that a subprocess
+    costs each refusal."""
+    from hexamodel.cli import main
+
+    if cwd is not None:
+        monkeypatch.chdir(cwd)
+    capfd.readouterr()
+    try:
+        status = main([str(arg) for arg in args])
+    except SystemExit as exit_:  # argparse's own refusals
+        status = exit_.code
+    out, err = capfd.readouterr()
+    return subprocess.CompletedProcess(args, status, out, err)

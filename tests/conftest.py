@@ -7,6 +7,7 @@ import pytest
 from dask_support import dask_client  # noqa: F401 - the process's shared Dask cluster
 from fmu_support import built_fmu, python_step_fmu, slave_class  # noqa: F401 - FMU fixtures (tests/fmu_support.py)
 from hypothesis import strategies as st
+from shared_builds import build_once
 from standalone_support import standalone_fmus  # noqa: F401 - the standalone C FMUs, built once
 
 from hexamodel import Platform
@@ -21,6 +22,20 @@ def pytest_collection_modifyitems(config, items):
         definitions = getattr(getattr(item, "_fixtureinfo", None), "name2fixturedefs", {})
         if any(defs and defs[-1].scope == "module" for defs in definitions.values()):
             item.add_marker(pytest.mark.xdist_group(f"module:{item.module.__name__}"))
+
+
+@pytest.fixture(scope="session")
+def step_library(tmp_path_factory):
+    """The C step library compiled from this checkout's sources (``native.compile_kernel``)
+    once per test run, shared by the xdist workers (tests/shared_builds.py): the modules
+    that test the compiled step load it (each its own ``StepKernel``) instead of compiling
+    it again each. A missing compiler skips, or fails on CI."""
+    from fmu_support import require_compiler
+
+    from hexamodel.step import native
+
+    require_compiler()
+    return build_once(tmp_path_factory, "step-library", native.compile_kernel)
 
 
 @pytest.fixture(scope="session")

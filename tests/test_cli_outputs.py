@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from cli_support import error_line, hexamodel
+from cli_support import error_line, hexamodel, main_in_process
 
 from hexamodel import AircraftMotion, __version__
 from hexamodel.cli.common import Outputs
@@ -227,23 +227,6 @@ REFUSED = [
      "--dashboard: only for a local cluster"),
     (["gui", "--duration", "0", "--screenshot", "g.png"], "--duration must be positive"),
 ]
-
-
-def main_in_process(args, cwd, monkeypatch, capfd) -> subprocess.CompletedProcess:
-    """``hexamodel ARGS`` as :func:`hexamodel.cli.main` in this process, in ``cwd``: what
-    it wrote to the file descriptors 1 and 2 (a logging handler's too) and its exit status,
-    without the second of an interpreter's start and the extras' imports that a subprocess
-    costs each refusal."""
-    from hexamodel.cli import main
-
-    monkeypatch.chdir(cwd)
-    capfd.readouterr()
-    try:
-        status = main([str(arg) for arg in args])
-    except SystemExit as exit_:  # argparse's own refusals
-        status = exit_.code
-    out, err = capfd.readouterr()
-    return subprocess.CompletedProcess(args, status, out, err)
 
 
 @pytest.mark.parametrize("args, message", REFUSED, ids=[" ".join(a) for a, _ in REFUSED])

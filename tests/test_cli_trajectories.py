@@ -1,4 +1,6 @@
-"""The simulate, envelope, workspace and manoeuvres commands, end to end in a subprocess."""
+"""The simulate, envelope, workspace and manoeuvres commands, end to end: through the
+command line's main in this process (the ``hexamodel`` fixture: its exit status and what it
+wrote to the file descriptors 1 and 2), and ``python -m hexamodel`` in a subprocess once."""
 
 import json
 import os
@@ -8,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_support import main_in_process
 
 from hexamodel import Platform
 from hexamodel.io.results import RESULT_COLUMNS
@@ -17,11 +20,20 @@ from hexamodel.trajectories.manoeuvres import list_manoeuvres, manoeuvre
 SRC = Path(__file__).resolve().parents[1] / "src"
 
 
-def hexamodel(*args, cwd=None):
+@pytest.fixture
+def hexamodel(monkeypatch, capfd):
+    """``hexamodel(*args, cwd=None)``: the command run by main() in this process, in ``cwd``
+    (without the interpreter's start and imports a subprocess costs each run)."""
+    def run(*args, cwd=None) -> subprocess.CompletedProcess:
+        return main_in_process(args, cwd, monkeypatch, capfd)
+    return run
+
+
+def python_m_hexamodel(*args) -> subprocess.CompletedProcess:
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(SRC), env.get("PYTHONPATH", "")])
     return subprocess.run([sys.executable, "-m", "hexamodel", *map(str, args)], env=env,
-                          capture_output=True, text=True, timeout=300, cwd=cwd)
+                          capture_output=True, text=True, timeout=300)
 
 
 def assert_one_line_error(run, *words):
@@ -34,18 +46,18 @@ def assert_one_line_error(run, *words):
 
 
 @pytest.mark.parametrize("command", ["simulate", "envelope", "workspace", "manoeuvres"])
-def test_every_command_has_help(command):
+def test_every_command_has_help(hexamodel, command):
     run = hexamodel(command, "--help")
     assert run.returncode == 0 and "usage: hexamodel " + command in run.stdout
 
 
-def test_manoeuvres_lists_every_name():
+def test_manoeuvres_lists_every_name(hexamodel):
     run = hexamodel("manoeuvres")
     assert run.returncode == 0
     assert [line.split()[0] for line in run.stdout.splitlines()] == list_manoeuvres()
 
 
-def test_envelope_json_is_keyed_by_dof_with_negative_min(tmp_path):
+def test_envelope_json_is_keyed_by_dof_with_negative_min(hexamodel, tmp_path):
     config = tmp_path / "platform.toml"
     Platform.default().to_file(config)
     run = hexamodel("envelope", "--config", config, "--json")
@@ -61,7 +73,7 @@ def test_envelope_json_is_keyed_by_dof_with_negative_min(tmp_path):
     assert text.returncode == 0 and "surge" in text.stdout and "deg" in text.stdout
 
 
-def test_simulate_a_named_manoeuvre_writes_results_and_plot(tmp_path):
+def test_simulate_a_named_manoeuvre_writes_results_and_plot(hexamodel, tmp_path):
     pytest.importorskip("matplotlib")  # the plot needs the fmu extra
     out, plot = tmp_path / "results.csv", tmp_path / "results.png"
     run = hexamodel("simulate", "--trajectory", "cyclic_pitch_doublet", "--out", out,
@@ -77,7 +89,7 @@ def test_simulate_a_named_manoeuvre_writes_results_and_plot(tmp_path):
     assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_simulate_a_csv_file_and_strict_fails_when_infeasible(tmp_path):
+def test_simulate_a_csv_file_and_strict_fails_when_infeasible(hexamodel, tmp_path):
     platform = Platform.default()
     trajectory = manoeuvre("pedal_turn", platform, sample_rate=50.0, scale=1.5)
     path = tmp_path / "big_turn.csv"
@@ -89,7 +101,7 @@ def test_simulate_a_csv_file_and_strict_fails_when_infeasible(tmp_path):
     assert relaxed.returncode == 0
 
 
-def test_workspace_csv_and_png(tmp_path):
+def test_workspace_csv_and_png(hexamodel, tmp_path):
     pytest.importorskip("matplotlib")  # the PNG needs the fmu extra
     out = tmp_path / "ws.csv"
     run = hexamodel("workspace", "--orientation", "0,0,10", "--points", 20, "--out", out)
@@ -126,23 +138,23 @@ def test_workspace_csv_and_png(tmp_path):
     (["workspace", "--points", "1", "--out", "w.csv"], ["--points"]),
     (["workspace", "--orientation", "0,0,80", "--out", "w.csv"], ["reachable"]),
 ])
-def test_bad_input_gives_a_one_line_message(tmp_path, args, words):
+def test_bad_input_gives_a_one_line_message(hexamodel, tmp_path, args, words):
     assert_one_line_error(hexamodel(*args, cwd=tmp_path), *words)
 
 
-def test_bad_trajectory_file_names_column_and_row(tmp_path):
+def test_bad_trajectory_file_names_column_and_row(hexamodel, tmp_path):
     path = tmp_path / "bad.csv"
     path.write_text("t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0\n0.1,0,0,0,x,0,0\n")
     assert_one_line_error(hexamodel("simulate", "--trajectory", path), "'roll'", "row 2")
 
 
-def test_bad_config_is_one_line(tmp_path):
+def test_bad_config_is_one_line(hexamodel, tmp_path):
     config = tmp_path / "bad.toml"
     config.write_text("[payload]\nmass = -1\n")
     assert_one_line_error(hexamodel("envelope", "--config", config), "payload.mass")
 
 
-def test_manoeuvres_with_a_config_says_which_are_feasible_there(tmp_path):
+def test_manoeuvres_with_a_config_says_which_are_feasible_there(hexamodel, tmp_path):
     from hexamodel import simulate
 
     default = Platform.default()
@@ -169,7 +181,7 @@ def test_manoeuvres_with_a_config_says_which_are_feasible_there(tmp_path):
                           "--config")
 
 
-def test_a_csv_with_a_byte_order_mark_is_read(tmp_path):
+def test_a_csv_with_a_byte_order_mark_is_read(hexamodel, tmp_path):
     path = tmp_path / "bom.csv"
     rows = "\n".join(f"{0.01 * k:g},0,0,{0.01 * np.sin(0.1 * k):.6f},0,0,0" for k in range(50))
     path.write_text("t,x,y,z,roll,pitch,yaw\n" + rows + "\n", encoding="utf-8-sig")
@@ -179,13 +191,14 @@ def test_a_csv_with_a_byte_order_mark_is_read(tmp_path):
     assert "bom: 50 samples" in run.stdout
 
 
-def test_a_csv_that_is_not_utf8_is_a_one_line_error_naming_the_file(tmp_path):
+def test_a_csv_that_is_not_utf8_is_a_one_line_error_naming_the_file(hexamodel, tmp_path):
     path = tmp_path / "latin.csv"
     path.write_bytes("t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0 # \xe9\n".encode("latin-1"))
     assert_one_line_error(hexamodel("simulate", "--trajectory", path), str(path), "UTF-8")
 
 
-def test_too_few_rows_to_estimate_derivatives_is_a_one_line_error_naming_the_file(tmp_path):
+def test_too_few_rows_to_estimate_derivatives_is_a_one_line_error_naming_the_file(hexamodel,
+                                                                                  tmp_path):
     path = tmp_path / "short.csv"
     path.write_text("t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0\n0.01,0,0,0,0,0,0\n"
                     "0.02,0,0,0.001,0,0,0\n")
@@ -193,7 +206,7 @@ def test_too_few_rows_to_estimate_derivatives_is_a_one_line_error_naming_the_fil
                           "at least 5 rows")
 
 
-def test_no_command_is_info_with_its_options(tmp_path):
+def test_no_command_is_info_with_its_options(hexamodel, tmp_path):
     config = tmp_path / "heavy.toml"
     Platform.default().replace(**{"payload.mass": 3000.0}).to_file(config)
     run = hexamodel("--config", config)
@@ -202,5 +215,5 @@ def test_no_command_is_info_with_its_options(tmp_path):
     assert "payload 3000 kg" in run.stdout
     assert hexamodel().stdout == hexamodel("info").stdout
     assert_one_line_error(hexamodel("--config", tmp_path / "absent.toml"), "--config")
-    help_ = hexamodel("--help")
+    help_ = python_m_hexamodel("--help")    # the module's entry point, once
     assert help_.returncode == 0 and "COMMAND" in help_.stdout

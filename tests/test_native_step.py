@@ -5,7 +5,6 @@ import math
 
 import numpy as np
 import pytest
-from fmu_support import require_compiler
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from step_reference import SPREAD, assert_matches_core, random_states
@@ -30,9 +29,8 @@ DEFAULT = Platform.default()
 
 
 @pytest.fixture(scope="module")
-def kernel(tmp_path_factory):
-    require_compiler()  # optional for users (the Python step runs), never on CI
-    return load_kernel(compile_kernel(tmp_path_factory.mktemp("kernel")))
+def kernel(step_library):
+    return load_kernel(step_library)  # compiled once per run (conftest.py)
 
 
 def seed_model(platform):

@@ -34,9 +34,8 @@ WARNINGS = ("-Wall", "-Wextra", "-Wpedantic", "-Wshadow", "-Werror")
 
 
 @pytest.fixture(scope="module")
-def kernel(tmp_path_factory):
-    require_compiler()
-    return native.load_kernel(native.compile_kernel(tmp_path_factory.mktemp("lib")))
+def kernel(step_library):
+    return native.load_kernel(step_library)
 
 
 class Library:

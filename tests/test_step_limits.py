@@ -9,13 +9,12 @@ import math
 
 import numpy as np
 import pytest
-from fmu_support import require_compiler
 from step_reference import SPREAD, random_states
 
 from hexamodel import Platform
 from hexamodel.kinematics.conditioning import SINGULARITY_THRESHOLD
 from hexamodel.step.contract import within_limits
-from hexamodel.step.native import NativeStepModel, compile_kernel, load_kernel
+from hexamodel.step.native import NativeStepModel, load_kernel
 from hexamodel.step.python_kernel import StepModel
 from hexamodel.step.reference import CoreStepModel
 
@@ -26,9 +25,8 @@ ONE_SIDED = {"base only": {"joint.base_max_angle": math.radians(5.0)},
 
 
 @pytest.fixture(scope="module")
-def kernel(tmp_path_factory):
-    require_compiler()
-    return load_kernel(compile_kernel(tmp_path_factory.mktemp("kernel")))
+def kernel(step_library):
+    return load_kernel(step_library)
 
 
 def _at_rest(platform, count, seed):
