@@ -22,6 +22,14 @@ def pytest_collection_modifyitems(config, items):
         definitions = getattr(getattr(item, "_fixtureinfo", None), "name2fixturedefs", {})
         if any(defs and defs[-1].scope == "module" for defs in definitions.values()):
             item.add_marker(pytest.mark.xdist_group(f"module:{item.module.__name__}"))
+    # xdist hands out the groups first (largest first), then single tests in this order: the
+    # docs pages' runs, the longest single tests (10-60 s each), go first, so that neither
+    # worker starts one when the other has nothing left.
+    items.sort(key=lambda item: not item.nodeid.startswith(PAGE_RUNS))
+
+
+#: The docs examples' page runs (tests/test_docs_examples.py), ordered first.
+PAGE_RUNS = "tests/test_docs_examples.py::test_the_examples_of_the_page_run["
 
 
 @pytest.fixture(scope="session")
