@@ -8,8 +8,6 @@ acceleration, the static hover, and the summary's and the command's sizing verdi
 from __future__ import annotations
 
 import dataclasses
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -195,18 +193,22 @@ def test_summary_carries_the_verdict():
     assert "peak torque > peak_torque" in weak.drive.to_text()
 
 
-def test_simulate_command_prints_the_drive_and_strict_fails_an_undersized_one(tmp_path):
-    def run(config):
-        return subprocess.run(
-            [sys.executable, "-m", "hexamodel", "simulate", "--config", str(config),
-             "--trajectory", "pedal_turn", "--strict"],
-            capture_output=True, text=True, env={"PYTHONPATH": str(ROOT / "src")}, check=False)
+def test_simulate_command_prints_the_drive_and_strict_fails_an_undersized_one(tmp_path,
+                                                                              capsys):
+    """The command by main() in this process (the subprocess it ran in had no PATH, hence no
+    compiler: the numpy core, 8 s instead of 1 s a run)."""
+    from hexamodel.cli import main
 
-    good = run(EXAMPLE)
-    assert good.returncode == 0, good.stderr
-    assert "drive sized" in good.stdout
+    def run(config):
+        status = main(["simulate", "--config", str(config), "--trajectory", "pedal_turn",
+                       "--strict"])
+        return status, capsys.readouterr()
+
+    status, good = run(EXAMPLE)
+    assert status == 0, good.err
+    assert "drive sized" in good.out
     weak = tmp_path / "weak.toml"
     weak.write_text(EXAMPLE.read_text().replace("max_current = 40.0", "max_current = 1.0"))
-    bad = run(weak)
-    assert bad.returncode == 1
-    assert "drive NOT sized: current > max_current" in bad.stdout
+    status, bad = run(weak)
+    assert status == 1
+    assert "drive NOT sized: current > max_current" in bad.out
