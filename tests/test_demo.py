@@ -9,6 +9,7 @@ import subprocess
 import sys
 
 import pytest
+from cli_support import main_in_process
 from fmu_support import checkout_env
 
 pytest.importorskip("pythonfmu")
@@ -40,12 +41,11 @@ def test_demo_cosimulates_a_given_fmu_and_writes_results(built_fmu, tmp_path):
     assert png.startswith(b"\x89PNG") and len(png) > 20_000
 
 
-def test_demo_bad_config_is_a_one_line_error(tmp_path):
+def test_demo_bad_config_is_a_one_line_error(tmp_path, monkeypatch, capfd):
     config = tmp_path / "bad.toml"
     config.write_text("[payload]\nmass = -5.0\n")
-    completed = subprocess.run(
-        [sys.executable, "-m", "hexamodel", "demo", "--config", str(config), "--output",
-         str(tmp_path)], env=checkout_env(), capture_output=True, text=True, timeout=120)
+    completed = main_in_process(["demo", "--config", config, "--output", tmp_path], None,
+                                monkeypatch, capfd)
     assert completed.returncode == 2
     assert completed.stderr.count("\n") == 1 and "payload.mass" in completed.stderr
 
@@ -71,14 +71,13 @@ def test_the_default_fmu_is_built_when_missing_and_then_reused(tmp_path):
 
 
 @pytest.mark.parametrize("content", [None, b"not a zip\n"])
-def test_demo_with_a_missing_or_broken_fmu_is_a_one_line_error(tmp_path, content):
+def test_demo_with_a_missing_or_broken_fmu_is_a_one_line_error(tmp_path, content, monkeypatch,
+                                                               capfd):
     fmu = tmp_path / "junk.fmu"
     if content is not None:
         fmu.write_bytes(content)
-    completed = subprocess.run(
-        [sys.executable, "-m", "hexamodel", "demo", "--fmu", str(fmu), "--output",
-         str(tmp_path / "out")], env=checkout_env(), capture_output=True, text=True,
-        timeout=120)
+    completed = main_in_process(["demo", "--fmu", fmu, "--output", tmp_path / "out"], None,
+                                monkeypatch, capfd)
     assert completed.returncode == 2
     assert completed.stderr.count("\n") == 1 and "Traceback" not in completed.stderr
     assert str(fmu) in completed.stderr
