@@ -129,7 +129,9 @@ def test_pd_with_gravity_compensation_settles_on_a_static_target():
         return target, np.zeros(6), np.zeros(6)
 
     controller = PDGravity(DEFAULT, reference)
-    result = integrate(DEFAULT, controller, DEFAULT.neutral_pose, np.zeros(6), 1.5, 1e-3)
+    # 1 s at 2 ms: settled to 6e-11 m and 3e-9 m/s (1.5 s at 1 ms: 2e-15, 4e-14); without the
+    # gravity compensation the pose would stay off by the weight over the stiffness.
+    result = integrate(DEFAULT, controller, DEFAULT.neutral_pose, np.zeros(6), 1.0, 2e-3)
     final = result.pose[-1] - target
     assert np.max(np.abs(final)) < 1e-6
     assert np.max(np.abs(result.pose_rate[-1])) < 1e-5
