@@ -145,7 +145,8 @@ def test_yaw_rate_step_gives_a_yaw_that_washes_out(platform):
 
 
 def sinusoid_response(parameters, omega, dt, inject, read, settle=30.0):
-    """Complex gain of the filter between an input channel and an output, measured."""
+    """Complex gain of the filter between an input channel and an output, measured; of each
+    output column where ``read`` gives several (one run for every output of one input)."""
     periods = max(2 * 2 * np.pi / omega, 3.0)
     n = int(round((settle + periods) / dt))
     t = np.arange(n) * dt
@@ -185,21 +186,23 @@ def test_frequency_response_of_the_high_passes_within_one_percent(omega):
         rate[:, 2] += signal
 
     # Specific force to platform acceleration: K s^2/(s^2+2 zeta w s+w^2) s/(s+w_r); aircraft
-    # x is platform x, aircraft y and z are the negatives of the platform's.
+    # x is platform x, aircraft y and z are the negatives of the platform's. One run drives
+    # the three force channels, each axis read from it.
+    accelerations = sinusoid_response(p, omega, DT, inject_forces,
+                                      lambda out: out.acceleration[:, :3])
     for axis, sign, amplitude in ((0, 1, 1.0), (1, -1, 0.5), (2, -1, 1.0)):
         name = "xyz"[axis]
         w, zeta, wr = (getattr(p, f"{k}_{name}") for k in ("break", "damping", "return"))
         expected = sign * amplitude * getattr(p, f"gain_{name}") * hp2(s, w, zeta) * s / (s + wr)
-        measured = sinusoid_response(p, omega, DT, inject_forces,
-                                     lambda out, i=axis: out.acceleration[:, i])
+        measured = accelerations[axis]
         assert abs(measured - expected) <= 0.01 * abs(expected), name
     # Body rate to platform Euler rate: K s^2/(s^2+2 zeta w s+w^2), sign as above.
+    rates = sinusoid_response(p, omega, DT, inject_rates, lambda out: out.velocity[:, 3:])
     for axis, sign in ((3, 1), (5, -1)):
         name = ("roll", "pitch", "yaw")[axis - 3]
         w, zeta = getattr(p, f"break_{name}"), getattr(p, f"damping_{name}")
         expected = sign * getattr(p, f"gain_{name}") * hp2(s, w, zeta)
-        measured = sinusoid_response(p, omega, DT, inject_rates,
-                                     lambda out, i=axis: out.velocity[:, i])
+        measured = rates[axis - 3]
         assert abs(measured - expected) <= 0.01 * abs(expected), name
 
 
