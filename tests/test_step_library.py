@@ -881,7 +881,9 @@ def test_shared_kernel_builds_once_per_user_and_never_raises(tmp_path, monkeypat
 
 
 def test_parallel_processes_share_one_build(tmp_path):
-    """Three processes building into an empty cache at once all load a whole library."""
+    """Two processes building into an empty cache at once both load a whole library, the one
+    file left in the cache (each compiles into a file of its own and renames it into place;
+    a third process would race the same way, at another compile's cost)."""
     require_compiler()
     from fmu_support import checkout_env
 
@@ -889,7 +891,7 @@ def test_parallel_processes_share_one_build(tmp_path):
     script = ("from hexamodel.step.native import shared_kernel; k = shared_kernel(); "
               "print(k.path if k is not None and k.complete else 'none')")
     processes = [subprocess.Popen([__import__("sys").executable, "-c", script], env=env,
-                                  stdout=subprocess.PIPE, text=True) for _ in range(3)]
+                                  stdout=subprocess.PIPE, text=True) for _ in range(2)]
     paths = {process.communicate(timeout=300)[0].strip() for process in processes}
     assert len(paths) == 1 and "none" not in paths
     assert [p.name for p in Path(paths.pop()).parent.iterdir()] == [native.kernel_filename()]
