@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from dask_support import dask_client  # noqa: F401 - the process's shared Dask cluster
+from dask_support import dask_client  # noqa: F401 - a module's Dask cluster
 from fmu_support import built_fmu, python_step_fmu, slave_class  # noqa: F401 - FMU fixtures (tests/fmu_support.py)
 from hypothesis import strategies as st
 from shared_builds import build_once

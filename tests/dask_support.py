@@ -1,12 +1,13 @@
-"""One real Dask cluster for the tests that evaluate on a cluster but do not test starting one.
+"""One real Dask cluster per test module for the tests that evaluate on a cluster but do not
+test starting one.
 
-A ``LocalCluster`` costs a few CPU-seconds to start (a scheduler, worker processes that
-import numpy, scipy and hexamodel); the suite started some twenty. :func:`dask_client` starts
-one per test process (each pytest-xdist worker), at the first test that asks for it, made as
-``hexamodel.analysis.cluster.local_cluster(2)`` makes the commands' clusters: two worker
-processes of one thread. Tests in this process use the client; a command in a subprocess (a
-docs example) reaches the same cluster with ``--scheduler`` and the client's
-:func:`scheduler_address`.
+A ``LocalCluster`` costs a couple of CPU-seconds to start (a scheduler, worker processes that
+import numpy, scipy and hexamodel) and, idle, about 9 CPU-seconds a minute (its processes'
+event loops and monitors): :func:`dask_client` starts one per module that asks (its tests
+then run on one pytest-xdist worker, tests/conftest.py), made as
+``hexamodel.analysis.cluster.local_cluster(2)`` makes the commands' clusters, two worker
+processes of one thread, and closes it when the module's tests are done. Tests use the
+client; a command reaches the same cluster with ``--scheduler`` and :func:`scheduler_address`.
 
 What starting and closing a local cluster does (``--workers``, ``open_client``, the
 dashboard, an interrupted run) stays tested on clusters of their own (test_cli_outputs).
@@ -19,9 +20,9 @@ from typing import Any
 import pytest
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def dask_client() -> Any:
-    """A client on this test process's shared cluster of two worker processes."""
+    """A client on the module's cluster of two worker processes."""
     pytest.importorskip("distributed")
     from hexamodel.analysis.cluster import local_cluster
 

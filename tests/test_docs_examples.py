@@ -16,10 +16,10 @@ how it runs; the markers are documented in docs/development.md:
   a platform, a trajectory, a flight, bounds).
 
 A page whose blocks (as run) name ``$SCHEDULER`` gets it in their environment: the address
-of a running Dask scheduler, the test process's shared cluster (tests/dask_support.py), so
-that its searches run on one cluster (``--workers 2 => --scheduler "$SCHEDULER"``) instead
-of starting a local one each. Two commands still start one, as written: docs/cli.md's first
-OMCT line and docs/gui.md's design run.
+of a running Dask scheduler, a local cluster of one worker started for the page and closed
+after it, so that its searches run on one cluster (``--workers 2 => --scheduler
+"$SCHEDULER"``) instead of starting a local one each. Two commands still start one, as
+written: docs/cli.md's first OMCT line and docs/gui.md's design run.
 
 The folder also holds links to the checkout's ``examples/`` and ``tests/`` and its
 ``build_fmu.py``, as a checkout does, and an empty ``docs/``.
@@ -27,6 +27,7 @@ The folder also holds links to the checkout's ``examples/`` and ``tests/`` and i
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import shlex
@@ -256,18 +257,24 @@ SCHEDULER = "SCHEDULER"
 
 
 @pytest.mark.parametrize("page", RUN, ids=_page_id)
-def test_the_examples_of_the_page_run(page, tmp_path, request):
+def test_the_examples_of_the_page_run(page, tmp_path):
     examples, files = collect(page)
     prepare(tmp_path, files)
     env = example_env(tmp_path)
-    if any(SCHEDULER in example.runnable_code() for example in examples if example.run):
-        from dask_support import scheduler_address
+    with contextlib.ExitStack() as stack:
+        if any(SCHEDULER in example.runnable_code() for example in examples if example.run):
+            from hexamodel.analysis.cluster import open_client
 
-        env[SCHEDULER] = scheduler_address(request.getfixturevalue("dask_client"))
+            env[SCHEDULER] = stack.enter_context(open_client(workers=1)).scheduler.address
+        run_page(examples, tmp_path, env)
+
+
+def run_page(examples: list[Example], folder: Path, env: dict[str, str]) -> None:
+    """Run a page's runnable blocks in order in ``folder``; the first that fails fails."""
     for number, example in enumerate(examples):
         if not example.run:
             continue
-        done = run_example(example, tmp_path, env, number)
+        done = run_example(example, folder, env, number)
         assert done.returncode == 0, (
             f"{example.where}: the example failed (exit {done.returncode})\n"
             f"--- code ---\n{example.runnable_code()}\n--- stdout ---\n{done.stdout[-3000:]}\n"
