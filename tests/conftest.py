@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from dask_support import dask_client  # noqa: F401 - a module's Dask cluster
 from fmu_support import built_fmu, python_step_fmu, slave_class  # noqa: F401 - FMU fixtures (tests/fmu_support.py)
 from hypothesis import strategies as st
+from shared_builds import build_once
 from standalone_support import standalone_fmus  # noqa: F401 - the standalone C FMUs, built once
 
 from hexamodel import Platform
@@ -20,6 +22,28 @@ def pytest_collection_modifyitems(config, items):
         definitions = getattr(getattr(item, "_fixtureinfo", None), "name2fixturedefs", {})
         if any(defs and defs[-1].scope == "module" for defs in definitions.values()):
             item.add_marker(pytest.mark.xdist_group(f"module:{item.module.__name__}"))
+    # xdist hands out the groups first (largest first), then single tests in this order: the
+    # docs pages' runs, the longest single tests (10-60 s each), go first, so that neither
+    # worker starts one when the other has nothing left.
+    items.sort(key=lambda item: not item.nodeid.startswith(PAGE_RUNS))
+
+
+#: The docs examples' page runs (tests/test_docs_examples.py), ordered first.
+PAGE_RUNS = "tests/test_docs_examples.py::test_the_examples_of_the_page_run["
+
+
+@pytest.fixture(scope="session")
+def step_library(tmp_path_factory):
+    """The C step library compiled from this checkout's sources (``native.compile_kernel``)
+    once per test run, shared by the xdist workers (tests/shared_builds.py): the modules
+    that test the compiled step load it (each its own ``StepKernel``) instead of compiling
+    it again each. A missing compiler skips, or fails on CI."""
+    from fmu_support import require_compiler
+
+    from hexamodel.step import native
+
+    require_compiler()
+    return build_once(tmp_path_factory, "step-library", native.compile_kernel)
 
 
 @pytest.fixture(scope="session")
