@@ -16,8 +16,9 @@ with :class:`~hexamodel.cueing.mpc.MpcCueing` (compiled, ``budget=None``) and mi
 
 by changing one :class:`MpcParameters` field (or one component of a per-axis field) at a time
 by the factors below, keeping a change only if it lowers the objective with no safety-layer
-activity, no fallback and every leg within its limits. Two trials run at once. Prints each
-trial and the best parameters (a Python dict) and, with ``--log``, appends them to a file.
+activity, no fallback and every leg within its limits. Two trials run at once, on a local
+Dask cluster. Prints each trial and the best parameters (a Python dict) and, with
+``--log``, appends them to a file.
 """
 
 from __future__ import annotations
@@ -27,12 +28,13 @@ import ast
 import dataclasses
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from mpc_flights import TRAINING, flight, judge  # noqa: E402
+
+from hexamodel.analysis.cluster import open_client  # noqa: E402
 
 #: The fields searched (``name`` scales all components alike, ``name.i`` one of them) and the
 #: factors tried on each.
@@ -169,7 +171,7 @@ def main() -> None:
         heave = "" if gains is None else " heave " + " ".join(f"{g:.2f}" for g in gains)
         return value, ok, f"{totals}{heave}"
 
-    with ProcessPoolExecutor(max_workers=2) as pool:
+    with open_client(workers=2) as pool:  # a local Dask cluster
         objective, ok, detail = outcome(submit(pool, best))
         say(f"start: {objective:.4f} ({'ok' if ok else 'limits'}; {detail}) {best}")
         for round_ in range(args.rounds):

@@ -32,7 +32,6 @@ import argparse
 import json
 import subprocess
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -41,6 +40,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 from docs_block import check_block, replace_block  # noqa: E402
 from mpc_flights import HELD_OUT, TRAINING, flight, judge  # noqa: E402
 
+from hexamodel.analysis.cluster import open_client  # noqa: E402
 from hexamodel.cueing.perception import AXES  # noqa: E402
 
 CUEINGS = ("classical, default", "classical, tuned", "MPC, defaults (decay, perceived)",
@@ -188,7 +188,7 @@ def main() -> None:
                  (item.split("=", 1) for item in args.mpc)}
     physical = {key: ast.literal_eval(value) for key, value in
                 (item.split("=", 1) for item in args.physical)}
-    with ProcessPoolExecutor(max_workers=2) as pool:
+    with open_client(workers=2) as pool:  # a local Dask cluster
         futures = [pool.submit(cue_window, w, str(tuned), str(args.cache), overrides,
                                physical) for w in windows]
         rows = []

@@ -5,11 +5,12 @@
 autorotation, whose vertical force drives the legs onto the ends of their stroke) with the
 default :class:`~hexamodel.cueing.mpc.MpcParameters` (compiled, ``budget=None``) and then
 with each weight (each component of a per-axis weight) multiplied by each factor, two runs at
-a time. Per run: the perception score's total, the safety layer's activity, the fallbacks,
-the largest change of the commanded acceleration from one sample to the next (translational
-[m/s²] and rotational [rad/s²]; the flight has no step to answer, so a large one is the loop's
-own), the rate chatter (RMS of the cue's angular rate less its 0.1 s moving average [°/s]),
-and the legs' largest speed (1 = the actuator's limit). ``--docs PAGE.md`` writes the table
+a time on a local Dask cluster. Per run: the perception score's total, the safety layer's
+activity, the fallbacks, the largest change of the commanded acceleration from one sample
+to the next (translational [m/s²] and rotational [rad/s²]; the flight has no step to
+answer, so a large one is the loop's own), the rate chatter (RMS of the cue's angular rate
+less its 0.1 s moving average [°/s]), and the legs' largest speed (1 = the actuator's
+limit). ``--docs PAGE.md`` writes the table
 between the page's ``<!-- begin: mpc_weights -->`` and ``<!-- end: mpc_weights -->`` lines.
 """
 
@@ -18,7 +19,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -28,6 +28,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from docs_block import check_block, replace_block  # noqa: E402
 from mpc_flights import flight, judge  # noqa: E402
+
+from hexamodel.analysis.cluster import open_client  # noqa: E402
 
 #: The weights scaled: a field, or one component of a per-axis field (``name.i``).
 WEIGHTS = ("weight_force.0", "weight_force.1", "weight_force.2", "weight_rate.0",
@@ -104,8 +106,9 @@ def main() -> None:
     jobs = [("", 1.0, str(args.cache))] + [(key, factor, str(args.cache))
                                            for key in args.weights for factor in args.factors]
     rows = []
-    with ProcessPoolExecutor(max_workers=2) as pool:
-        for row in pool.map(run, jobs):
+    with open_client(workers=2) as pool:  # a local Dask cluster
+        for future in pool.map(run, jobs, pure=False):  # in order
+            row = future.result()
             rows.append(row)
             print(f"{row['key'] or 'defaults'} x{row['factor']:g}: total {row['total']:.4f}, "
                   f"safety {100 * row['limited']:.2f} %, change {row['translational']:.2f} "

@@ -5,9 +5,10 @@
         [--docs docs/mpc.md]
 
 Runs :func:`hexamodel.cueing.omct.run_omct` with ``algorithm="mpc"`` (the default
-``MpcParameters``, compiled, no time budget) one frequency at a time, in ``--workers``
-processes, and keeps each frequency's result in ``DIR/mpc_K.json`` with its wall and CPU time
-(``time.process_time`` of the worker: what the run costs whatever the machine's load) as it
+``MpcParameters``, compiled, no time budget) one frequency at a time, on ``--workers``
+workers of a local Dask cluster, and keeps each frequency's result in ``DIR/mpc_K.json``
+with its wall and CPU time (``time.process_time`` of the worker: what the run costs whatever
+the machine's load) as it
 finishes (a run that is stopped keeps what it finished; one that is started again skips the
 frequencies already there). Then the classical washout's OMCT at the same frequencies
 (seconds), the cost (samples, CPU per sample, and the wall time two workers of a quiet
@@ -22,7 +23,6 @@ tables between the page's ``<!-- begin: omct_mpc -->`` and ``<!-- end: omct_mpc 
 from __future__ import annotations
 
 import argparse
-import concurrent.futures
 import heapq
 import json
 import os
@@ -148,10 +148,14 @@ def main() -> None:
         print(f"load average {load:.1f} on {os.cpu_count()} cores; {args.workers} workers",
               flush=True)
         start = time.perf_counter()
-        with concurrent.futures.ProcessPoolExecutor(args.workers) as pool:
+        from distributed import as_completed
+
+        from hexamodel.analysis.cluster import open_client
+
+        with open_client(workers=args.workers) as client:  # a local Dask cluster
             tests = None if args.tests is None else tuple(args.tests)
-            futures = [pool.submit(one, k, args.scale, tests) for k in todo]
-            for future in concurrent.futures.as_completed(futures):
+            futures = [client.submit(one, k, args.scale, tests, pure=False) for k in todo]
+            for future in as_completed(futures):
                 k, data, seconds, cpu = future.result()
                 data["wall_time_s"], data["cpu_time_s"] = seconds, cpu
                 (args.dir / f"mpc{tag}_{k}.json").write_text(json.dumps(data),
