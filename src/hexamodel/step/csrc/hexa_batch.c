@@ -217,6 +217,21 @@ static void jacobian_columns(const motion *m, int twist, double a[6][7])
     }
 }
 
+/* Partial pivoting: the row in k..5 whose entry in column k is the first largest in
+   magnitude (as LAPACK's getrf). column points at row 0's entry in column k; rows are
+   stride doubles apart. */
+static int pivot_row(const double *column, int stride, int k)
+{
+    int p = k;
+    double largest = fabs(column[k * stride]);
+    for (int i = k + 1; i < 6; ++i)
+        if (fabs(column[i * stride]) > largest) {
+            largest = fabs(column[i * stride]);
+            p = i;
+        }
+    return p;
+}
+
 /* Solve the augmented system a = [A | b] (6 x 7, overwritten) for x by Gaussian elimination
    with partial pivoting (the first largest pivot, as LAPACK's getrf; multipliers by the
    pivot's reciprocal, as its getf2). Returns 1 where a pivot is exactly zero (x is then NaN:
@@ -224,14 +239,8 @@ static void jacobian_columns(const motion *m, int twist, double a[6][7])
 static int solve6(double a[6][7], double x[6])
 {
     for (int k = 0; k < 6; ++k) {
-        int p = k;
-        double largest = fabs(a[k][k]);
-        for (int i = k + 1; i < 6; ++i)
-            if (fabs(a[i][k]) > largest) {
-                largest = fabs(a[i][k]);
-                p = i;
-            }
-        if (largest == 0.0) {
+        const int p = pivot_row(&a[0][k], 7, k);
+        if (a[p][k] == 0.0) {
             for (int i = 0; i < 6; ++i)
                 x[i] = NAN;
             return 1;
@@ -514,14 +523,8 @@ static double determinant_of(const double J[6][6])
             a[i][j] = J[i][j];
     double det = 1.0;
     for (int k = 0; k < 6; ++k) {
-        int p = k;
-        double largest = fabs(a[k][k]);
-        for (int i = k + 1; i < 6; ++i)
-            if (fabs(a[i][k]) > largest) {
-                largest = fabs(a[i][k]);
-                p = i;
-            }
-        if (largest == 0.0)
+        const int p = pivot_row(&a[0][k], 6, k);
+        if (a[p][k] == 0.0)
             return 0.0;
         if (p != k) {
             for (int j = 0; j < 6; ++j) {
