@@ -33,6 +33,7 @@ from docs_block import check_block, replace_block  # noqa: E402
 from mpc_flights import flight, judge  # noqa: E402
 
 from hexamodel import Platform  # noqa: E402
+from hexamodel.analysis.tuning.flights import Flight  # noqa: E402
 from hexamodel.cueing import mpc_problem  # noqa: E402
 from hexamodel.cueing.mpc import MpcCueing, MpcParameters  # noqa: E402
 
@@ -53,7 +54,8 @@ def timed(platform, motion, mpc: MpcParameters) -> dict:
 
 def quality(platform, motion, mpc: MpcParameters) -> dict:
     cueing = MpcCueing(platform, dt=motion.step, mpc=dataclasses.replace(mpc, budget=None))
-    row = judge(platform, motion, cueing.run(motion.specific_force, motion.angular_rate))
+    row = judge(platform, Flight("variant 3 from rest", motion), cueing.run(
+        motion.specific_force, motion.angular_rate))
     return {"total": row["total"], "stroke": row["usage"]["stroke"],
             "speed": row["usage"]["speed"], "limited": row["limited_fraction"],
             "qp_failed": row["fallback"]}

@@ -32,7 +32,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from mpc_flights import TRAINING, flight, judge  # noqa: E402
+from mpc_flights import TRAINING, judge, window  # noqa: E402
 
 from hexamodel.analysis.cluster import open_client  # noqa: E402
 
@@ -58,10 +58,11 @@ def classical_axes(cache: str) -> list[dict]:
 
     platform, rows = Platform.default(), []
     for _, variant, start, length in TRAINING:
-        motion = flight(variant, start, length, Path(cache))
+        flown = window(variant, start, length, Path(cache))
+        motion = flown.motion
         result = MotionCueing(platform, dt=motion.step).run(motion.specific_force,
                                                             motion.angular_rate)
-        rows.append(judge(platform, motion, result, legs=False)["axes"])
+        rows.append(judge(platform, flown, result, legs=False)["axes"])
     return rows
 
 
@@ -75,10 +76,10 @@ def flights(overrides: dict, cache: str) -> tuple[bool, list]:
     cueing = MpcCueing(platform, dt=0.01, mpc=mpc)
     rows = []
     for _, variant, start, length in TRAINING:
-        motion = flight(variant, start, length, Path(cache))
+        flown = window(variant, start, length, Path(cache))
         cueing.reset()
-        result = cueing.run(motion.specific_force, motion.angular_rate)
-        rows.append(judge(platform, motion, result))
+        result = cueing.run(flown.motion.specific_force, flown.motion.angular_rate)
+        rows.append(judge(platform, flown, result))
     ok = all(r["limited_fraction"] == 0.0 and r["fallback"] == 0 and r["legs_within_limits"]
              for r in rows)
     return ok, rows
@@ -153,7 +154,7 @@ def main() -> None:
             (item.split("=", 1) for item in args.start)}
     defaults = MpcParameters()
     for _, variant, start, length in TRAINING:
-        flight(variant, start, length, args.cache)
+        window(variant, start, length, args.cache)
     reference = classical_axes(str(args.cache)) if args.axis_penalty > 0 else None
     judged = args.heave_gain > 0
     cache = str(args.cache)

@@ -1,6 +1,11 @@
 """The flights and the judging shared by the MPC benchmarks (``mpc_scores.py``,
 ``mpc_choose_defaults.py``): AH-1S windows flown once and cached, cueing runs scored by the
 perception model, with the legs' usage and the safety layer's activity.
+
+A scored window is judged as ``hexamodel tune`` judges a flight (:func:`window`): cued and
+perceived from ``RUN_IN`` (30 s) before the window (at most from 0 s, where the aircraft
+stands on the ground), scored and counted against the limits only inside it, so its first
+seconds are not a start from rest the flight never makes.
 """
 
 from __future__ import annotations
@@ -13,6 +18,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from hexamodel import Platform, simulate  # noqa: E402
+from hexamodel.analysis.tuning.flights import RUN_IN, Flight, fly_window  # noqa: E402
 from hexamodel.cueing.perception import AXES, PerceptionParameters, perceive, score_cues  # noqa: E402
 from hexamodel.trajectories.trajectory import Trajectory  # noqa: E402
 
@@ -46,25 +52,39 @@ def flight(variant: int, start: float, duration: float, cache: Path | None = Non
     return motion
 
 
-def judge(platform: Platform, motion, result, legs: bool = True) -> dict:
+def window(variant: int, start: float, duration: float, cache: Path | None = None) -> Flight:
+    """The window ``[start, start + duration)`` of the AH-1S flight test's variant with its
+    run-in (:data:`RUN_IN` before it, at most from 0 s), as ``hexamodel tune`` cuts it
+    (``hexamodel.analysis.tuning.fly_window``; the whole flight flown once and kept in
+    ``cache``)."""
+    motion = fly_window(f"ah1s_flight_test:{variant}", start, duration, STEP, cache, RUN_IN)
+    return Flight(f"variant {variant}, {start:g}-{start + duration:g} s", motion, start=start)
+
+
+def judge(platform: Platform, flight: Flight, result, legs: bool = True) -> dict:
     """Perception score (total, per-axis normalised errors, correlations), safety-layer
-    activity, fallbacks and the legs' largest stroke, speed and force usage (1 = limit)."""
+    activity, fallbacks and the legs' largest stroke, speed and force usage (1 = limit) of
+    ``result``, the cueing of the whole ``flight.motion``, over the window (from
+    ``flight.first``): perceived from the run-in's start, scored from the window's, as
+    ``hexamodel tune`` scores a flight."""
+    motion, k = flight.motion, flight.first
     perception = PerceptionParameters()
     aircraft = perceive(motion.specific_force, motion.angular_rate, motion.step,
-                        platform.gravity, perception)
+                        platform.gravity, perception).window(k)
     cue = perceive(result.cue_specific_force, result.cue_angular_rate, motion.step,
-                   platform.gravity, perception)
+                   platform.gravity, perception).window(k)
     score = score_cues(aircraft, cue, motion.step, perception)
     a = aircraft.stacked()
     scale = np.maximum(np.sqrt(np.mean(a**2, axis=0)), perception.thresholds)
     row = {"total": score.total,
            "axes": {axis: score.axes[axis].rms / float(scale[i]) for i, axis in enumerate(AXES)},
            "correlation": {axis: score.axes[axis].correlation for axis in AXES},
-           "limited_fraction": float(np.mean(result.limited)),
-           "fallback": int(np.sum(getattr(result, "fallback", 0)))}
+           "limited_fraction": float(np.mean(np.asarray(result.limited)[k:])),
+           "fallback": int(np.sum(getattr(result, "fallback", np.zeros(motion.time.size))[k:]))}
     if legs:
-        trajectory = Trajectory.from_relative(motion.time, result.pose, result.velocity,
-                                              result.acceleration, platform.neutral_pose, "cue")
+        trajectory = Trajectory.from_relative(motion.time[k:], result.pose[k:],
+                                              result.velocity[k:], result.acceleration[k:],
+                                              platform.neutral_pose, "cue")
         simulated = simulate(platform, trajectory)
         actuator = platform.actuator
         middle = 0.5 * (actuator.min_length + actuator.max_length)

@@ -38,7 +38,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from docs_block import check_block, replace_block  # noqa: E402
-from mpc_flights import HELD_OUT, TRAINING, flight, judge  # noqa: E402
+from mpc_flights import HELD_OUT, TRAINING, judge, window  # noqa: E402
 
 from hexamodel.analysis.cluster import open_client  # noqa: E402
 from hexamodel.cueing.perception import AXES  # noqa: E402
@@ -64,15 +64,17 @@ def tune(directory: Path) -> Path:
     return tuned
 
 
-def cue_window(window, tuned: str, cache: str, overrides: dict | None = None,
+def cue_window(scored, tuned: str, cache: str, overrides: dict | None = None,
                physical: dict | None = None) -> list[dict]:
-    """All the cueings of one window: rows of :func:`mpc_flights.judge`."""
+    """All the cueings of one window (run-in and window cued, the window judged): rows of
+    :func:`mpc_flights.judge`."""
     from hexamodel import MotionCueing, Platform, WashoutParameters
     from hexamodel.cueing.mpc import MpcCueing, MpcParameters
 
-    name, variant, start, duration = window
+    name, variant, start, duration = scored
     platform = Platform.default()
-    motion = flight(variant, start, duration, Path(cache))
+    flown = window(variant, start, duration, Path(cache))
+    motion = flown.motion
     force, rate = motion.specific_force, motion.angular_rate
     rows = []
     for cueing in CUEINGS:
@@ -88,8 +90,8 @@ def cue_window(window, tuned: str, cache: str, overrides: dict | None = None,
             mpc = MpcParameters(**dict(fields, compiled=True, budget=None,
                                        prediction=prediction))
             result = MpcCueing(platform, dt=motion.step, mpc=mpc).run(force, rate)
-        rows.append(dict(judge(platform, motion, result), window=name, cueing=cueing,
-                         held_out=window in HELD_OUT))
+        rows.append(dict(judge(platform, flown, result), window=name, cueing=cueing,
+                         held_out=scored in HELD_OUT))
     return rows
 
 
@@ -181,7 +183,7 @@ def main() -> None:
     tuned = tune(args.tuned)
     windows = TRAINING + HELD_OUT
     for _, variant, start, duration in windows:
-        flight(variant, start, duration, args.cache)
+        window(variant, start, duration, args.cache)
     import ast
 
     overrides = {key: ast.literal_eval(value) for key, value in
@@ -192,9 +194,9 @@ def main() -> None:
         futures = [pool.submit(cue_window, w, str(tuned), str(args.cache), overrides,
                                physical) for w in windows]
         rows = []
-        for window, future in zip(windows, futures, strict=True):
+        for scored, future in zip(windows, futures, strict=True):
             rows += future.result()
-            print(f"{window[0]}: " + ", ".join(f"{r['cueing']} {r['total']:.4f}"
+            print(f"{scored[0]}: " + ", ".join(f"{r['cueing']} {r['total']:.4f}"
                                                for r in rows[-len(CUEINGS):]), flush=True)
     text = table(rows) + "\n\n" + targets(rows)
     print("\n" + text)
@@ -210,8 +212,9 @@ def main() -> None:
         print(f"plot: {args.png}")
 
 
-def figure(window, tuned: str, cache: Path):
-    """Perceived signals of ``window``: aircraft, classical default and tuned, MPC."""
+def figure(scored, tuned: str, cache: Path):
+    """Perceived signals of window ``scored``: aircraft, classical default and tuned, MPC
+    (cued from the run-in on, shown over the window)."""
     import numpy as np
 
     from hexamodel import MotionCueing, Platform, WashoutParameters
@@ -219,11 +222,12 @@ def figure(window, tuned: str, cache: Path):
     from hexamodel.cueing.perception import perceive
     from hexamodel.plotting.base import new_figure
 
-    name, variant, start, duration = window
+    name, variant, start, duration = scored
     platform = Platform.default()
-    motion = flight(variant, start, duration, cache)
+    flown = window(variant, start, duration, cache)
+    motion, k = flown.motion, flown.first
     force, rate = motion.specific_force, motion.angular_rate
-    series = {"aircraft": perceive(force, rate, motion.step, platform.gravity).stacked()}
+    series = {"aircraft": perceive(force, rate, motion.step, platform.gravity).stacked()[k:]}
     for label, cueing in (
             ("classical, default", MotionCueing(platform, dt=motion.step)),
             ("classical, tuned", MotionCueing(platform, WashoutParameters.from_file(tuned),
@@ -232,14 +236,14 @@ def figure(window, tuned: str, cache: Path):
                                        mpc=MpcParameters(compiled=True, budget=None)))):
         result = cueing.run(force, rate)
         series[label] = perceive(result.cue_specific_force, result.cue_angular_rate,
-                                 motion.step, platform.gravity).stacked()
+                                 motion.step, platform.gravity).stacked()[k:]
     fig = new_figure(figsize=(11, 7.5))
     axes = fig.subplots(3, 2, sharex=True)
     labels = ("f_x [m/s²]", "f_y [m/s²]", "f_z + g [m/s²]", "p [°/s]", "q [°/s]", "r [°/s]")
     for i, ax in enumerate(axes.T.reshape(-1)):
-        k = 1.0 if i < 3 else np.degrees(1.0)
+        scale = 1.0 if i < 3 else np.degrees(1.0)
         for label, values in series.items():
-            ax.plot(motion.time, k * values[:, i], "k--" if label == "aircraft" else "-",
+            ax.plot(motion.time[k:], scale * values[:, i], "k--" if label == "aircraft" else "-",
                     lw=1.0, label=label)
         ax.set_ylabel("perceived " + labels[i], fontsize=9)
         ax.grid(alpha=0.3)

@@ -27,7 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from docs_block import check_block, replace_block  # noqa: E402
-from mpc_flights import flight, judge  # noqa: E402
+from mpc_flights import judge, window  # noqa: E402
 
 from hexamodel.analysis.cluster import open_client  # noqa: E402
 
@@ -58,19 +58,20 @@ def run(job: tuple[str, float, str]) -> dict:
     from hexamodel.cueing.mpc import MpcCueing, MpcParameters
 
     platform = Platform.default()
-    motion = flight(*WINDOW, Path(cache))
+    flown = window(*WINDOW, Path(cache))
+    motion, k = flown.motion, flown.first
     mpc = MpcParameters(compiled=True, budget=None)
     if key:
         mpc = scaled(mpc, key, factor)
     result = MpcCueing(platform, dt=motion.step, mpc=mpc).run(motion.specific_force,
                                                               motion.angular_rate)
-    row = judge(platform, motion, result)
-    change = np.abs(np.diff(result.acceleration, axis=0)).max(axis=0)
-    rate = result.cue_angular_rate
-    k = 10
-    smooth = np.array([np.convolve(rate[:, i], np.ones(k) / k, mode="same")
+    row = judge(platform, flown, result)
+    change = np.abs(np.diff(result.acceleration[k:], axis=0)).max(axis=0)
+    rate = result.cue_angular_rate[k:]
+    width = 10
+    smooth = np.array([np.convolve(rate[:, i], np.ones(width) / width, mode="same")
                        for i in range(3)]).T
-    chatter = np.degrees(np.sqrt(np.mean((rate - smooth)[k:-k] ** 2)))
+    chatter = np.degrees(np.sqrt(np.mean((rate - smooth)[width:-width] ** 2)))
     return {"key": key, "factor": factor, "total": row["total"],
             "limited": row["limited_fraction"], "fallback": row["fallback"],
             "translational": float(change[:3].max()), "rotational": float(change[3:].max()),
@@ -102,7 +103,7 @@ def main() -> None:
     args = parser.parse_args()
     if args.docs is not None:
         check_block(args.docs, BLOCK)
-    flight(*WINDOW, args.cache)
+    window(*WINDOW, args.cache)
     jobs = [("", 1.0, str(args.cache))] + [(key, factor, str(args.cache))
                                            for key in args.weights for factor in args.factors]
     rows = []

@@ -147,6 +147,10 @@ class Perceived:
         """(T, 6) in :data:`AXES` order."""
         return np.concatenate([self.specific_force, self.angular_rate], axis=-1)
 
+    def window(self, first: int) -> Perceived:
+        """The samples from index ``first`` on: a window perceived after its run-in."""
+        return Perceived(self.specific_force[first:], self.angular_rate[first:])
+
 
 def perceive(specific_force: np.ndarray, angular_rate: np.ndarray, dt: float,
              gravity: float, parameters: PerceptionParameters | None = None, *,

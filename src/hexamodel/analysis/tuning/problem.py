@@ -181,9 +181,9 @@ class TuningProblem(cluster.BoundedProblem):
         """Each flight's perceived aircraft motion over its window (perceived from the
         run-in's first sample on; computed once, before the problem is sent to the
         workers)."""
-        return tuple(_window(perceive(f.motion.specific_force, f.motion.angular_rate,
-                                      f.motion.step, self.platform.gravity, self.perception),
-                             f.first) for f in self.flights)
+        return tuple(perceive(f.motion.specific_force, f.motion.angular_rate, f.motion.step,
+                              self.platform.gravity, self.perception).window(f.first)
+                     for f in self.flights)
 
     @cached_property
     def start_evaluation(self) -> TuningEvaluation:
@@ -229,8 +229,8 @@ class TuningProblem(cluster.BoundedProblem):
                fallback: np.ndarray) -> FlightScore:
         """One flight's score over its window from a cueing result over the whole flight."""
         motion, k = flight.motion, flight.first
-        cue = _window(perceive(result.cue_specific_force, result.cue_angular_rate, motion.step,
-                               self.platform.gravity, self.perception), k)
+        cue = perceive(result.cue_specific_force, result.cue_angular_rate, motion.step,
+                       self.platform.gravity, self.perception).window(k)
         score = score_cues(aircraft, cue, motion.step, self.perception)
         a = aircraft.stacked()
         scale = np.maximum(np.sqrt(np.mean(a**2, axis=0)), self.perception.thresholds)
@@ -299,7 +299,3 @@ class TuningProblem(cluster.BoundedProblem):
             None if self.mpc is None else repr(self.mpc)])
         return hashlib.sha256(text.encode()).hexdigest()
 
-
-def _window(perceived: Perceived, first: int) -> Perceived:
-    """The samples from ``first`` on."""
-    return Perceived(perceived.specific_force[first:], perceived.angular_rate[first:])
