@@ -17,8 +17,9 @@ with :class:`~hexamodel.cueing.mpc.MpcCueing` (compiled, ``budget=None``) and mi
 by changing one :class:`MpcParameters` field (or one component of a per-axis field) at a time
 by the factors below, keeping a change only if it lowers the objective with no safety-layer
 activity, no fallback and every leg within its limits. Two trials run at once, on a local
-Dask cluster. Prints each trial and the best parameters (a Python dict) and, with
-``--log``, appends them to a file.
+Dask cluster. Prints each trial (objective, the windows' totals and heave errors ``f_z``, the
+heave gains) and the best parameters (a Python dict) and, with ``--log``, appends them to a
+file. The windows are judged after their run-in, as ``mpc_scores.py`` judges them.
 """
 
 from __future__ import annotations
@@ -169,8 +170,9 @@ def main() -> None:
         value = objective_of(rows, reference, args.axis_penalty, gains, args.heave_gain,
                              args.heave_penalty)
         totals = " + ".join(f"{r['total']:.4f}" for r in rows)
+        vertical = " f_z " + " ".join(f"{r['axes']['f_z']:.3f}" for r in rows)
         heave = "" if gains is None else " heave " + " ".join(f"{g:.2f}" for g in gains)
-        return value, ok, f"{totals}{heave}"
+        return value, ok, f"{totals}{vertical}{heave}"
 
     with open_client(workers=2) as pool:  # a local Dask cluster
         objective, ok, detail = outcome(submit(pool, best))

@@ -67,8 +67,9 @@ class MpcParameters:
     prediction_time_force, prediction_time_rate : float or 3 floats
         ``"decay"``'s time constants for the specific force (x, y, z) and the angular rate
         (p, q, r) [s], > 0: how long a deviation from rest is expected to last (the
-        defaults expect a vertical force to pass within half a second and the others to
-        last some 6 s: a heave onset is cued, not held against the stroke).
+        defaults expect a vertical force to pass within half a second, the angular rates
+        to last some 6 s and the surge and sway forces 16-18 s: a heave onset is cued, not
+        held against the stroke, and a sustained surge or sway force is held by tilt).
     onset_time_force : float or 3 floats
         Time constants [s], >= 0, of a first-order high-pass on the reference's specific
         force (x, y, z) beyond gravity, before it is predicted; 0 (the default) leaves an axis
@@ -153,22 +154,22 @@ class MpcParameters:
     horizon: int = 12
     step: float = 0.15
     prediction: str = "decay"
-    prediction_time_force: float | tuple[float, float, float] = (5.4, 6.0, 0.5)
+    prediction_time_force: float | tuple[float, float, float] = (16.2, 18.0, 0.5)
     prediction_time_rate: float | tuple[float, float, float] = 6.0
     onset_time_force: float | tuple[float, float, float] = (0.0, 0.0, 0.0)
     tracking: str = "perceived"
-    physical_share: float = 0.4
+    physical_share: float = 0.8
     scale_force: float | tuple[float, float, float] = 1.0
     scale_rate: float | tuple[float, float, float] = 1.0
-    weight_force: float | tuple[float, float, float] = (9.0, 0.9, 1.0)
+    weight_force: float | tuple[float, float, float] = (27.0, 2.7, 1.0)
     weight_rate: float | tuple[float, float, float] = (180.0, 20.0, 600.0)
     weight_position: float | tuple[float, float, float] = 0.6
-    weight_velocity: float | tuple[float, float, float] = 0.15
+    weight_velocity: float | tuple[float, float, float] = 0.45
     weight_attitude: float | tuple[float, float, float] = (0.0, 0.0, 0.6)
     weight_angular_velocity: float | tuple[float, float, float] = 0.15
     weight_acceleration: float | tuple[float, float, float] = 1e-3
     weight_angular_acceleration: float | tuple[float, float, float] = 1e-3
-    weight_jerk: float = 0.09
+    weight_jerk: float = 0.15
     weight_terminal: float = 1.0
     max_acceleration: float | tuple[float, float, float] = 10.0
     max_angular_acceleration: float | tuple[float, float, float] = 30.0
