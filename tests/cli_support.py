@@ -5,10 +5,18 @@ A hidden package fails to import for real in that process and in every process i
 (Dask's workers, multiprocessing's spawned children): a ``sitecustomize`` module put first on
 ``PYTHONPATH`` installs a meta-path finder that raises ``ModuleNotFoundError`` for it, as an
 interpreter without the package would.
+
+:func:`hexamodel_forked` runs many such commands from one interpreter: it imports
+``hexamodel.cli`` once (what ``python -m hexamodel`` imports before it parses the command
+line), then forks a child per command, which hides the command's packages as the
+``sitecustomize`` does and runs ``main``. A child first checks that no hidden package was
+imported before it was hidden (by ``hexamodel.cli``'s own imports), so a command cannot pass
+on a package a fresh interpreter would not have had.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -65,6 +73,76 @@ def hexamodel(*args, cwd: Path | None = None, hidden: tuple[str, ...] = (),
     return subprocess.run([sys.executable, "-m", "hexamodel", *map(str, args)],
                           env=hiding_env(folder, tuple(hidden)), cwd=cwd,
                           capture_output=True, text=True, timeout=timeout)
+
+
+#: The forking runner of :func:`hexamodel_forked`: reads the commands (JSON) on stdin, writes
+#: each one's exit status on stdout, its output into the files it was given.
+FORKED_RUNNER = '''
+import json
+import os
+import runpy
+import sys
+import traceback
+
+import hexamodel.cli
+
+for case in json.loads(sys.stdin.read()):
+    pid = os.fork()
+    if pid == 0:
+        status = 1
+        try:
+            for fd, name in ((1, "stdout"), (2, "stderr")):
+                os.dup2(os.open(case[name], os.O_WRONLY | os.O_CREAT | os.O_TRUNC), fd)
+            os.environ.clear()
+            os.environ.update(case["env"])
+            os.chdir(case["cwd"])
+            hidden = frozenset(case["hidden"])
+            early = sorted(name for name in sys.modules if name.partition(".")[0] in hidden)
+            if early:
+                raise AssertionError(f"imported before it was hidden: {early}")
+            site = case["env"]["PYTHONPATH"].split(os.pathsep)[0]  # the hiding finder
+            runpy.run_path(os.path.join(site, "sitecustomize.py"))
+            sys.argv = ["hexamodel", *case["args"]]
+            try:
+                status = hexamodel.cli.main(case["args"])
+            except SystemExit as exit_:
+                code = 0 if exit_.code is None else exit_.code
+                status = code if isinstance(code, int) else 1
+        except BaseException:
+            traceback.print_exc()
+        finally:
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(status)
+    _, code = os.waitpid(pid, 0)
+    print(os.waitstatus_to_exitcode(code), flush=True)
+'''
+
+
+def hexamodel_forked(cases: list[tuple[tuple[str, ...], Path, tuple[str, ...]]],
+                     timeout: float = 300) -> list[subprocess.CompletedProcess]:
+    """``python -m hexamodel ARGS`` in ``cwd`` with ``hidden`` packages failing to import, for
+    each ``(args, cwd, hidden)`` of ``cases`` (each with at least one hidden package), as
+    :func:`hexamodel` runs them, but forked from one interpreter (see above): the same
+    results without an interpreter's start and import of the core per command."""
+    requests = []
+    for number, (args, cwd, hidden) in enumerate(cases):
+        folder = Path(cwd)
+        output = folder.parent / f"{folder.name}-forked-{number}"
+        output.mkdir()
+        requests.append({"args": list(map(str, args)), "cwd": str(folder),
+                         "hidden": list(hidden), "env": hiding_env(folder, tuple(hidden)),
+                         "stdout": str(output / "stdout"), "stderr": str(output / "stderr")})
+    done = subprocess.run([sys.executable, "-c", FORKED_RUNNER], input=json.dumps(requests),
+                          env=hiding_env(Path.cwd()), capture_output=True, text=True,
+                          timeout=timeout)
+    assert done.returncode == 0, done.stderr
+    statuses = [int(line) for line in done.stdout.split()]
+    assert len(statuses) == len(cases), done.stdout
+    return [subprocess.CompletedProcess(request["args"], status,
+                                        Path(request["stdout"]).read_text(),
+                                        Path(request["stderr"]).read_text())
+            for request, status in zip(requests, statuses, strict=True)]
 
 
 def error_line(run: subprocess.CompletedProcess) -> str:

@@ -11,7 +11,7 @@ from importlib.metadata import PackageNotFoundError, distribution, packages_dist
 
 import numpy as np
 import pytest
-from cli_support import ROOT, error_line, hexamodel
+from cli_support import ROOT, error_line, hexamodel_forked
 
 from hexamodel import AircraftMotion
 from hexamodel.cli.common import EXTRAS
@@ -62,17 +62,37 @@ def case_id(case) -> str:
     return f"{args[0]}-{package}" + ("-dashboard" if "--dashboard" in args else "")
 
 
-@pytest.mark.parametrize("case", CASES, ids=[case_id(case) for case in CASES])
-def test_a_missing_extra_is_one_line_naming_it(case, tmp_path):
-    args, package, extra = case
+def write_flight(folder) -> None:
     t = np.arange(200) * 0.01
-    write_aircraft_motion(tmp_path / "flight.csv", AircraftMotion(
+    write_aircraft_motion(folder / "flight.csv", AircraftMotion(
         t, np.column_stack([np.sin(t), 0 * t, -9.80665 + 0 * t]), np.zeros((t.size, 3))))
-    before = set(tmp_path.iterdir())
-    line = error_line(hexamodel(*args, cwd=tmp_path, hidden=(package,)))
+
+
+@pytest.fixture(scope="module")
+def refusals(tmp_path_factory):
+    """Each case's command run in a folder of its own holding flight.csv (forked from one
+    interpreter, tests/cli_support.py): the run and what its folder held before it."""
+    assert len({case_id(case) for case in CASES}) == len(CASES)
+    folders, before = [], []
+    for case in CASES:
+        folder = tmp_path_factory.mktemp(case_id(case))
+        write_flight(folder)
+        folders.append(folder)
+        before.append(set(folder.iterdir()))
+    runs = hexamodel_forked([(args, folder, (package,))
+                             for (args, package, _), folder in zip(CASES, folders, strict=True)])
+    return {case_id(case): (run, folder, files) for case, run, folder, files
+            in zip(CASES, runs, folders, before, strict=True)}
+
+
+@pytest.mark.parametrize("case", CASES, ids=[case_id(case) for case in CASES])
+def test_a_missing_extra_is_one_line_naming_it(case, refusals):
+    args, package, extra = case
+    run, folder, before = refusals[case_id(case)]
+    line = error_line(run)
     assert line.startswith(f"hexamodel {args[0]}: error: ")
     assert f"needs {package}, which is not installed: pip install 'hexamodel[{extra}]'" in line
-    assert set(tmp_path.iterdir()) - before == {tmp_path / "hide-site"}  # nothing written
+    assert set(folder.iterdir()) - before == {folder / "hide-site"}  # nothing written
 
 
 def test_every_case_hides_a_package_of_the_extra_it_names():
