@@ -1,26 +1,26 @@
-"""Aircraft-motion CSV files and ``hexamodel cue``, end to end in a subprocess."""
+"""Aircraft-motion CSV files and ``hexamodel cue``, end to end through the command line's
+main (in this process: the module's entry point ``python -m hexamodel`` is run once, by
+test_cli_trajectories)."""
 
 import csv
-import os
 import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_support import main_in_process
 
 from hexamodel import AircraftMotion, Platform, WashoutParameters
 from hexamodel.io.aircraft_files import read_aircraft_motion, write_aircraft_motion
 
-SRC = Path(__file__).resolve().parents[1] / "src"
 G = 9.80665
 
 
-def hexamodel(*args):
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(SRC), env.get("PYTHONPATH", "")])
-    return subprocess.run([sys.executable, "-m", "hexamodel", *map(str, args)], env=env,
-                          capture_output=True, text=True, timeout=300)
+@pytest.fixture
+def hexamodel(monkeypatch, capfd):
+    """``hexamodel(*args)``: the command run by main() in this process."""
+    def run(*args) -> subprocess.CompletedProcess:
+        return main_in_process(args, None, monkeypatch, capfd)
+    return run
 
 
 def violent_motion(n=1500, dt=0.01):
@@ -86,7 +86,7 @@ def test_unevenly_spaced_motion_is_read_on_request_but_refused_by_the_washout(tm
         motion.step  # noqa: B018
 
 
-def test_cue_with_unevenly_spaced_motion_names_the_file_and_the_row(tmp_path):
+def test_cue_with_unevenly_spaced_motion_names_the_file_and_the_row(tmp_path, hexamodel):
     motion = violent_motion(20)
     time = motion.time.copy()
     time[12:] += 0.004  # row 13 comes late
@@ -100,7 +100,7 @@ def test_cue_with_unevenly_spaced_motion_names_the_file_and_the_row(tmp_path):
     assert "not evenly spaced" in lines[0]
 
 
-def test_cue_keeps_the_legs_in_stroke_and_says_when_it_limited(tmp_path):
+def test_cue_keeps_the_legs_in_stroke_and_says_when_it_limited(tmp_path, hexamodel):
     write_aircraft_motion(tmp_path / "m.csv", violent_motion())
     config = tmp_path / "sim.toml"
     platform = Platform.default()
@@ -123,7 +123,7 @@ def test_cue_keeps_the_legs_in_stroke_and_says_when_it_limited(tmp_path):
     assert lengths.max() <= a.max_length - full.stroke_margin
 
 
-def test_cue_with_zero_gains_leaves_the_platform_at_neutral(tmp_path):
+def test_cue_with_zero_gains_leaves_the_platform_at_neutral(tmp_path, hexamodel):
     write_aircraft_motion(tmp_path / "m.csv", violent_motion(300))
     config = tmp_path / "still.toml"
     Platform.default().to_file(config)
@@ -140,7 +140,7 @@ def test_cue_with_zero_gains_leaves_the_platform_at_neutral(tmp_path):
     assert np.all(commands == 0.0)
 
 
-def test_cue_refuses_a_bad_file_in_one_line(tmp_path):
+def test_cue_refuses_a_bad_file_in_one_line(tmp_path, hexamodel):
     (tmp_path / "bad.csv").write_text("t,f_x\n0,1\n")
     run = hexamodel("cue", "--motion", tmp_path / "bad.csv")
     assert run.returncode == 2 and "Traceback" not in run.stderr
@@ -149,7 +149,7 @@ def test_cue_refuses_a_bad_file_in_one_line(tmp_path):
     assert hexamodel("cue", "--help").returncode == 0
 
 
-def test_cue_score_json(tmp_path):
+def test_cue_score_json(tmp_path, hexamodel):
     import json
 
     write_aircraft_motion(tmp_path / "m.csv", violent_motion(800))
