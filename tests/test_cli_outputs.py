@@ -266,19 +266,19 @@ def test_a_failure_halfway_leaves_neither_output(tmp_path, monkeypatch, capfd):
     assert listing(tmp_path) == before
 
 
-def test_omct_overwrite_replaces_the_report_at_the_end(tmp_path):
+def test_omct_overwrite_replaces_the_report_at_the_end(tmp_path, monkeypatch, capfd):
     (tmp_path / "report").mkdir()
     (tmp_path / "report" / "old.txt").write_text("old")
-    run = hexamodel("omct", "--chain", "commanded", "--frequencies", "6", "--workers", "1",
-                    "--out", "report", "--overwrite", cwd=tmp_path)
+    run = main_in_process(["omct", "--chain", "commanded", "--frequencies", "6", "--workers",
+                           "1", "--out", "report", "--overwrite"], tmp_path, monkeypatch, capfd)
     assert run.returncode == 0, run.stderr
     assert sorted(p.name for p in (tmp_path / "report").iterdir()) == [
         "omct.csv", "omct.html", "omct.json", "omct.png"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report"]
 
 
-def test_version():
-    run = hexamodel("--version")
+def test_version(monkeypatch, capfd):
+    run = main_in_process(["--version"], None, monkeypatch, capfd)
     assert run.returncode == 0 and run.stdout.strip() == f"hexamodel {__version__}"
 
 
@@ -344,9 +344,10 @@ def test_tune_header_plurals_and_no_dashboard(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["flight.csv", "run"]
 
 
-def test_cue_shows_the_flight_and_the_legs_progress(tmp_path):
+def test_cue_shows_the_flight_and_the_legs_progress(tmp_path, monkeypatch, capfd):
     pytest.importorskip("jsbsim")
-    run = hexamodel("cue", "--jsbsim", "ah1s_flight_test", "--duration", "2", cwd=tmp_path)
+    run = main_in_process(["cue", "--jsbsim", "ah1s_flight_test", "--duration", "2"], tmp_path,
+                          monkeypatch, capfd)
     assert run.returncode == 0, run.stderr
     bars = run.stderr.splitlines()  # not a terminal: each bar once, finished
     assert any(line.startswith("fly ah1s_flight_test 2 s [") and "100%" in line for line in bars)
