@@ -18,8 +18,8 @@ how it runs; the markers are documented in docs/development.md:
 A page whose blocks (as run) name ``$SCHEDULER`` gets it in their environment: the address
 of a running Dask scheduler, a local cluster of one worker started for the page and closed
 after it, so that its searches run on one cluster (``--workers 2 => --scheduler
-"$SCHEDULER"``) instead of starting a local one each. Two commands still start one, as
-written: docs/cli.md's first OMCT line and docs/gui.md's design run.
+"$SCHEDULER"``) instead of starting a local one each. One command still starts one, as
+written: docs/gui.md's design run.
 
 The folder also holds links to the checkout's ``examples/`` and ``tests/`` and its
 ``build_fmu.py``, as a checkout does, and an empty ``docs/``.

@@ -115,7 +115,9 @@ def test_the_installed_package_is_not_the_checkout(installed, tmp_path):
 
 def test_build_fmu_from_the_installed_package(installed, tmp_path):
     require_compiler()
-    completed = run(installed, tmp_path, "build-fmu", "--out", "fmus")
+    # linux64 only: a win64 build compiles the same package sources with mingw (tested from
+    # the checkout, tests/test_standalone_hosts.py), about 8 CPU-s more here
+    completed = run(installed, tmp_path, "build-fmu", "--out", "fmus", "--platform", "linux64")
     assert completed.returncode == 0, completed.stderr
     fmu = tmp_path / "fmus" / "HexaPlatform.fmu"
     names = zipfile.ZipFile(fmu).namelist()
