@@ -232,39 +232,50 @@ static int pivot_row(const double *column, int stride, int k)
     return p;
 }
 
+/* One step of the elimination: the pivot of column k (the first largest magnitude, as
+   LAPACK's getrf) swapped into row k, then the rows below reduced by it (multipliers by the
+   pivot's reciprocal, as its getf2), on columns k+1.. only: column k below the pivot and the
+   columns left of it are never read again. Called with k = 0..5 as constants, so that each
+   call's loops unroll. Returns the pivot's reciprocal, or 0 where the pivot is exactly zero. */
+static inline double eliminate(double a[6][7], const int k)
+{
+    const int p = pivot_row(&a[0][k], 7, k);
+    if (a[p][k] == 0.0)
+        return 0.0;
+    if (p != k)
+        for (int j = k; j < 7; ++j) {
+            const double t = a[k][j];
+            a[k][j] = a[p][j];
+            a[p][j] = t;
+        }
+    const double inverse = 1.0 / a[k][k];
+    for (int i = k + 1; i < 6; ++i) {
+        const double factor = a[i][k] * inverse;
+        for (int j = k + 1; j < 7; ++j)
+            a[i][j] -= factor * a[k][j];
+    }
+    return inverse;
+}
+
 /* Solve the augmented system a = [A | b] (6 x 7, overwritten) for x by Gaussian elimination
-   with partial pivoting (the first largest pivot, as LAPACK's getrf; multipliers by the
-   pivot's reciprocal, as its getf2). Returns 1 where a pivot is exactly zero (x is then NaN:
-   numpy's solve refuses such a matrix), else 0. */
+   with partial pivoting (eliminate) and back substitution by the pivots' reciprocals. Returns
+   1 where a pivot is exactly zero (x is then NaN: numpy's solve refuses such a matrix),
+   else 0. */
 static int solve6(double a[6][7], double x[6])
 {
-    for (int k = 0; k < 6; ++k) {
-        const int p = pivot_row(&a[0][k], 7, k);
-        if (a[p][k] == 0.0) {
-            for (int i = 0; i < 6; ++i)
-                x[i] = NAN;
-            return 1;
-        }
-        /* Whole rows (fixed lengths, so the compiler unrolls them): the columns left of k
-           are never read again, whatever they hold. */
-        if (p != k)
-            for (int j = 0; j < 7; ++j) {
-                const double t = a[k][j];
-                a[k][j] = a[p][j];
-                a[p][j] = t;
-            }
-        const double inverse = 1.0 / a[k][k];
-        for (int i = k + 1; i < 6; ++i) {
-            const double factor = a[i][k] * inverse;
-            for (int j = 0; j < 7; ++j)
-                a[i][j] -= factor * a[k][j];
-        }
+    double inverse[6];
+    if ((inverse[0] = eliminate(a, 0)) == 0.0 || (inverse[1] = eliminate(a, 1)) == 0.0
+        || (inverse[2] = eliminate(a, 2)) == 0.0 || (inverse[3] = eliminate(a, 3)) == 0.0
+        || (inverse[4] = eliminate(a, 4)) == 0.0 || (inverse[5] = eliminate(a, 5)) == 0.0) {
+        for (int i = 0; i < 6; ++i)
+            x[i] = NAN;
+        return 1;
     }
     for (int i = 5; i >= 0; --i) {
         double sum = a[i][6];
         for (int j = i + 1; j < 6; ++j)
             sum -= a[i][j] * x[j];
-        x[i] = sum / a[i][i];
+        x[i] = sum * inverse[i];
     }
     return 0;
 }
@@ -379,6 +390,16 @@ static int forces_of(const double *c, const motion *m, int legs, int friction,
     return singular;
 }
 
+/* atan2(sine, cosine) for the sine and cosine of the angle between two unit vectors
+   (|u x n| >= 0, u . n), as kinematics.legs._angle_between. Up to 45 degrees (sine <= cosine)
+   asin(sine) is as accurate (the vectors' norms are 1 to rounding, so sine is the sine to a
+   few units in the last place, and asin's condition there is at most 1.3) and costs a third
+   of atan2; beyond it, and for NaN, atan2. */
+static double joint_angle(double sine, double cosine)
+{
+    return sine <= cosine ? asin(sine) : atan2(sine, cosine);
+}
+
 /* kinematics.legs.joint_angles_of for one sample. */
 static void angles_of(const double *c, const motion *m, double base[6], double top[6],
                       double base_cosine[6], double top_cosine[6])
@@ -390,11 +411,11 @@ static void angles_of(const double *c, const motion *m, double base[6], double t
             nt[r] = np_[0] * m->R[r][0] + np_[1] * m->R[r][1] + np_[2] * m->R[r][2];
         double cosine = dot3(m->u[i], nb);
         cross(m->u[i], nb, s);
-        base[i] = atan2(sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]), cosine);
+        base[i] = joint_angle(sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]), cosine);
         base_cosine[i] = cosine;
         cosine = dot3(m->u[i], nt);
         cross(m->u[i], nt, s);
-        top[i] = atan2(sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]), cosine);
+        top[i] = joint_angle(sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]), cosine);
         top_cosine[i] = cosine;
     }
 }
