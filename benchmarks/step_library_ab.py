@@ -1,6 +1,10 @@
 """The batch core of this checkout against another's, in one run: ``simulate``'s C pass and the
 condition number alone, on the same samples, the two libraries alternating.
 
+A library whose pass does not check the limit rule (before it was done in C; its flags are
+left unwritten) has numpy's ``within_limits`` on its outputs added to its pass, so that both
+rows time the same work.
+
 Run: ``PYTHONPATH=src python benchmarks/step_library_ab.py OTHER [REPEATS]``, where OTHER is
 another checkout of the repository (e.g. ``git worktree add /tmp/before main``). Both step
 libraries are compiled here with the library's flags (``hexamodel._compiled.build.CFLAGS``)
@@ -24,6 +28,7 @@ import numpy as np
 from hexamodel import Platform
 from hexamodel._compiled import batch as _batch
 from hexamodel._compiled.build import CFLAGS, find_compiler
+from hexamodel.step.contract import limit_values, within_limits
 from hexamodel.trajectories import multisine
 
 HERE = Path(__file__).resolve().parents[1]
@@ -59,6 +64,9 @@ def main(other: str, repeats: int = 10) -> None:
                      str(other): build(Path(other).resolve(), Path(folder) / "other.so")}
         outs = {name: [np.empty((n, 6)) for _ in range(4)] + [np.empty(n)]
                 + [np.empty((n, 6)) for _ in range(4)] for name in libraries}
+        limits = np.array([*limit_values(platform), *platform.joint_limits.cosine_limits()])
+        flags = {name: [np.full((n, 6), 2, dtype=np.uint8) for _ in range(4)]
+                 + [np.full(n, 2, dtype=np.uint8)] for name in libraries}
         conditions = {name: np.empty(n) for name in libraries}
         best = {name: [np.inf, np.inf] for name in libraries}
         for _ in range(repeats):
@@ -66,7 +74,13 @@ def main(other: str, repeats: int = 10) -> None:
                 start = time.process_time()
                 library.hexa_batch_simulate(constants.ctypes.data, n, pose.ctypes.data,
                                             rate.ctypes.data, acceleration.ctypes.data, scale,
-                                            *(out.ctypes.data for out in outs[name]))
+                                            *(out.ctypes.data for out in outs[name]),
+                                            limits.ctypes.data,
+                                            *(flag.ctypes.data for flag in flags[name]))
+                if np.any(flags[name][-1] == 2):    # no limit rule in C: numpy's
+                    lengths, speeds, _, forces, condition, _, _, base, top = outs[name]
+                    within_limits(platform, lengths, speeds, forces, condition,
+                                  joint_cosines=(base, top))
                 middle = time.process_time()
                 library.hexa_batch_condition(constants.ctypes.data, n, pose.ctypes.data,
                                              scale, conditions[name].ctypes.data)
@@ -77,7 +91,7 @@ def main(other: str, repeats: int = 10) -> None:
     print(f"{n} samples, one thread, best CPU time of {repeats}, load average "
           f"{os.getloadavg()[0]:.1f}")
     print()
-    print("| library | simulate's C pass [ms] | condition number alone [ms] |")
+    print("| library | simulate's C pass with the limit rule [ms] | condition number alone [ms] |")
     print("|---|---:|---:|")
     for name, (simulate_time, condition_time) in best.items():
         print(f"| {name} | {simulate_time * 1e3:.1f} | {condition_time * 1e3:.1f} |")

@@ -31,6 +31,7 @@ from hexamodel.cueing.perception import perceive
 from hexamodel.dynamics.control import PDGravity
 from hexamodel.kinematics.platform_motion import leg_accelerations
 from hexamodel.model.parts import JointLimits
+from hexamodel.step import contract
 from hexamodel.trajectories import manoeuvre
 from hexamodel.trajectories.trajectory import Trajectory
 
@@ -183,6 +184,54 @@ def test_simulate_agrees_and_a_non_finite_pose_fails_as_in_numpy(monkeypatch):
     for compiled in (None, False):
         with pytest.raises(np.linalg.LinAlgError):
             kinematics.condition_number(platform, pose, compiled=compiled)
+
+
+def test_the_c_pass_checks_the_limit_rule_as_within_limits():
+    """simulate's C pass checks within_limits' rule on its own outputs: limits set to values
+    some samples reach exactly (so each <= and >= is decided by equality somewhere), NaN and
+    infinite rows, near-singular poses, joints limited on both sides."""
+    lib = _batch.library(True)
+    start = platforms()["products of inertia, joint limits"]
+    pose, rate, acceleration = states(start, n=400)
+    n = len(pose)
+
+    def run(platform, threshold=None):
+        outs = [np.empty((n, 6)) for _ in range(4)] + [np.empty(n)] + [
+            np.empty((n, 6)) for _ in range(4)]
+        flags = [np.empty((n, 6), dtype=bool) for _ in range(4)] + [np.empty(n, dtype=bool)]
+        limits = None if threshold is None else np.array([
+            *contract.limit_values(platform, threshold),
+            *platform.joint_limits.cosine_limits()])
+        with pytest.raises(_batch.Refused):       # the NaN rows' condition numbers
+            _batch.simulate(lib, platform, pose, rate, acceleration,
+                            platform.geometry.platform_scale, outs, limits, flags)
+        return outs, flags
+
+    (lengths, speeds, _, forces, condition, base, top, *_), _ = run(start)
+
+    def reached(values, share):   # a finite value of the batch, as computed
+        finite = np.sort(np.abs(values[np.isfinite(values)]))
+        return float(finite[int(share * (len(finite) - 1))])
+
+    threshold = reached(condition, 0.6)
+    platform = start.replace(**{
+        "actuator.min_length": reached(lengths, 0.3), "actuator.max_length": reached(
+            lengths, 0.7), "actuator.max_velocity": reached(speeds, 0.5),
+        "actuator.max_force": reached(forces, 0.5),
+        "joint.base_max_angle": reached(base, 0.5),
+        "joint.platform_max_angle": reached(top, 0.5)})
+    (lengths, speeds, _, forces, condition, _, _, base_cosine, top_cosine), flags = run(
+        platform, threshold)
+    low, high, speed, force, _ = contract.limit_values(platform, threshold)
+    for values, limit in ((lengths, low), (lengths, high), (np.abs(speeds), speed),
+                          (np.abs(forces), force), (condition, threshold)):
+        assert np.any(values == limit)
+    want = contract.within_limits(platform, lengths, speeds, forces, condition, threshold,
+                                  joint_cosines=(base_cosine, top_cosine))
+    for flag, name in zip(flags, ("stroke", "speed", "force", "joint", "singular"),
+                          strict=True):
+        assert flag.dtype == bool and 0 < np.mean(flag) < 1, name
+        np.testing.assert_array_equal(flag, want[name], err_msg=name)
 
 
 def gram_condition():

@@ -56,7 +56,7 @@ _SIGNATURES = (
     ("hexa_batch_inverse_dynamics", _SIZE, [_POINTER, _SIZE] + [_POINTER] * 3
      + [ctypes.c_int] * 2 + [_POINTER]),
     ("hexa_batch_simulate", _SIZE, [_POINTER, _SIZE] + [_POINTER] * 3 + [_DOUBLE]
-     + [_POINTER] * 9),
+     + [_POINTER] * 15),
     ("hexa_batch_pose_accelerations", _SIZE, [_POINTER, _SIZE] + [_POINTER] * 3
      + [ctypes.c_int] * 2 + [_POINTER]),
     ("hexa_batch_forward_kinematics", _SIZE, [_POINTER, _SIZE, _POINTER, _POINTER, _DOUBLE,
@@ -249,14 +249,21 @@ def inverse_dynamics(lib, platform, pose, rate, acceleration, legs: bool,
 
 
 def simulate(lib, platform, pose, rate, acceleration, scale: float,
-             outs: list[np.ndarray]) -> None:
+             outs: list[np.ndarray], limits: np.ndarray | None = None,
+             flags: list[np.ndarray] | None = None) -> None:
     """Into ``outs`` (C-contiguous, T rows each): lengths, speeds, accelerations, forces
     (T, 6), condition (T,), joint angles and cosines (T, 6) of a trajectory's (T, 6) poses
-    and derivatives; :class:`Refused` as inverse_dynamics and condition."""
+    and derivatives; with ``limits`` (7 floats: min and max length, max speed, max force, max
+    condition, the joints' cosine limits), the limit rule into ``flags`` (bool, C-contiguous:
+    stroke, speed, force, joint (T, 6), singular (T,)), as
+    :func:`hexamodel.step.contract.within_limits`; :class:`Refused` as inverse_dynamics and
+    condition."""
     _, (pose, rate, acceleration) = _flat(pose, rate, acceleration)
+    checks = [None] * 5 if limits is None else flags
     if lib.hexa_batch_simulate(platform_constants(platform).ctypes.data, pose.shape[0],
                                pose.ctypes.data, rate.ctypes.data, acceleration.ctypes.data,
-                               float(scale), *map(_address, outs)):
+                               float(scale), *map(_address, outs), _address(limits),
+                               *map(_address, checks)):
         raise Refused
 
 

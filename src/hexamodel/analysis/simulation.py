@@ -19,7 +19,7 @@ from hexamodel.kinematics.legs import JointAngles, joint_angles_of
 from hexamodel.kinematics.legs import joint_angles as joint_angles_at
 from hexamodel.kinematics.platform_motion import platform_motion
 from hexamodel.plotting.simulation import plot_simulation
-from hexamodel.step.contract import within_limits
+from hexamodel.step.contract import limit_values, within_limits
 
 if TYPE_CHECKING:
     from hexamodel.model.platform import Platform
@@ -134,6 +134,15 @@ class SimulationResult:
                                singularity_threshold,
                                joint_cosines=(joint_angles.base_cosine,
                                               joint_angles.platform_cosine))
+        return cls._of(platform, trajectory, lengths, velocities, accelerations, forces,
+                       condition, singularity_threshold, joint_angles, within)
+
+    @classmethod
+    def _of(cls, platform: Platform, trajectory: Trajectory, lengths: np.ndarray,
+            velocities: np.ndarray, accelerations: np.ndarray, forces: np.ndarray,
+            condition: np.ndarray, singularity_threshold: float, joint_angles: JointAngles,
+            within: dict[str, np.ndarray]) -> SimulationResult:
+        """A result from leg quantities and their limit checks (``within_limits``'s dict)."""
         return cls(
             trajectory=trajectory,
             lengths=lengths,
@@ -205,6 +214,12 @@ def simulate(
     count = len(trajectory)
     outs = [np.empty((count, 6)) for _ in range(4)] + [np.empty(count)] + [
         np.empty((count, 6)) for _ in range(4)]
+    # The limit rule's parts, checked in the same C pass (as within_limits, which the numpy
+    # path and a refused block run): stroke, speed, force, joint (T, 6) and singular (T,).
+    flags = [np.empty((count, 6), dtype=bool) for _ in range(4)] + [np.empty(count,
+                                                                             dtype=bool)]
+    limits = np.array([*limit_values(platform, singularity_threshold),
+                       *platform.joint_limits.cosine_limits()])
 
     def run(block: slice) -> int:
         pose = trajectory.pose[block]
@@ -213,7 +228,8 @@ def simulate(
             if lib is None:
                 raise _batch.Refused
             _batch.simulate(lib, platform, pose, velocity, acceleration,
-                            platform.geometry.platform_scale, [out[block] for out in outs])
+                            platform.geometry.platform_scale, [out[block] for out in outs],
+                            limits, [flag[block] for flag in flags])
         except _batch.Refused:   # numpy, or a sample numpy treats its own way (singular)
             for begin in range(0, len(pose), BLOCK):
                 part = slice(begin, begin + BLOCK)
@@ -221,6 +237,12 @@ def simulate(
                 for out, values in zip(outs, _simulated_block(
                         platform, pose[part], velocity[part], acceleration[part]), strict=True):
                     out[rows] = values
+                lengths, velocities, _, forces, condition, _, _, base, top = (
+                    out[rows] for out in outs)
+                within = within_limits(platform, lengths, velocities, forces, condition,
+                                       singularity_threshold, joint_cosines=(base, top))
+                for flag, name in zip(flags, _FLAGS, strict=True):
+                    flag[rows] = within[name]
         return len(pose)
 
     threads = 2 if lib is not None and count >= THREADED and (os.cpu_count() or 1) > 1 else 1
@@ -237,9 +259,13 @@ def simulate(
         if pool is not None:
             pool.shutdown()
     lengths, velocities, accelerations, forces, condition, *angles = outs
-    return SimulationResult.from_legs(platform, trajectory, lengths, velocities, accelerations,
-                                      forces, condition, singularity_threshold,
-                                      joint_angles=JointAngles(*angles))
+    return SimulationResult._of(platform, trajectory, lengths, velocities, accelerations,
+                                forces, condition, float(singularity_threshold),
+                                JointAngles(*angles), dict(zip(_FLAGS, flags, strict=True)))
+
+
+#: The parts of the limit rule, in ``hexa_batch_simulate``'s order (within_limits' keys).
+_FLAGS = ("stroke", "speed", "force", "joint", "singular")
 
 
 def _simulated_block(platform: Platform, pose: np.ndarray, velocity: np.ndarray,

@@ -622,11 +622,31 @@ size_t hexa_batch_inverse_dynamics(const double *c, size_t n, const double *pose
     return singular;
 }
 
+/* step.contract.within_limits for one sample, its comparisons as written there (NaN fails
+   every one): limits = min and max length, max speed, max force, max condition, the cos of
+   the base and platform joints' angle limits (-2: none). */
+static void limits_of(const double limits[7], const double lengths[6], const double speeds[6],
+                      const double forces[6], double condition, const double base_cosine[6],
+                      const double top_cosine[6], unsigned char stroke[6],
+                      unsigned char speed[6], unsigned char force[6], unsigned char joint[6],
+                      unsigned char *singular)
+{
+    for (int i = 0; i < 6; ++i) {
+        stroke[i] = lengths[i] >= limits[0] && lengths[i] <= limits[1];
+        speed[i] = fabs(speeds[i]) <= limits[2];
+        force[i] = fabs(forces[i]) <= limits[3];
+        joint[i] = base_cosine[i] >= limits[5] && top_cosine[i] >= limits[6];
+    }
+    *singular = !(condition <= limits[4]);
+}
+
 size_t hexa_batch_simulate(const double *c, size_t n, const double *pose, const double *rate,
                            const double *acceleration, double scale, double *lengths,
                            double *speeds, double *accelerations, double *forces,
                            double *condition, double *base, double *top,
-                           double *base_cosine, double *top_cosine)
+                           double *base_cosine, double *top_cosine, const double *limits,
+                           unsigned char *stroke, unsigned char *speed, unsigned char *force,
+                           unsigned char *joint, unsigned char *singular)
 {
     motion m;
     size_t refused = 0;
@@ -642,6 +662,10 @@ size_t hexa_batch_simulate(const double *c, size_t n, const double *pose, const 
         scaled_twist(&m, scale, J);
         angles_of(c, &m, base + 6 * s, top + 6 * s, base_cosine + 6 * s, top_cosine + 6 * s);
         refused += (size_t)condition_of_twist(RO6(J), condition + s);
+        if (limits)
+            limits_of(limits, m.length, m.speed, forces + 6 * s, condition[s],
+                      base_cosine + 6 * s, top_cosine + 6 * s, stroke + 6 * s, speed + 6 * s,
+                      force + 6 * s, joint + 6 * s, singular + s);
     }
     return refused;
 }

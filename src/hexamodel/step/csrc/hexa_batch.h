@@ -61,13 +61,18 @@ size_t hexa_batch_inverse_dynamics(const double *c, size_t n, const double *pose
                                    int friction, double *forces);
 
 /* Everything hexamodel.analysis.simulate needs in one pass: lengths, speeds, accelerations,
-   forces (legs and friction), condition number (scale), joint angles and cosines; returns
-   the samples inverse_dynamics or condition would hand back. */
+   forces (legs and friction), condition number (scale), joint angles and cosines, and the
+   limit rule (hexamodel.step.contract.within_limits) where limits is not NULL: limits = min
+   and max length [m], max speed [m/s], max force [N], max condition, cos of the base and
+   platform joints' angle limits (-2: none); stroke, speed, force, joint (N, 6) and singular
+   (N) out, 0/1 bytes. Returns the samples inverse_dynamics or condition would hand back. */
 size_t hexa_batch_simulate(const double *c, size_t n, const double *pose, const double *rate,
                            const double *acceleration, double scale, double *lengths,
                            double *speeds, double *accelerations, double *forces,
                            double *condition, double *base, double *top,
-                           double *base_cosine, double *top_cosine);
+                           double *base_cosine, double *top_cosine, const double *limits,
+                           unsigned char *stroke, unsigned char *speed, unsigned char *force,
+                           unsigned char *joint, unsigned char *singular);
 
 /* Pose accelerations from the equations of motion under actuator forces; returns the
    samples whose mass matrix is exactly singular. */
