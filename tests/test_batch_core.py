@@ -286,6 +286,21 @@ def test_the_gram_condition_number_is_the_svd_s():
         assert condition_of(jacobian) == pytest.approx(want, rel=1e-13 * max(1.0, want**2))
 
 
+def test_the_batch_takes_condition_numbers_in_pairs_as_one_at_a_time():
+    """The batch core finds two samples' condition numbers together (their searches
+    interleaved): each is the one it has alone, bit for bit, with any neighbour and for an odd
+    batch's last sample, near rest (paired singular values), far out and near-singular (where
+    Jacobi takes over)."""
+    platform = Platform.default()
+    pose, _, _ = states(platform, n=61)
+    pose = np.vstack([platform.neutral_pose, platform.neutral_pose + 1e-9 * SPAN, pose])
+    batch = kinematics.condition_number(platform, pose[:-1])   # odd: 62 samples
+    alone = [kinematics.condition_number(platform, row) for row in pose[:-1]]
+    np.testing.assert_array_equal(batch, alone)
+    shifted = kinematics.condition_number(platform, pose[1:-1])  # other neighbours
+    np.testing.assert_array_equal(shifted, batch[1:])
+
+
 def test_the_gram_condition_number_near_and_at_the_singular_limit():
     condition_of = gram_condition()
     rng = np.random.default_rng(8)

@@ -18,6 +18,7 @@
 #define RO3(a) ((const double(*)[3])(a))
 #define RO6(a) ((const double(*)[6])(a))
 #define RO7(a) ((const double(*)[7])(a))
+#define RO66(a) ((const double(*)[6][6])(a))
 
 int hexa_batch_constants(void) { return HB_CONSTANTS; }
 
@@ -362,10 +363,19 @@ static int has_friction(const double *c)
     return c[HB_FRICTION] > 0.0 || c[HB_FRICTION + 1] > 0.0;
 }
 
+/* tanh(x) from one exp (libm's tanh, by expm1, costs twice as much): within 2.3e-16 of it
+   absolutely (not relatively near 0, where the friction's Coulomb force it scales is then
+   some 1e-14 N off, far inside the agreement with numpy); +-1 at +-inf, NaN for NaN. */
+static double smooth_sign(double x)
+{
+    const double e = exp(-2.0 * fabs(x));
+    return copysign((1.0 - e) / (1.0 + e), x);
+}
+
 /* dynamics.friction.friction_forces */
 static double friction_force(const double *c, double speed)
 {
-    return c[HB_FRICTION] * speed + c[HB_FRICTION + 1] * tanh(speed / c[HB_FRICTION + 2]);
+    return c[HB_FRICTION] * speed + c[HB_FRICTION + 1] * smooth_sign(speed / c[HB_FRICTION + 2]);
 }
 
 /* dynamics.legs.inverse_dynamics for one sample; returns 1 if J is exactly singular. */
@@ -482,21 +492,32 @@ static void scaled_twist(const motion *m, double scale, double J[6][6])
             J[i][r] /= scale;
 }
 
-/* The condition number of a scaled twist Jacobian (hexa_eigen.h); at or above
-   HB_GRAM_CONDITION, one-sided Jacobi. Returns 1 where the Jacobian is not finite (numpy's SVD
-   decides there; *condition is then NaN), else 0. */
-static int condition_of_twist(const double J[6][6], double *condition)
+/* The condition numbers of count (1 or 2, a constant) scaled twist Jacobians (hexa_eigen.h,
+   two at once cost little more than one); at or above HB_GRAM_CONDITION, one-sided Jacobi.
+   Returns how many Jacobians are not finite (numpy's SVD decides there; their condition is
+   then NaN). */
+static inline int conditions_of_twist(const double J[][6][6], double *condition,
+                                      const int count)
 {
-    const double quick = hexa_gram_condition(J);
-    if (quick < HB_GRAM_CONDITION) {
-        *condition = quick;
-        return 0;
+    double quick[2];
+    int refused = 0;
+    hexa_gram_conditions(J, quick, count);
+    for (int m = 0; m < count; ++m) {
+        if (quick[m] < HB_GRAM_CONDITION)
+            condition[m] = quick[m];
+        else if (condition_of(J[m], condition + m)) {
+            condition[m] = NAN;
+            ++refused;
+        }
     }
-    if (condition_of(J, condition)) {
-        *condition = NAN;
-        return 1;
-    }
-    return 0;
+    return refused;
+}
+
+/* The condition numbers of the count (1 or 2) Jacobians J, the constant count chosen here. */
+static int conditions_of(const double J[][6][6], double *condition, size_t count)
+{
+    return count == 2 ? conditions_of_twist(J, condition, 2)
+                      : conditions_of_twist(J, condition, 1);
 }
 
 void hexa_batch_legs(const double *c, size_t n, const double *pose, const double *rate,
@@ -600,11 +621,14 @@ size_t hexa_batch_condition(const double *c, size_t n, const double *pose, doubl
 {
     motion m;
     size_t refused = 0;
-    for (size_t s = 0; s < n; ++s) {
-        double J[6][6];
-        geometry(c, pose + 6 * s, &m);
-        scaled_twist(&m, scale, J);
-        refused += (size_t)condition_of_twist(RO6(J), condition + s);
+    for (size_t s = 0; s < n; s += 2) {   /* in pairs: see conditions_of */
+        const size_t count = n - s < 2 ? n - s : 2;
+        double J[2][6][6];
+        for (size_t k = 0; k < count; ++k) {
+            geometry(c, pose + 6 * (s + k), &m);
+            scaled_twist(&m, scale, J[k]);
+        }
+        refused += (size_t)conditions_of(RO66(J), condition + s, count);
     }
     return refused;
 }
@@ -650,22 +674,27 @@ size_t hexa_batch_simulate(const double *c, size_t n, const double *pose, const 
 {
     motion m;
     size_t refused = 0;
-    for (size_t s = 0; s < n; ++s) {
-        double J[6][6];
-        dynamics_of(c, pose + 6 * s, rate + 6 * s, acceleration + 6 * s, &m);
-        for (int i = 0; i < 6; ++i) {
-            lengths[6 * s + i] = m.length[i];
-            speeds[6 * s + i] = m.speed[i];
-            accelerations[6 * s + i] = m.acceleration[i];
+    for (size_t s = 0; s < n; s += 2) {   /* in pairs: see conditions_of */
+        const size_t count = n - s < 2 ? n - s : 2;
+        double J[2][6][6];
+        for (size_t k = 0; k < count; ++k) {
+            const size_t t = s + k;
+            dynamics_of(c, pose + 6 * t, rate + 6 * t, acceleration + 6 * t, &m);
+            for (int i = 0; i < 6; ++i) {
+                lengths[6 * t + i] = m.length[i];
+                speeds[6 * t + i] = m.speed[i];
+                accelerations[6 * t + i] = m.acceleration[i];
+            }
+            refused += (size_t)forces_of(c, &m, 1, 1, forces + 6 * t);
+            scaled_twist(&m, scale, J[k]);
+            angles_of(c, &m, base + 6 * t, top + 6 * t, base_cosine + 6 * t,
+                      top_cosine + 6 * t);
         }
-        refused += (size_t)forces_of(c, &m, 1, 1, forces + 6 * s);
-        scaled_twist(&m, scale, J);
-        angles_of(c, &m, base + 6 * s, top + 6 * s, base_cosine + 6 * s, top_cosine + 6 * s);
-        refused += (size_t)condition_of_twist(RO6(J), condition + s);
-        if (limits)
-            limits_of(limits, m.length, m.speed, forces + 6 * s, condition[s],
-                      base_cosine + 6 * s, top_cosine + 6 * s, stroke + 6 * s, speed + 6 * s,
-                      force + 6 * s, joint + 6 * s, singular + s);
+        refused += (size_t)conditions_of(RO66(J), condition + s, count);
+        for (size_t t = s; limits && t < s + count; ++t)
+            limits_of(limits, lengths + 6 * t, speeds + 6 * t, forces + 6 * t, condition[t],
+                      base_cosine + 6 * t, top_cosine + 6 * t, stroke + 6 * t, speed + 6 * t,
+                      force + 6 * t, joint + 6 * t, singular + t);
     }
     return refused;
 }

@@ -26,62 +26,76 @@
 
 #include <math.h>
 
-/* One Householder reflection of the symmetric g: column k below the subdiagonal onto e[k].
-   Called with k = 0..3 as constants, so that each call's loops unroll. */
-static inline void hexa_householder(double g[6][6], double e[6], const int k)
+/* Rows of doubles as read-only (C before C2X does not add const to a pointer to arrays). */
+#define RO_ROWS(a) ((const double(*)[6])(a))
+
+/* One Householder reflection of each of count symmetric matrices g (in lockstep, so that
+   their independent chains of sqrt and division overlap): column k below the subdiagonal onto
+   e[k]. Called with k = 0..3 and count as constants, so that the loops unroll. A column
+   already zero (v^T v = 0) is left as it is: its update is by zero. */
+static inline void hexa_householder(double g[][6][6], double e[][6], const int k,
+                                    const int count)
 {
-    double v[6], norm2 = 0.0;
-    for (int i = k + 1; i < 6; ++i) {
-        v[i] = g[i][k];
-        norm2 += v[i] * v[i];
+    double v[2][6], p[2][6], twice[2], vp[2];
+    for (int m = 0; m < count; ++m) {
+        double norm2 = 0.0;
+        for (int i = k + 1; i < 6; ++i) {
+            v[m][i] = g[m][i][k];
+            norm2 += v[m][i] * v[m][i];
+        }
+        const double norm = sqrt(norm2), head = v[m][k + 1];
+        const double alpha = head > 0.0 ? -norm : norm;
+        const double vv = 2.0 * norm * (norm + fabs(head));  /* v^T v once v[k+1] -= alpha */
+        e[m][k] = vv == 0.0 ? head : alpha;
+        v[m][k + 1] = head - alpha;
+        twice[m] = vv == 0.0 ? 0.0 : 2.0 / vv;
     }
-    const double norm = sqrt(norm2), head = v[k + 1];
-    const double alpha = head > 0.0 ? -norm : norm;
-    const double vv = 2.0 * norm * (norm + fabs(head));  /* v^T v once v[k+1] -= alpha */
-    if (vv == 0.0) {
-        e[k] = head;
-        return;
-    }
-    e[k] = alpha;
-    v[k + 1] = head - alpha;
     /* g <- H g H on the trailing block, H = I - 2 v v^T / (v^T v):
        p = 2 g v / vv, q = p - (v^T p / vv) v, g <- g - v q^T - q v^T. */
-    const double twice = 2.0 / vv;
-    double p[6], vp = 0.0;
-    for (int i = k + 1; i < 6; ++i) {
-        double sum = 0.0;
-        for (int j = k + 1; j < 6; ++j)
-            sum += g[i][j] * v[j];
-        p[i] = twice * sum;
-        vp += v[i] * p[i];
+    for (int m = 0; m < count; ++m) {
+        vp[m] = 0.0;
+        for (int i = k + 1; i < 6; ++i) {
+            double sum = 0.0;
+            for (int j = k + 1; j < 6; ++j)
+                sum += g[m][i][j] * v[m][j];
+            p[m][i] = twice[m] * sum;
+            vp[m] += v[m][i] * p[m][i];
+        }
     }
-    const double factor = 0.5 * twice * vp;
-    for (int i = k + 1; i < 6; ++i)
-        p[i] -= factor * v[i];
-    for (int i = k + 1; i < 6; ++i)
-        for (int j = i; j < 6; ++j)
-            g[j][i] = g[i][j] = g[i][j] - (v[i] * p[j] + p[i] * v[j]);
+    for (int m = 0; m < count; ++m) {
+        const double factor = 0.5 * twice[m] * vp[m];
+        for (int i = k + 1; i < 6; ++i)
+            p[m][i] -= factor * v[m][i];
+        for (int i = k + 1; i < 6; ++i)
+            for (int j = i; j < 6; ++j)
+                g[m][j][i] = g[m][i][j] = g[m][i][j] - (v[m][i] * p[m][j] + p[m][i] * v[m][j]);
+    }
 }
 
-/* G = rows rows^T as tridiagonal: diagonal d, off-diagonal e[0..4] (e[5] unused). */
-static inline void hexa_gram_tridiagonal(const double rows[6][6], double d[6], double e[6])
+/* G = rows rows^T of count matrices as tridiagonals: diagonal d, off-diagonal e[0..4]
+   (e[5] unused). */
+static inline void hexa_gram_tridiagonal(const double rows[][6][6], double d[][6],
+                                         double e[][6], const int count)
 {
-    double g[6][6];
-    for (int i = 0; i < 6; ++i)
-        for (int j = i; j < 6; ++j) {
-            double sum = 0.0;
-            for (int k = 0; k < 6; ++k)
-                sum += rows[i][k] * rows[j][k];
-            g[i][j] = g[j][i] = sum;
-        }
-    hexa_householder(g, e, 0);
-    hexa_householder(g, e, 1);
-    hexa_householder(g, e, 2);
-    hexa_householder(g, e, 3);
-    e[4] = g[5][4];
-    e[5] = 0.0;
-    for (int i = 0; i < 6; ++i)
-        d[i] = g[i][i];
+    double g[2][6][6];
+    for (int m = 0; m < count; ++m)
+        for (int i = 0; i < 6; ++i)
+            for (int j = i; j < 6; ++j) {
+                double sum = 0.0;
+                for (int k = 0; k < 6; ++k)
+                    sum += rows[m][i][k] * rows[m][j][k];
+                g[m][i][j] = g[m][j][i] = sum;
+            }
+    hexa_householder(g, e, 0, count);
+    hexa_householder(g, e, 1, count);
+    hexa_householder(g, e, 2, count);
+    hexa_householder(g, e, 3, count);
+    for (int m = 0; m < count; ++m) {
+        e[m][4] = g[m][5][4];
+        e[m][5] = 0.0;
+        for (int i = 0; i < 6; ++i)
+            d[m][i] = g[m][i][i];
+    }
 }
 
 /* One run of the implicit QR iteration on the tridiagonal (d, e): the unreduced block lo..hi
@@ -280,11 +294,12 @@ static inline void hexa_extreme_advance(hexa_extreme *s, const double d[6], cons
         s->x = s->safe;
 }
 
-/* The square root of the ratio of the tridiagonal (d, e[0..4])'s extreme eigenvalues
-   (infinity if the smallest is not positive), or NaN if the search does not settle. */
-static inline double hexa_extremes_condition(const double d[6], const double e[6])
+/* The two searches of a tridiagonal (d, e[0..4]), started from outside its spectrum
+   (Gershgorin's bounds); b: the off-diagonal squared. */
+static inline void hexa_extremes_start(const double d[6], const double e[6], double b[5],
+                                       hexa_extreme *small, hexa_extreme *large)
 {
-    double b[5], lower = 0.0, upper = 0.0;
+    double lower = 0.0, upper = 0.0;
     for (int i = 0; i < 5; ++i)
         b[i] = e[i] * e[i];
     for (int i = 0; i < 6; ++i) {
@@ -296,37 +311,74 @@ static inline double hexa_extremes_condition(const double d[6], const double e[6
     const double tolerance = 4.0 * HEXA_EPSILON * upper;
     /* G is positive semi-definite: 0 bounds it below. The largest eigenvalue is taken with
        the single step (it is simple for the platforms seen), the smallest with the double. */
-    hexa_extreme small = {lower > 0.0 ? lower : 0.0, 0.0, INFINITY, tolerance, 0, 1, 1, 0,
-                          HEXA_RUNNING};
-    hexa_extreme large = {upper, upper, INFINITY, tolerance, 6, 0, 0, 0, HEXA_RUNNING};
-    small.safe = small.x;
+    const double start = lower > 0.0 ? lower : 0.0;
+    *small = (hexa_extreme){start, start, INFINITY, tolerance, 0, 1, 1, 0, HEXA_RUNNING};
+    *large = (hexa_extreme){upper, upper, INFINITY, tolerance, 6, 0, 0, 0, HEXA_RUNNING};
+}
+
+static inline int hexa_extreme_running(const hexa_extreme *s)
+{
+    return s->state != HEXA_FOUND && s->state != HEXA_FAILED;
+}
+
+/* The square root of the ratio of each of count tridiagonals' (d, e[0..4]) extreme
+   eigenvalues (infinity if the smallest is not positive), or NaN if its search does not
+   settle. The 2 * count searches advance together, one evaluation each a round, so that
+   their chains overlap. */
+static inline void hexa_extremes_condition(const double d[][6], const double e[][6],
+                                           double condition[], const int count)
+{
+    double b[2][5];
+    hexa_extreme search[2][2];   /* [matrix][smallest, largest] */
+    for (int m = 0; m < count; ++m)
+        hexa_extremes_start(d[m], e[m], b[m], &search[m][0], &search[m][1]);
     for (int evaluations = 0; evaluations < 40; ++evaluations) {
-        const int a = small.state != HEXA_FOUND && small.state != HEXA_FAILED;
-        const int c = large.state != HEXA_FOUND && large.state != HEXA_FAILED;
-        if (!a && !c)
+        int running = 0;
+        for (int m = 0; m < count; ++m)
+            for (int j = 0; j < 2; ++j)
+                if (hexa_extreme_running(&search[m][j])) {
+                    running = 1;
+                    hexa_extreme_advance(&search[m][j], d[m], b[m]);
+                }
+        if (!running)
             break;
-        if (a)
-            hexa_extreme_advance(&small, d, b);
-        if (c)
-            hexa_extreme_advance(&large, d, b);
     }
-    if (small.state != HEXA_FOUND || large.state != HEXA_FOUND)
-        return NAN;
-    return small.x > 0.0 ? sqrt(large.x / small.x) : INFINITY;
+    for (int m = 0; m < count; ++m) {
+        const hexa_extreme *small = &search[m][0], *large = &search[m][1];
+        condition[m] = small->state != HEXA_FOUND || large->state != HEXA_FOUND ? NAN
+                       : small->x > 0.0 ? sqrt(large->x / small->x) : INFINITY;
+    }
+}
+
+/* The condition numbers of count (1 or 2) 6x6 matrices given by their rows (NaN where they
+   are not finite); two at once cost little more than one. */
+static inline void hexa_gram_conditions(const double rows[][6][6], double condition[],
+                                        const int count)
+{
+    hexa_eigen run[2];
+    double d[2][6], e[2][6];
+    hexa_gram_tridiagonal(rows, d, e, count);
+    hexa_extremes_condition(RO_ROWS(d), RO_ROWS(e), condition, count);
+    for (int m = 0; m < count; ++m) {
+        if (condition[m] == condition[m])
+            continue;
+        for (int i = 0; i < 6; ++i) {
+            run[m].d[i] = d[m][i];
+            run[m].e[i] = e[m][i];
+        }
+        hexa_eigen_start(&run[m]);
+        while (hexa_eigen_advance(&run[m]))
+            ;
+        condition[m] = hexa_eigen_condition(&run[m]);
+    }
 }
 
 /* The condition number of the 6x6 matrix with these rows (NaN where they are not finite). */
 static inline double hexa_gram_condition(const double rows[6][6])
 {
-    hexa_eigen run;
-    hexa_gram_tridiagonal(rows, run.d, run.e);
-    const double condition = hexa_extremes_condition(run.d, run.e);
-    if (condition == condition)
-        return condition;
-    hexa_eigen_start(&run);
-    while (hexa_eigen_advance(&run))
-        ;
-    return hexa_eigen_condition(&run);
+    double condition;
+    hexa_gram_conditions((const double(*)[6][6])rows, &condition, 1);
+    return condition;
 }
 
 #endif
