@@ -2,13 +2,21 @@
 
 Where OpenGL cannot be had (Qt's offscreen platform, no PyOpenGL, no GL context), a label
 says so in place of the view and everything else works.
+
+The scene is drawn in a window of its own (a ``QOpenGLWindow``, embedded by
+``QWidget.createWindowContainer``), not in a ``QOpenGLWidget``: a widget window that holds a
+``QOpenGLWidget`` is composed through OpenGL as a whole, so that every repaint of any of its
+widgets (a plot after an edit, the summary) goes through the GL path, which with software
+OpenGL (Mesa's llvmpipe, Xvfb) costs tens of milliseconds. In a window of its own the 3D view is
+rendered only when its scene changes, and the rest of the main window paints as plain
+widgets.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from PySide6.QtCore import Qt
-from PySide6.QtGui import QFont, QGuiApplication, QImage, QOpenGLContext
+from PySide6.QtCore import QRect, Qt
+from PySide6.QtGui import QFont, QGuiApplication, QImage, QOpenGLContext, QSurfaceFormat
 from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
 
 from hexamodel import Platform
@@ -16,7 +24,7 @@ from hexamodel.kinematics.legs import leg_geometry
 
 from .display import usage_colours
 
-#: Qt platforms on which QOpenGLWidget cannot work.
+#: Qt platforms on which OpenGL windows cannot work.
 NO_GL_PLATFORMS = {"offscreen", "minimal", "vnc"}
 
 
@@ -79,7 +87,8 @@ class PlatformView(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         self.unavailable = opengl_unavailable_reason()
-        self.gl = None
+        self.gl = None     # the widget that holds the scene, or None without OpenGL
+        self.scene = None  # the scene's GL window (its items, camera and frames)
         self._drawn: tuple | None = None  # what the scene shows (see show_state)
         if self.unavailable is None:
             self._build_scene()
@@ -108,8 +117,21 @@ class PlatformView(QWidget):
     def _build_scene(self) -> None:
         import pyqtgraph.opengl as gl
         from pyqtgraph import Vector
+        from pyqtgraph.opengl.GLViewWidget import GLViewMixin
+        from PySide6.QtOpenGL import QOpenGLWindow
 
-        view = gl.GLViewWidget()
+        class SceneWindow(GLViewMixin, QOpenGLWindow):
+            """pyqtgraph's GL view (items, camera, mouse) in a QOpenGLWindow."""
+
+            def rect(self) -> QRect:  # what a QWidget has, for the text items' projection
+                return QRect(0, 0, self.width(), self.height())
+
+        view = SceneWindow()
+        # A depth buffer, as a QOpenGLWidget's frame buffer has (a window's default format
+        # may have none, and then nearer parts would not hide farther ones).
+        surface = QSurfaceFormat(view.format())
+        surface.setDepthBufferSize(24)
+        view.setFormat(surface)
         view.setBackgroundColor((250, 251, 253))
         view.setCameraPosition(pos=Vector(0, 0, 0.95), distance=5.2, elevation=16, azimuth=-58)
         grid = gl.GLGridItem(color=(0, 0, 0, 45))
@@ -138,7 +160,9 @@ class PlatformView(QWidget):
             text = gl.GLTextItem(text=str(leg + 1), color=(30, 30, 40, 255), font=font)
             view.addItem(text)
             self._numbers.append(text)
-        self.gl = view
+        self.scene = view
+        self.gl = QWidget.createWindowContainer(view, self)
+        self.gl.setFocusPolicy(Qt.FocusPolicy.ClickFocus)
 
     def show_state(self, platform: Platform, pose: np.ndarray, usage: np.ndarray) -> None:
         """Draw ``platform`` at absolute ``pose`` (6,), legs coloured by ``usage`` (6,)."""
@@ -180,4 +204,4 @@ class PlatformView(QWidget):
         """The 3D picture as it is drawn now (``None`` without OpenGL)."""
         if self.gl is None:
             return None
-        return self.gl.grabFramebuffer()
+        return self.scene.grabFramebuffer()
