@@ -204,6 +204,7 @@ class ParameterPanel(QWidget):
         self.refusal.setWordWrap(True)
         self.refusal.setStyleSheet("color: #c0201e;")
         self.refusal.hide()
+        self._shown_values: dict | None = None  # what _show_platform last showed
         self._lay_out_columns()
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
@@ -290,7 +291,7 @@ class ParameterPanel(QWidget):
 
     def _refused(self, name: str, message: str) -> None:
         self._pending -= 1
-        self._show_platform(self._session.platform)
+        self._show_platform(self._session.platform, every=True)  # the field holds the refused
         self._set_message(name, message)
 
     @property
@@ -307,15 +308,23 @@ class ParameterPanel(QWidget):
     def _show_washout(self, washout) -> None:
         self._show_platform(self._session.platform)
 
-    def _show_platform(self, platform: Platform) -> None:
-        """Show the values of ``platform`` and the session's washout (after a load, a reset or
-        a refusal)."""
+    def _show_platform(self, platform: Platform, every: bool = False) -> None:
+        """Show the values of ``platform`` and the session's washout (after an edit, a load, a
+        reset or a refusal). Only the fields whose values changed since the last call are set
+        again (an edit changes one), unless ``every``, a message is shown or the parameters
+        are other ones (a drive added or removed)."""
         values = {**platform.parameters(), **self._session.washout.parameters()}
+        before, self._shown_values = self._shown_values, values
+        changed = None if (every or before is None or before.keys() != values.keys()
+                           or self._messages or not self.refusal.isHidden()) else {
+            name for name, value in values.items() if before[name] != value}
         self.refusal.hide()
         self._syncing = True
         try:
             self.root.child("drive").setOpts(visible=platform.drive is not None)
             for info in TABLE:
+                if changed is not None and info.name not in changed:
+                    continue
                 param = self.leaf(info.name)
                 used = info.name in values
                 shown = float(values[info.name]) * display_factor(info.name) if used else 0.0

@@ -11,7 +11,7 @@ pilot cues) and plays the commanded motion.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from hexamodel import Platform, Trajectory, WashoutParameters
@@ -42,15 +42,24 @@ def default_name() -> str:
 
 @dataclass(frozen=True)
 class TrajectorySource:
-    """A named recipe for a trajectory: ``build(platform)`` gives it for that platform."""
+    """A named recipe for a trajectory: ``build(platform)`` gives it for that platform.
+
+    ``build`` reads only the platform's neutral pose (a manoeuvre's or a file's motion is
+    about it), so the last trajectory built is kept and given again while the neutral pose
+    is the same: an edit of the payload, the legs or a limit does not rebuild it.
+    """
 
     label: str
     build: Callable[[Platform], Trajectory]
+    _last: list = field(default_factory=list, init=False, compare=False, repr=False)
 
     def make(self, platform: Platform,
              washout: WashoutParameters) -> tuple[Trajectory, CueingResult | None]:
         """The trajectory for ``platform`` (no cueing: ``washout`` is not used)."""
-        return self.build(platform), None
+        neutral = platform.neutral_pose.tobytes()
+        if not self._last or self._last[0] != neutral:
+            self._last[:] = [neutral, self.build(platform)]
+        return self._last[1], None
 
 
 @dataclass(frozen=True)

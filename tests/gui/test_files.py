@@ -103,6 +103,15 @@ def test_the_trajectory_follows_a_new_neutral_height(window):
     window.parameters.leaf("neutral_height").setValue(1.65)
     np.testing.assert_allclose(session.trajectory.relative_pose, relative, atol=1e-12)
     assert session.trajectory.neutral_pose[2] == 1.65
+    # An edit that leaves the neutral pose keeps the trajectory (not rebuilt), and the new
+    # platform is simulated on it; another neutral height rebuilds it again.
+    kept = session.trajectory
+    window.parameters.leaf("payload.mass").setValue(1234.0)
+    assert session.trajectory is kept and session.result.trajectory is kept
+    assert session.result.forces.tolist() == simulate(session.platform, kept).forces.tolist()
+    window.parameters.leaf("neutral_height").setValue(1.6)
+    assert session.trajectory is not kept and session.trajectory.neutral_pose[2] == 1.6
+    np.testing.assert_allclose(session.trajectory.relative_pose, relative, atol=1e-12)
 
 
 

@@ -200,3 +200,31 @@ def test_the_joint_circles_are_shown_read_only_and_follow_the_parameters(window)
     before = window.session.platform
     panel.leaf("base.joint_angle").setValue(45.0)
     assert window.session.platform is before
+
+
+def test_every_field_shows_the_sessions_values_after_each_change(window, qtbot):
+    """The panel sets again only the fields whose values changed: after an edit, a change of
+    several values from elsewhere, a refusal and another edit, each field shows the
+    session's value."""
+    from hexamodel_gui.parameter_panel import display_factor
+
+    panel, session = window.parameters, window.session
+
+    def assert_shown():
+        values = {**session.platform.parameters(), **session.washout.parameters()}
+        for name, value in values.items():
+            assert panel.leaf(name).value() == pytest.approx(value * display_factor(name),
+                                                             rel=1e-12), name
+
+    panel.leaf("payload.mass").setValue(1234.0)
+    assert_shown()
+    session.set_platform(session.platform.replace(**{"gravity": 9.0,
+                                                     "actuator.max_length": 2.3}))
+    assert session.platform.gravity == 9.0
+    assert_shown()
+    panel.leaf("payload.mass").setValue(-5.0)
+    qtbot.waitUntil(lambda: not panel.busy)
+    assert_shown()
+    panel.leaf("actuator.max_force").setValue(25000.0)
+    assert session.platform.actuator.max_force == 25000.0
+    assert_shown()
