@@ -6,6 +6,7 @@ import concurrent.futures
 import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 from os import PathLike
 from typing import TYPE_CHECKING
 
@@ -72,13 +73,16 @@ class SimulationResult:
         """Sample times [s], shape (T,)."""
         return self.trajectory.time
 
-    @property
+    @cached_property
     def limits_ok(self) -> np.ndarray:
-        """Every leg inside every limit and no singularity, per sample; shape (T,)."""
+        """Every leg inside every limit and no singularity, per sample; shape (T,) (computed
+        once, read-only: the summary, the report and :attr:`feasible` each read it)."""
         legs_ok = self.within_stroke & self.within_speed & self.within_force
         if self.within_joint is not None:
             legs_ok = legs_ok & self.within_joint
-        return np.all(legs_ok, axis=-1) & ~self.singular
+        ok = np.all(legs_ok, axis=-1) & ~self.singular
+        ok.flags.writeable = False
+        return ok
 
     @property
     def limit_usage(self) -> np.ndarray:
