@@ -6,7 +6,8 @@ Run with ``python benchmarks/gui_response.py``: on the display there is, or unde
 and says so (the 3D view is then off, so frames cost less than on a screen). An edit is timed
 as a user sees it, from the new value to the end of the paint that shows it: the core's batch
 simulation, the ``setData`` of every curve, then Qt's event loop until it has painted every
-widget the edit changed (events are processed until a pass paints nothing more). The target is
+widget the edit changed (events are processed until a pass paints nothing more) and, with the
+3D view on, until its OpenGL window has drawn any frame asked for. The target is
 50 ms per edit (issue 21; 0.2 s in issue 6). Each edit is made twice, with the compiled batch
 core and with the numpy core (``HEXAMODEL_NO_NATIVE_CORE=1``), alternating, so that both see
 the same load.
@@ -54,9 +55,32 @@ class PaintCounter(QObject):
         return False
 
 
-def settle(app, counter: PaintCounter) -> int:
-    """Process events until a pass paints nothing (what was changed is on screen); returns
-    how many widgets were painted."""
+class FrameWatch:
+    """Whether the 3D view (an OpenGL window of its own) has a frame asked for and not yet
+    drawn: Qt renders such a window on an update request that the platform may deliver a few
+    milliseconds later, after the widgets' paint, so the timing waits for it."""
+
+    def __init__(self, scene) -> None:
+        self.pending = False
+        self.count = 0  # frames drawn
+        if scene is not None:
+            ask = scene.update
+
+            def update(*args) -> None:
+                self.pending = True
+                ask(*args)
+
+            scene.update = update
+            scene.frameSwapped.connect(self._drawn)
+
+    def _drawn(self) -> None:
+        self.pending = False
+        self.count += 1
+
+
+def settle(app, counter: PaintCounter, frames: FrameWatch | None = None) -> int:
+    """Process events until a pass paints nothing and the 3D view has drawn any frame asked
+    for (what was changed is on screen); returns how many widgets were painted."""
     painted = 0
     for _ in range(20):
         before = counter.paints
@@ -64,6 +88,10 @@ def settle(app, counter: PaintCounter) -> int:
         if counter.paints == before:
             break
         painted += counter.paints - before
+    deadline = time.perf_counter() + 1.0
+    while frames is not None and frames.pending and time.perf_counter() < deadline:
+        app.processEvents()
+        time.sleep(0.0002)
     return painted
 
 
@@ -79,8 +107,9 @@ def main() -> None:
     window.show()
     counter = PaintCounter()
     app.installEventFilter(counter)
+    drawn = FrameWatch(window.view.scene)
     for _ in range(5):
-        settle(app, counter)
+        settle(app, counter, drawn)
     samples = len(session.trajectory)
 
     core = {"compiled": [], "numpy": []}
@@ -100,20 +129,23 @@ def main() -> None:
             # a new value every time (the numpy edit half a kilogram on), so each recomputes
             value = float(mass) + (0.5 if mode == "numpy" else 0.0)
             window.parameters.leaf("payload.mass").setValue(value)
-            paints[mode].append(settle(app, counter))
+            paints[mode].append(settle(app, counter, drawn))
             edits[mode].append((time.perf_counter() - start, time.process_time() - start_cpu))
     os.environ.pop("HEXAMODEL_NO_NATIVE_CORE", None)
 
     frames = []
+    drawn_before = drawn.count
     for index in np.linspace(0, samples - 1, 60).astype(int):
         start, start_cpu = time.perf_counter(), time.process_time()
         session.set_index(int(index))
-        settle(app, counter)  # Qt repaints what changed: the cursors and the 3D view
+        settle(app, counter, drawn)  # Qt repaints what changed: the cursors and the 3D view
         frames.append((time.perf_counter() - start, time.process_time() - start_cpu))
 
     print(f"trajectory: {samples} samples ({DURATION:g} s at {RATE:g} Hz), "
           f"Qt platform {app.platformName()}, 3D view: "
-          f"{'on' if window.view.gl is not None else 'off'}")
+          f"{'on' if window.view.gl is not None else 'off'}"
+          + (f" ({drawn.count - drawn_before} frames drawn in the 60 playback steps)"
+             if window.view.gl is not None else ""))
     print(f"load average {os.getloadavg()[0]:.1f}; widgets painted per edit (median): "
           f"{statistics.median(paints['compiled']):g}")
     # CPU time: this process's, all threads (on a loaded machine, what the wall time would be
