@@ -18,6 +18,7 @@
 #define RO3(a) ((const double(*)[3])(a))
 #define RO6(a) ((const double(*)[6])(a))
 #define RO7(a) ((const double(*)[7])(a))
+#define RO66(a) ((const double(*)[6][6])(a))
 
 int hexa_batch_constants(void) { return HB_CONSTANTS; }
 
@@ -232,39 +233,50 @@ static int pivot_row(const double *column, int stride, int k)
     return p;
 }
 
+/* One step of the elimination: the pivot of column k (the first largest magnitude, as
+   LAPACK's getrf) swapped into row k, then the rows below reduced by it (multipliers by the
+   pivot's reciprocal, as its getf2), on columns k+1.. only: column k below the pivot and the
+   columns left of it are never read again. Called with k = 0..5 as constants, so that each
+   call's loops unroll. Returns the pivot's reciprocal, or 0 where the pivot is exactly zero. */
+static inline double eliminate(double a[6][7], const int k)
+{
+    const int p = pivot_row(&a[0][k], 7, k);
+    if (a[p][k] == 0.0)
+        return 0.0;
+    if (p != k)
+        for (int j = k; j < 7; ++j) {
+            const double t = a[k][j];
+            a[k][j] = a[p][j];
+            a[p][j] = t;
+        }
+    const double inverse = 1.0 / a[k][k];
+    for (int i = k + 1; i < 6; ++i) {
+        const double factor = a[i][k] * inverse;
+        for (int j = k + 1; j < 7; ++j)
+            a[i][j] -= factor * a[k][j];
+    }
+    return inverse;
+}
+
 /* Solve the augmented system a = [A | b] (6 x 7, overwritten) for x by Gaussian elimination
-   with partial pivoting (the first largest pivot, as LAPACK's getrf; multipliers by the
-   pivot's reciprocal, as its getf2). Returns 1 where a pivot is exactly zero (x is then NaN:
-   numpy's solve refuses such a matrix), else 0. */
+   with partial pivoting (eliminate) and back substitution by the pivots' reciprocals. Returns
+   1 where a pivot is exactly zero (x is then NaN: numpy's solve refuses such a matrix),
+   else 0. */
 static int solve6(double a[6][7], double x[6])
 {
-    for (int k = 0; k < 6; ++k) {
-        const int p = pivot_row(&a[0][k], 7, k);
-        if (a[p][k] == 0.0) {
-            for (int i = 0; i < 6; ++i)
-                x[i] = NAN;
-            return 1;
-        }
-        /* Whole rows (fixed lengths, so the compiler unrolls them): the columns left of k
-           are never read again, whatever they hold. */
-        if (p != k)
-            for (int j = 0; j < 7; ++j) {
-                const double t = a[k][j];
-                a[k][j] = a[p][j];
-                a[p][j] = t;
-            }
-        const double inverse = 1.0 / a[k][k];
-        for (int i = k + 1; i < 6; ++i) {
-            const double factor = a[i][k] * inverse;
-            for (int j = 0; j < 7; ++j)
-                a[i][j] -= factor * a[k][j];
-        }
+    double inverse[6];
+    if ((inverse[0] = eliminate(a, 0)) == 0.0 || (inverse[1] = eliminate(a, 1)) == 0.0
+        || (inverse[2] = eliminate(a, 2)) == 0.0 || (inverse[3] = eliminate(a, 3)) == 0.0
+        || (inverse[4] = eliminate(a, 4)) == 0.0 || (inverse[5] = eliminate(a, 5)) == 0.0) {
+        for (int i = 0; i < 6; ++i)
+            x[i] = NAN;
+        return 1;
     }
     for (int i = 5; i >= 0; --i) {
         double sum = a[i][6];
         for (int j = i + 1; j < 6; ++j)
             sum -= a[i][j] * x[j];
-        x[i] = sum / a[i][i];
+        x[i] = sum * inverse[i];
     }
     return 0;
 }
@@ -351,10 +363,19 @@ static int has_friction(const double *c)
     return c[HB_FRICTION] > 0.0 || c[HB_FRICTION + 1] > 0.0;
 }
 
+/* tanh(x) from one exp (libm's tanh, by expm1, costs twice as much): within 2.3e-16 of it
+   absolutely (not relatively near 0, where the friction's Coulomb force it scales is then
+   some 1e-14 N off, far inside the agreement with numpy); +-1 at +-inf, NaN for NaN. */
+static double smooth_sign(double x)
+{
+    const double e = exp(-2.0 * fabs(x));
+    return copysign((1.0 - e) / (1.0 + e), x);
+}
+
 /* dynamics.friction.friction_forces */
 static double friction_force(const double *c, double speed)
 {
-    return c[HB_FRICTION] * speed + c[HB_FRICTION + 1] * tanh(speed / c[HB_FRICTION + 2]);
+    return c[HB_FRICTION] * speed + c[HB_FRICTION + 1] * smooth_sign(speed / c[HB_FRICTION + 2]);
 }
 
 /* dynamics.legs.inverse_dynamics for one sample; returns 1 if J is exactly singular. */
@@ -379,6 +400,16 @@ static int forces_of(const double *c, const motion *m, int legs, int friction,
     return singular;
 }
 
+/* atan2(sine, cosine) for the sine and cosine of the angle between two unit vectors
+   (|u x n| >= 0, u . n), as kinematics.legs._angle_between. Up to 45 degrees (sine <= cosine)
+   asin(sine) is as accurate (the vectors' norms are 1 to rounding, so sine is the sine to a
+   few units in the last place, and asin's condition there is at most 1.3) and costs a third
+   of atan2; beyond it, and for NaN, atan2. */
+static double joint_angle(double sine, double cosine)
+{
+    return sine <= cosine ? asin(sine) : atan2(sine, cosine);
+}
+
 /* kinematics.legs.joint_angles_of for one sample. */
 static void angles_of(const double *c, const motion *m, double base[6], double top[6],
                       double base_cosine[6], double top_cosine[6])
@@ -390,11 +421,11 @@ static void angles_of(const double *c, const motion *m, double base[6], double t
             nt[r] = np_[0] * m->R[r][0] + np_[1] * m->R[r][1] + np_[2] * m->R[r][2];
         double cosine = dot3(m->u[i], nb);
         cross(m->u[i], nb, s);
-        base[i] = atan2(sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]), cosine);
+        base[i] = joint_angle(sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]), cosine);
         base_cosine[i] = cosine;
         cosine = dot3(m->u[i], nt);
         cross(m->u[i], nt, s);
-        top[i] = atan2(sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]), cosine);
+        top[i] = joint_angle(sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]), cosine);
         top_cosine[i] = cosine;
     }
 }
@@ -461,21 +492,32 @@ static void scaled_twist(const motion *m, double scale, double J[6][6])
             J[i][r] /= scale;
 }
 
-/* The condition number of a scaled twist Jacobian (hexa_eigen.h); at or above
-   HB_GRAM_CONDITION, one-sided Jacobi. Returns 1 where the Jacobian is not finite (numpy's SVD
-   decides there; *condition is then NaN), else 0. */
-static int condition_of_twist(const double J[6][6], double *condition)
+/* The condition numbers of count (1 or 2, a constant) scaled twist Jacobians (hexa_eigen.h,
+   two at once cost little more than one); at or above HB_GRAM_CONDITION, one-sided Jacobi.
+   Returns how many Jacobians are not finite (numpy's SVD decides there; their condition is
+   then NaN). */
+static inline int conditions_of_twist(const double J[][6][6], double *condition,
+                                      const int count)
 {
-    const double quick = hexa_gram_condition(J);
-    if (quick < HB_GRAM_CONDITION) {
-        *condition = quick;
-        return 0;
+    double quick[2];
+    int refused = 0;
+    hexa_gram_conditions(J, quick, count);
+    for (int m = 0; m < count; ++m) {
+        if (quick[m] < HB_GRAM_CONDITION)
+            condition[m] = quick[m];
+        else if (condition_of(J[m], condition + m)) {
+            condition[m] = NAN;
+            ++refused;
+        }
     }
-    if (condition_of(J, condition)) {
-        *condition = NAN;
-        return 1;
-    }
-    return 0;
+    return refused;
+}
+
+/* The condition numbers of the count (1 or 2) Jacobians J, the constant count chosen here. */
+static int conditions_of(const double J[][6][6], double *condition, size_t count)
+{
+    return count == 2 ? conditions_of_twist(J, condition, 2)
+                      : conditions_of_twist(J, condition, 1);
 }
 
 void hexa_batch_legs(const double *c, size_t n, const double *pose, const double *rate,
@@ -579,11 +621,14 @@ size_t hexa_batch_condition(const double *c, size_t n, const double *pose, doubl
 {
     motion m;
     size_t refused = 0;
-    for (size_t s = 0; s < n; ++s) {
-        double J[6][6];
-        geometry(c, pose + 6 * s, &m);
-        scaled_twist(&m, scale, J);
-        refused += (size_t)condition_of_twist(RO6(J), condition + s);
+    for (size_t s = 0; s < n; s += 2) {   /* in pairs: see conditions_of */
+        const size_t count = n - s < 2 ? n - s : 2;
+        double J[2][6][6];
+        for (size_t k = 0; k < count; ++k) {
+            geometry(c, pose + 6 * (s + k), &m);
+            scaled_twist(&m, scale, J[k]);
+        }
+        refused += (size_t)conditions_of(RO66(J), condition + s, count);
     }
     return refused;
 }
@@ -601,26 +646,55 @@ size_t hexa_batch_inverse_dynamics(const double *c, size_t n, const double *pose
     return singular;
 }
 
+/* step.contract.within_limits for one sample, its comparisons as written there (NaN fails
+   every one): limits = min and max length, max speed, max force, max condition, the cos of
+   the base and platform joints' angle limits (-2: none). */
+static void limits_of(const double limits[7], const double lengths[6], const double speeds[6],
+                      const double forces[6], double condition, const double base_cosine[6],
+                      const double top_cosine[6], unsigned char stroke[6],
+                      unsigned char speed[6], unsigned char force[6], unsigned char joint[6],
+                      unsigned char *singular)
+{
+    for (int i = 0; i < 6; ++i) {
+        stroke[i] = lengths[i] >= limits[0] && lengths[i] <= limits[1];
+        speed[i] = fabs(speeds[i]) <= limits[2];
+        force[i] = fabs(forces[i]) <= limits[3];
+        joint[i] = base_cosine[i] >= limits[5] && top_cosine[i] >= limits[6];
+    }
+    *singular = !(condition <= limits[4]);
+}
+
 size_t hexa_batch_simulate(const double *c, size_t n, const double *pose, const double *rate,
                            const double *acceleration, double scale, double *lengths,
                            double *speeds, double *accelerations, double *forces,
                            double *condition, double *base, double *top,
-                           double *base_cosine, double *top_cosine)
+                           double *base_cosine, double *top_cosine, const double *limits,
+                           unsigned char *stroke, unsigned char *speed, unsigned char *force,
+                           unsigned char *joint, unsigned char *singular)
 {
     motion m;
     size_t refused = 0;
-    for (size_t s = 0; s < n; ++s) {
-        double J[6][6];
-        dynamics_of(c, pose + 6 * s, rate + 6 * s, acceleration + 6 * s, &m);
-        for (int i = 0; i < 6; ++i) {
-            lengths[6 * s + i] = m.length[i];
-            speeds[6 * s + i] = m.speed[i];
-            accelerations[6 * s + i] = m.acceleration[i];
+    for (size_t s = 0; s < n; s += 2) {   /* in pairs: see conditions_of */
+        const size_t count = n - s < 2 ? n - s : 2;
+        double J[2][6][6];
+        for (size_t k = 0; k < count; ++k) {
+            const size_t t = s + k;
+            dynamics_of(c, pose + 6 * t, rate + 6 * t, acceleration + 6 * t, &m);
+            for (int i = 0; i < 6; ++i) {
+                lengths[6 * t + i] = m.length[i];
+                speeds[6 * t + i] = m.speed[i];
+                accelerations[6 * t + i] = m.acceleration[i];
+            }
+            refused += (size_t)forces_of(c, &m, 1, 1, forces + 6 * t);
+            scaled_twist(&m, scale, J[k]);
+            angles_of(c, &m, base + 6 * t, top + 6 * t, base_cosine + 6 * t,
+                      top_cosine + 6 * t);
         }
-        refused += (size_t)forces_of(c, &m, 1, 1, forces + 6 * s);
-        scaled_twist(&m, scale, J);
-        angles_of(c, &m, base + 6 * s, top + 6 * s, base_cosine + 6 * s, top_cosine + 6 * s);
-        refused += (size_t)condition_of_twist(RO6(J), condition + s);
+        refused += (size_t)conditions_of(RO66(J), condition + s, count);
+        for (size_t t = s; limits && t < s + count; ++t)
+            limits_of(limits, lengths + 6 * t, speeds + 6 * t, forces + 6 * t, condition[t],
+                      base_cosine + 6 * t, top_cosine + 6 * t, stroke + 6 * t, speed + 6 * t,
+                      force + 6 * t, joint + 6 * t, singular + t);
     }
     return refused;
 }
