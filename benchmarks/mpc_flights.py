@@ -74,10 +74,8 @@ def judge(platform: Platform, flight: Flight, result, legs: bool = True) -> dict
     cue = perceive(result.cue_specific_force, result.cue_angular_rate, motion.step,
                    platform.gravity, perception).window(k)
     score = score_cues(aircraft, cue, motion.step, perception)
-    a = aircraft.stacked()
-    scale = np.maximum(np.sqrt(np.mean(a**2, axis=0)), perception.thresholds)
     row = {"total": score.total,
-           "axes": {axis: score.axes[axis].rms / float(scale[i]) for i, axis in enumerate(AXES)},
+           "axes": dict(score.normalised),
            "correlation": {axis: score.axes[axis].correlation for axis in AXES},
            "limited_fraction": float(np.mean(np.asarray(result.limited)[k:])),
            "fallback": int(np.sum(getattr(result, "fallback", np.zeros(motion.time.size))[k:]))}

@@ -83,3 +83,23 @@ def test_score_of_perfect_absent_delayed_and_false_cues():
 def test_parameters_refuse_bad_values():
     with pytest.raises(ValueError, match="perception.threshold_r"):
         PerceptionParameters(threshold_r=0.0)
+
+
+def test_normalised_errors_are_rms_over_the_larger_of_rms_and_threshold():
+    # A cue of half the aircraft's signal misses by half its RMS: 0.5 on an axis whose RMS is
+    # above its threshold. An aircraft signal a tenth of the threshold, not cued, misses by
+    # its own RMS, judged against the threshold: 0.1.
+    from hexamodel.cueing.perception import Perceived
+
+    thresholds = PerceptionParameters().thresholds
+    rng = np.random.default_rng(11)
+    signal = rng.normal(size=(2000, 6))
+    signal /= np.sqrt(np.mean(signal**2, axis=0))          # RMS 1 on every axis
+    scale = np.where(np.arange(6) % 2 == 0, 10.0 * thresholds, 0.1 * thresholds)
+    a = signal * scale
+    cue = np.where(np.arange(6) % 2 == 0, 0.5, 0.0) * a
+    score = score_cues(Perceived(a[:, :3], a[:, 3:]), Perceived(cue[:, :3], cue[:, 3:]), 0.01)
+    expected = {axis: (0.5 if i % 2 == 0 else 0.1) for i, axis in enumerate(AXES)}
+    for axis in AXES:
+        assert score.normalised[axis] == pytest.approx(expected[axis], rel=1e-12)
+    assert score.total == pytest.approx(np.mean(list(expected.values())), rel=1e-12)

@@ -42,7 +42,7 @@ base), lower is better.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, field, fields
 
 import numpy as np
 
@@ -202,10 +202,12 @@ class AxisScore:
 
 @dataclass(frozen=True)
 class CueScore:
-    """The score of a cueing run: ``total`` and one :class:`AxisScore` per axis."""
+    """The score of a cueing run: ``total``, one :class:`AxisScore` per axis and each axis's
+    normalised error ``rms / max(RMS(a), threshold)`` (``total`` is their mean)."""
 
     total: float
     axes: dict[str, AxisScore]
+    normalised: dict[str, float] = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         """``{"total": float, "axes": {"f_x": {"rms": ..., ...}, ...}}`` (plain types)."""
@@ -255,7 +257,7 @@ def score_cues(aircraft: Perceived, cue: Perceived, dt: float,
         raise ValueError(f"aircraft and cue must have the same shape, got {a.shape} and "
                          f"{c.shape}")
     thresholds = p.thresholds
-    axes, normalised = {}, []
+    axes, normalised = {}, {}
     for i, name in enumerate(AXES):
         ai, ci = a[:, i], c[:, i]
         rms = float(np.sqrt(np.mean((ci - ai) ** 2)))
@@ -266,8 +268,8 @@ def score_cues(aircraft: Perceived, cue: Perceived, dt: float,
         false = felt & ((np.abs(ai) < thresholds[i]) | (np.sign(ci) != np.sign(ai)))
         axes[name] = AxisScore(rms, correlation, _delay(ai, ci, dt, max_delay),
                                float(np.count_nonzero(false) * dt))
-        normalised.append(rms / max(float(np.sqrt(np.mean(ai**2))), thresholds[i]))
-    return CueScore(float(np.mean(normalised)), axes)
+        normalised[name] = rms / max(float(np.sqrt(np.mean(ai**2))), thresholds[i])
+    return CueScore(float(np.mean(list(normalised.values()))), axes, normalised)
 
 
 def state_space(parameters: PerceptionParameters | None = None):

@@ -232,9 +232,7 @@ class TuningProblem(cluster.BoundedProblem):
         cue = perceive(result.cue_specific_force, result.cue_angular_rate, motion.step,
                        self.platform.gravity, self.perception).window(k)
         score = score_cues(aircraft, cue, motion.step, self.perception)
-        a = aircraft.stacked()
-        scale = np.maximum(np.sqrt(np.mean(a**2, axis=0)), self.perception.thresholds)
-        errors = {axis: score.axes[axis].rms / float(scale[i]) for i, axis in enumerate(AXES)}
+        errors = dict(score.normalised)
         trajectory = Trajectory.from_relative(motion.time[k:], result.pose[k:],
                                               result.velocity[k:], result.acceleration[k:],
                                               self.platform.neutral_pose, flight.name)
