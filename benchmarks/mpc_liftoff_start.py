@@ -1,0 +1,125 @@
+"""What the lift-off window's heave score measures: the flight's first sample, or the cues.
+
+``PYTHONPATH=src python benchmarks/mpc_liftoff_start.py --tuned DIR [--cache DIR]
+[--docs docs/mpc.md]`` cues the AH-1S flight test's first 60 s (the lift-off, common to all
+variants: :data:`mpc_flights.HELD_OUT`) with the default and the tuned classical washout
+(``DIR/tuned.toml``, as ``mpc_scores.py`` makes it) and the MPC (defaults, and the
+``"preview"`` prediction), and judges each three ways:
+
+- **as scored** (``mpc_scores.py``, the issue's flight test): the aircraft and the cue
+  perceived from the steady state of their first sample, scored over 0-60 s;
+- **perceived from rest**: one sample at rest (1 g, no rate) before the first, so both
+  perceptions start where a pilot sitting in a cab at rest starts; scored over 0-60 s;
+- **scored from 10 s**: perceived as scored, the first 10 s left out of the score.
+
+JSBSim's first sample of the flight is its initial condition settling: a vertical specific
+force 0.64 m/s² short of 1 g that is gone within 0.2 s. Perceived from its steady state, it
+makes the aircraft's perceived ``f_z`` fall from +0.6 to -0.6 m/s² in 2 s and return over
+about 15 s, a motion the pilot never had. The table shows how much of each cueing's heave
+error and ``f_z`` correlation that start is. ``--docs PAGE.md`` writes the table between the
+page's ``<!-- begin: mpc_liftoff_start -->`` and ``<!-- end: mpc_liftoff_start -->`` lines.
+The numbers do not depend on the machine's load.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
+
+import numpy as np  # noqa: E402
+from docs_block import check_block, replace_block  # noqa: E402
+from mpc_flights import HELD_OUT, window  # noqa: E402
+from mpc_scores import tune  # noqa: E402
+
+from hexamodel import MotionCueing, Platform, WashoutParameters  # noqa: E402
+from hexamodel.cueing.perception import PerceptionParameters, perceive, score_cues  # noqa: E402
+
+BLOCK = "mpc_liftoff_start"
+#: Seconds left out of the score by the third judging.
+SKIPPED = 10.0
+
+
+def perceived(force: np.ndarray, rate: np.ndarray, step: float, gravity: float,
+              from_rest: bool):
+    """Perceived signals of the samples (T, 3) each; ``from_rest`` starts the filters at rest
+    (one sample at rest before the first, whose steady state is the zero state)."""
+    if from_rest:
+        force = np.vstack([[0.0, 0.0, -gravity], force])
+        rate = np.vstack([np.zeros(3), rate])
+    result = perceive(force, rate, step, gravity, PerceptionParameters())
+    return result.window(1) if from_rest else result
+
+
+def judged(aircraft, cue, step: float) -> tuple[float, float, float, float]:
+    """(total, f_z normalised error, q normalised error, f_z correlation)."""
+    score = score_cues(aircraft, cue, step, PerceptionParameters())
+    return (score.total, score.normalised["f_z"], score.normalised["q"],
+            score.axes["f_z"].correlation)
+
+
+def rows(tuned: Path, cache: Path) -> list[str]:
+    from hexamodel.cueing.mpc import MpcCueing, MpcParameters
+
+    platform = Platform.default()
+    _, variant, start, length = HELD_OUT[-1]
+    motion = window(variant, start, length, cache).motion
+    cueings = {
+        "classical, default": MotionCueing(platform, dt=motion.step),
+        "classical, tuned": MotionCueing(platform, WashoutParameters.from_file(tuned),
+                                         dt=motion.step),
+        "MPC, defaults": MpcCueing(platform, dt=motion.step,
+                                   mpc=MpcParameters(compiled=True, budget=None)),
+        "MPC, preview": MpcCueing(platform, dt=motion.step,
+                                  mpc=MpcParameters(prediction="preview", compiled=True,
+                                                    budget=None)),
+    }
+    skip = int(round(SKIPPED / motion.step))
+    lines = []
+    for name, cueing in cueings.items():
+        result = cueing.run(motion.specific_force, motion.angular_rate)
+        cells = []
+        for from_rest, first in ((False, 0), (True, 0), (False, skip)):
+            aircraft = perceived(motion.specific_force, motion.angular_rate, motion.step,
+                                 platform.gravity, from_rest).window(first)
+            cue = perceived(result.cue_specific_force, result.cue_angular_rate, motion.step,
+                            platform.gravity, from_rest).window(first)
+            total, heave, pitch, correlation = judged(aircraft, cue, motion.step)
+            cells.append(f"{total:.4f} | {heave:.3f} | {pitch:.3f} | {correlation:+.2f}")
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def table(tuned: Path, cache: Path) -> str:
+    judgings = ("as scored", "perceived from rest", f"scored from {SKIPPED:g} s")
+    head = " | ".join(f"{j}: total | f_z | q | corr f_z" for j in judgings)
+    return "\n".join(
+        [f"| cueing | {head} |", "|---|" + "---:|" * 12, *rows(tuned, cache),
+         "",
+         "The lift-off, 0-60 s of the AH-1S flight test; per-axis normalised errors "
+         "(lower is better) and the perceived-`f_z` correlation (higher is better)."])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--tuned", type=Path, required=True,
+                        help="the classical tuning's directory (tuned first if empty)")
+    parser.add_argument("--cache", type=Path, help="flights are kept here")
+    parser.add_argument("--docs", type=Path, help="write the table into this page")
+    args = parser.parse_args()
+    if args.docs is not None:
+        check_block(args.docs, BLOCK)
+    tuned = tune(args.tuned)
+    with tempfile.TemporaryDirectory() as scratch:
+        text = table(tuned, args.cache or Path(scratch))
+    print(text)
+    if args.docs is not None:
+        replace_block(args.docs, BLOCK, text)
+
+
+if __name__ == "__main__":
+    main()
