@@ -84,11 +84,6 @@ def judge(platform: Platform, flight: Flight, result, legs: bool = True) -> dict
                                               result.velocity[k:], result.acceleration[k:],
                                               platform.neutral_pose, "cue")
         simulated = simulate(platform, trajectory)
-        actuator = platform.actuator
-        middle = 0.5 * (actuator.min_length + actuator.max_length)
-        row["usage"] = {
-            "stroke": float(np.max(np.abs(simulated.lengths - middle)) / (0.5 * actuator.stroke)),
-            "speed": float(np.max(np.abs(simulated.velocities)) / actuator.max_velocity),
-            "force": float(np.max(np.abs(simulated.forces)) / actuator.max_force)}
+        row["usage"] = simulated.peak_usage()
         row["legs_within_limits"] = bool(simulated.feasible)
     return row

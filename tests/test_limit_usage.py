@@ -60,3 +60,31 @@ def test_a_result_without_its_platform_has_no_usage():
     bare = SimulationResult(**{**fields, "platform": None})
     with pytest.raises(ValueError, match="platform"):
         _ = bare.limit_usage
+
+
+def test_each_limits_peak_is_its_own_largest_usage_over_legs_and_samples():
+    """peak_usage: per limit, the largest usage anywhere; the three peaks come from different
+    legs and samples, so a peak taken over the wrong quantity or one sample fails."""
+    platform = Platform.default()
+    actuator = platform.actuator
+    middle = 0.5 * (actuator.min_length + actuator.max_length)
+    half = 0.5 * (actuator.max_length - actuator.min_length)
+    lengths = np.full((4, 6), middle)
+    velocities = np.zeros((4, 6))
+    forces = np.zeros((4, 6))
+    lengths[0, 5] = middle - 0.9 * half               # 0.9 of the stroke, retracted
+    lengths[2, 1] = middle + 0.4 * half
+    velocities[1, 3] = -0.3 * actuator.max_velocity   # 0.3 of the speed
+    forces[3, 0] = 1.2 * actuator.max_force           # beyond the force rating
+    forces[0, 2] = -0.5 * actuator.max_force
+    result = result_with(platform, lengths, velocities, forces)
+    peaks = result.peak_usage()
+    assert set(peaks) == {"stroke", "speed", "force"}
+    assert peaks["stroke"] == pytest.approx(0.9, abs=1e-12)
+    assert peaks["speed"] == pytest.approx(0.3, abs=1e-12)
+    assert peaks["force"] == pytest.approx(1.2, abs=1e-12)
+    # the per-sample usage is the largest of the three, leg by leg
+    parts = result.actuator_usage
+    np.testing.assert_array_equal(
+        result.limit_usage, np.maximum(np.maximum(parts["stroke"], parts["speed"]),
+                                       parts["force"]))

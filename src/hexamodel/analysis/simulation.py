@@ -85,6 +85,33 @@ class SimulationResult:
         return ok
 
     @property
+    def actuator_usage(self) -> dict[str, np.ndarray]:
+        """Each leg's usage of its actuator's limits, per sample: ``"stroke"``
+        ``|L - L_mid| / (stroke / 2)`` (0 at mid-stroke, 1 at either end), ``"speed"``
+        ``|v| / max_velocity`` and ``"force"`` ``|F| / max_force``, shape (T, 6) each,
+        dimensionless (1 is at the limit), with :attr:`platform`'s actuator.
+
+        Raises
+        ------
+        ValueError
+            If the result does not know its platform.
+        """
+        if self.platform is None:
+            raise ValueError("platform: the result does not say which platform it was "
+                             "simulated with, so it has no limits")
+        actuator = self.platform.actuator
+        middle = 0.5 * (actuator.min_length + actuator.max_length)
+        return {"stroke": np.abs(self.lengths - middle) / (0.5 * (actuator.max_length
+                                                                  - actuator.min_length)),
+                "speed": np.abs(self.velocities) / actuator.max_velocity,
+                "force": np.abs(self.forces) / actuator.max_force}
+
+    def peak_usage(self) -> dict[str, float]:
+        """The largest of :attr:`actuator_usage` over every leg and sample, per limit
+        (``"stroke"``, ``"speed"``, ``"force"``; NaN if any sample is NaN)."""
+        return {name: float(np.max(usage)) for name, usage in self.actuator_usage.items()}
+
+    @property
     def limit_usage(self) -> np.ndarray:
         """How much of its limits each leg uses, per sample; shape (T, 6), dimensionless.
 
@@ -99,16 +126,8 @@ class SimulationResult:
         ValueError
             If the result does not know its platform.
         """
-        if self.platform is None:
-            raise ValueError("platform: the result does not say which platform it was "
-                             "simulated with, so it has no limits")
-        actuator = self.platform.actuator
-        middle = 0.5 * (actuator.min_length + actuator.max_length)
-        stroke = np.abs(self.lengths - middle) / (0.5 * (actuator.max_length
-                                                         - actuator.min_length))
-        speed = np.abs(self.velocities) / actuator.max_velocity
-        force = np.abs(self.forces) / actuator.max_force
-        usage = np.maximum(np.maximum(stroke, speed), force)
+        legs = self.actuator_usage
+        usage = np.maximum(np.maximum(legs["stroke"], legs["speed"]), legs["force"])
         limits = self.platform.joint_limits
         for limited, angles, limit in (
                 (limits.base_limited, self.base_joint_angles, limits.base_max_angle),

@@ -236,14 +236,7 @@ class TuningProblem(cluster.BoundedProblem):
         trajectory = Trajectory.from_relative(motion.time[k:], result.pose[k:],
                                               result.velocity[k:], result.acceleration[k:],
                                               self.platform.neutral_pose, flight.name)
-        legs = simulate(self.platform, trajectory)
-        actuator = self.platform.actuator
-        middle = 0.5 * (actuator.min_length + actuator.max_length)
-        usage = {
-            "stroke": float(np.max(np.abs(legs.lengths - middle)) / (0.5 * actuator.stroke)),
-            "speed": float(np.max(np.abs(legs.velocities)) / actuator.max_velocity),
-            "force": float(np.max(np.abs(legs.forces)) / actuator.max_force),
-        }
+        usage = simulate(self.platform, trajectory).peak_usage()
         fallback = np.asarray(fallback, dtype=bool)[k:]
         active = np.asarray(result.limited, dtype=bool)[k:] | fallback
         return FlightScore(flight.name, float(score.total), errors, float(np.mean(active)),
