@@ -39,6 +39,7 @@ class TablePanel(QWidget):
         super().__init__(parent)
         self.fit_contents = fit_contents
         self._shown: reports.Table | None = None
+        self._content_widths: list[int] = []  # per column, its widest text's (or header's)
         self.verdict = QLabel("")
         self.verdict.setWordWrap(True)
         self.table = QTableWidget()
@@ -57,12 +58,28 @@ class TablePanel(QWidget):
     def show_table(self, table: reports.Table) -> None:
         if table == self._shown:  # the same cells: nothing to lay out again
             return
-        self._shown = table
-        self.verdict.setText(table.verdict)
+        before, self._shown = self._shown, table
+        if self.verdict.text() != table.verdict:  # (a wrapped label lays its panel out again)
+            self.verdict.setText(table.verdict)
         colour = "#1b7f3b" if table.ok else "#c0201e"
         style = f"font-weight: bold; color: {colour};"
         if self.verdict.styleSheet() != style:  # a new style sheet restyles the panel
             self.verdict.setStyleSheet(style)
+        if (before is not None and before.headers == table.headers
+                and [len(row) for row in before.rows] == [len(row) for row in table.rows]):
+            # The same grid (an edit): set the cells whose text changed only, so that the
+            # rows keep their heights and the columns are set again only where they must be
+            # (setting a width lays out and repaints the whole panel).
+            changed = set()
+            for r, (old, new) in enumerate(zip(before.rows, table.rows, strict=True)):
+                for c, text in enumerate(new):
+                    if text != old[c]:
+                        item = self.table.item(r, c)
+                        item.setText(text)
+                        item.setToolTip(text)
+                        changed.add(c)
+            self._fit_columns(changed)
+            return
         self.table.setColumnCount(len(table.headers))
         self.table.setHorizontalHeaderLabels(table.headers)
         self.table.setRowCount(len(table.rows))
@@ -73,27 +90,39 @@ class TablePanel(QWidget):
                 item.setToolTip(text)
                 self.table.setItem(r, c, item)
         self.table.resizeRowsToContents()
-        self._fit_columns()
+        self._fit_columns(range(len(table.headers)))
 
     def resizeEvent(self, event) -> None:  # noqa: N802 - Qt's name
         super().resizeEvent(event)
-        self._fit_columns()
+        self._fit_columns(range(self.table.columnCount()))
 
-    def _fit_columns(self) -> None:
-        """Each column as wide as its text, and the spare width shared among them."""
+    def showEvent(self, event) -> None:  # noqa: N802 - Qt's name
+        super().showEvent(event)  # (polished now: its style sheet's font is the one measured)
+        self._fit_columns(range(self.table.columnCount()))
+
+    def _fit_columns(self, changed=()) -> None:
+        """Each column as wide as its text, and the spare width shared among them (as
+        ``resizeColumnsToContents`` and then the share would make them); the text's width is
+        measured again in the ``changed`` columns only, and a column is set only when its
+        width changes (a width set lays out and repaints the whole panel)."""
         table = self.table
         columns = table.columnCount()
         if not columns:
             return
-        table.resizeColumnsToContents()
-        if self.fit_contents:
-            return
-        widths = [table.columnWidth(c) for c in range(columns)]
-        spare = table.viewport().width() - sum(widths)
-        if spare > 0:
-            for c, width in enumerate(widths):
-                table.setColumnWidth(c, width + spare // columns
-                                     + (1 if c < spare % columns else 0))
+        header = table.horizontalHeader()
+        if len(self._content_widths) != columns:
+            self._content_widths, changed = [0] * columns, range(columns)
+        for c in changed:
+            self._content_widths[c] = max(table.sizeHintForColumn(c), header.sectionSizeHint(c))
+        widths = list(self._content_widths)
+        if not self.fit_contents:
+            spare = table.viewport().width() - sum(widths)
+            if spare > 0:
+                widths = [width + spare // columns + (1 if c < spare % columns else 0)
+                          for c, width in enumerate(widths)]
+        for c, width in enumerate(widths):
+            if table.columnWidth(c) != width:
+                table.setColumnWidth(c, width)
 
     def cell(self, row: int, column: int) -> str:
         return self.table.item(row, column).text()
@@ -107,12 +136,11 @@ class WorkspacePanel(QWidget):
 
     def __init__(self, parent=None) -> None:
         super().__init__(parent)
-        self.plot = pg.PlotWidget(background="w")
+        self.plot = pg.PlotWidget(background="w", enableMenu=False)  # (no menu made)
         self.plot.setLabel("bottom", "x", units="m")
         self.plot.setLabel("left", "y", units="m")
         for side in ("left", "bottom"):
             self.plot.getAxis(side).enableAutoSIPrefix(False)
-        self.plot.setMenuEnabled(False)
         self.plot.setToolTip("Reachable positions at the neutral height and orientation, "
                              "coloured by the condition number of the Jacobian")
         self.image = pg.ImageItem()

@@ -167,14 +167,13 @@ class OmctPanel(QWidget):
             item.setXLink(first)
 
     def _make_plots(self, test, row: int, column: int) -> None:
-        gain = self.canvas.addPlot(row=row, col=column, axisItems={
-            "left": LogAxis("left"), "bottom": LogAxis("bottom")})
-        phase = self.canvas.addPlot(row=row + 1, col=column,
+        gain = self.canvas.addPlot(row=row, col=column, enableMenu=False, axisItems={
+            "left": LogAxis("left"), "bottom": LogAxis("bottom")})  # (no menu made)
+        phase = self.canvas.addPlot(row=row + 1, col=column, enableMenu=False,
                                     axisItems={"bottom": LogAxis("bottom")})
         fitting_title(gain, f"{title(test)}<br>gain [{gain_unit(test)}]")
         for item, what in ((gain, f"gain [{gain_unit(test)}]"), (phase, "phase [deg]")):
             item.showGrid(x=True, y=True, alpha=0.25)
-            item.setMenuEnabled(False)
             item.setToolTip(f"test {title(test)}: {what} against ω [rad/s]")
             for side in ("left", "bottom"):
                 axis = item.getAxis(side)
