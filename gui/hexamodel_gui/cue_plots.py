@@ -23,6 +23,8 @@ another tuned set, and a red line when the set is not for this platform.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt, Signal
@@ -174,6 +176,16 @@ def limited_starts(limited: np.ndarray) -> np.ndarray:
     return np.flatnonzero(flags & ~np.concatenate([[False], flags[:-1]]))
 
 
+def _shown(name: str, doc: str, plots: bool = True) -> property:
+    """A read-only view of the panel's ``_name``, brought up to date before it is read."""
+    def get(panel: CuePanel):
+        panel.before_reading()
+        if plots:
+            panel._ensure_plots()
+        return getattr(panel, f"_{name}")
+    return property(get, doc=doc)
+
+
 class CuePanel(QWidget):
     """Flight model vs cues. ``timeRequested(float)`` when a cursor is dragged;
     ``mpcModeChanged()`` when the MPC's prediction or tracking is chosen;
@@ -188,8 +200,8 @@ class CuePanel(QWidget):
         self._empty = False  # showing no aircraft motion
         self.canvas = pg.GraphicsLayoutWidget()
         self.canvas.setBackground("w")
-        self.info = QLabel("")
-        self.info.setWordWrap(True)
+        self._info = QLabel("")
+        self._info.setWordWrap(True)
         self.key = QLabel(KEY)
         self.key.setWordWrap(True)
         self.algorithm = _choices(ALGORITHMS, "The cueing algorithm played (its command is "
@@ -204,16 +216,16 @@ class CuePanel(QWidget):
         #: Which tuned set is scored, and how it was made (the table's row says it too).
         self.tuned_text = ("", "")
         #: Shown only when the tuned set is not for this platform, or cannot be cued.
-        self.tuned_warning = QLabel("")
-        self.tuned_warning.setWordWrap(True)
-        self.tuned_warning.setStyleSheet("color: #c0201e;")
-        self.tuned_warning.hide()
+        self._tuned_warning = QLabel("")
+        self._tuned_warning.setWordWrap(True)
+        self._tuned_warning.setStyleSheet("color: #c0201e;")
+        self._tuned_warning.hide()
         self.open_tuned = QPushButton("Open tuned washout…")
         self.open_tuned.setToolTip("Score another tuned washout: a 'hexamodel tune --out' "
                                    "folder's tuned.toml, or the [washout] table of any "
                                    "platform TOML")
-        self.scores = TablePanel()
-        self.scores.setToolTip("The core's perception score (hexamodel.cueing.perception."
+        self._scores = TablePanel()
+        self._scores.setToolTip("The core's perception score (hexamodel.cueing.perception."
                                "score_cues) of each algorithm's cues against the aircraft's "
                                "motion, both perceived: the classical washout with the "
                                "platform's [washout], the tuned classical washout, the MPC")
@@ -233,7 +245,7 @@ class CuePanel(QWidget):
         status.addWidget(self.open_tuned)
         self.splitter = splitter = QSplitter(Qt.Orientation.Vertical)
         splitter.addWidget(self.canvas)
-        splitter.addWidget(self.scores)
+        splitter.addWidget(self._scores)
         splitter.setStretchFactor(0, 3)
         splitter.setStretchFactor(1, 1)
         splitter.setSizes([560, 290])  # until the table says what it needs (_fit_scores)
@@ -241,36 +253,73 @@ class CuePanel(QWidget):
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addLayout(controls)
         layout.addLayout(status)
-        layout.addWidget(self.tuned_warning)
-        layout.addWidget(self.info)
+        layout.addWidget(self._tuned_warning)
+        layout.addWidget(self._info)
         layout.addWidget(self.key)
         layout.addWidget(splitter, stretch=1)
         self.prediction.currentIndexChanged.connect(lambda _: self.mpcModeChanged.emit())
         self.tracking.currentIndexChanged.connect(lambda _: self.mpcModeChanged.emit())
         self.open_tuned.clicked.connect(self.tunedRequested)
-        self.items: dict[str, pg.PlotItem] = {}
-        self.aircraft_curves: dict[str, pg.PlotDataItem] = {}
-        self.cue_curves: dict[str, pg.PlotDataItem] = {}
+        self._items: dict[str, pg.PlotItem] = {}
+        self._aircraft_curves: dict[str, pg.PlotDataItem] = {}
+        self._cue_curves: dict[str, pg.PlotDataItem] = {}
         #: The perceived signals' plots and curves, by the same keys.
-        self.perceived_items: dict[str, pg.PlotItem] = {}
-        self.perceived_aircraft_curves: dict[str, pg.PlotDataItem] = {}
-        self.perceived_cue_curves: dict[str, pg.PlotDataItem] = {}
-        self.score: dict[str, CueScore] = {}
+        self._perceived_items: dict[str, pg.PlotItem] = {}
+        self._perceived_aircraft_curves: dict[str, pg.PlotDataItem] = {}
+        self._perceived_cue_curves: dict[str, pg.PlotDataItem] = {}
+        self._score: dict[str, CueScore] = {}
         self._perceived: dict[int, tuple[object, Perceived]] = {}
-        self.cursors: dict[str, pg.InfiniteLine] = {}
-        self.marks: dict[str, pg.ScatterPlotItem] = {}
-        self.spans: list[tuple[float, float]] = []
+        self._cursors: dict[str, pg.InfiniteLine] = {}
+        self._marks: dict[str, pg.ScatterPlotItem] = {}
+        self._spans: list[tuple[float, float]] = []
         #: ``(start, end)`` [s] of the stretches where the MPC played fell back.
-        self.fallback_spans: list[tuple[float, float]] = []
+        self._fallback_spans: list[tuple[float, float]] = []
         self._bands: dict[str, list[pg.LinearRegionItem]] = {}
+        self._time = 0.0  # where the cursors are [s]
+        #: Called before the panel's contents are read (the window brings them up to date).
+        self.before_reading: Callable[[], None] = lambda: None
+        self.show_cueing(None, None)
+
+    def _ensure_plots(self) -> None:
+        """Make the twelve plots the first time they are shown or needed (most of the
+        panel's making: not for a window whose cues are never looked at)."""
+        if self._items:
+            return
         for number, (key, title, unit) in enumerate(LAYOUT):
             row, column = divmod(number, 2)
             self._make_plot(key, title, unit, row, column)
-        first = self.items["f_x"]
-        for item in [*self.items.values(), *self.perceived_items.values()]:
+        first = self._items["f_x"]
+        for item in [*self._items.values(), *self._perceived_items.values()]:
             if item is not first:
                 item.setXLink(first)
-        self.show_cueing(None, None)
+        self.show_time(self._time)
+
+    def showEvent(self, event) -> None:  # noqa: N802 - Qt's name
+        self._ensure_plots()
+        super().showEvent(event)
+
+    # What the panel shows, read through these: brought up to date first (and the plots
+    # made, for the plots' items); the panel itself uses the underscored names.
+    items = _shown("items", "The flight model's and cues' plots, by axis key.")
+    aircraft_curves = _shown("aircraft_curves", "The flight model's curves, by axis key.")
+    cue_curves = _shown("cue_curves", "The cues' curves, by axis key.")
+    perceived_items = _shown("perceived_items", "The perceived signals' plots, by axis key.")
+    perceived_aircraft_curves = _shown("perceived_aircraft_curves",
+                                       "The perceived flight model's curves, by axis key.")
+    perceived_cue_curves = _shown("perceived_cue_curves",
+                                  "The perceived cues' curves, by axis key.")
+    marks = _shown("marks", "The marks where the safety layer starts acting, by axis key.")
+    cursors = _shown("cursors", "The time cursors, by plot key.")
+    spans = _shown("spans", "``(start, end)`` [s] of the stretches the safety layer acted.",
+                   plots=False)
+    fallback_spans = _shown("fallback_spans", "``(start, end)`` [s] of the stretches where "
+                            "the MPC played fell back.", plots=False)
+    score = _shown("score", "The perception score of each algorithm scored, by name.",
+                   plots=False)
+    scores = _shown("scores", "The score table's panel.", plots=False)
+    info = _shown("info", "The line saying what is played.", plots=False)
+    tuned_warning = _shown("tuned_warning", "Shown only when the tuned set is not for this "
+                           "platform, or cannot be cued.", plots=False)
 
     @property
     def algorithm_key(self) -> str:
@@ -299,32 +348,31 @@ class CuePanel(QWidget):
                             f"({shown}).")
         if problem:
             warnings.append(f"The tuned classical washout ({label}) cannot be cued: {problem}")
-        self.tuned_warning.setText("  " + " ".join(warnings))
-        self.tuned_warning.setToolTip(description)
-        self.tuned_warning.setVisible(bool(warnings))
+        self._tuned_warning.setText("  " + " ".join(warnings))
+        self._tuned_warning.setToolTip(description)
+        self._tuned_warning.setVisible(bool(warnings))
 
     def _make_plot(self, key: str, title: str, unit: str, row: int, column: int) -> None:
         item = self._plot_item(key, f"{title} [{unit}]", row, 2 * column)
-        self.aircraft_curves[key] = item.plot(pen=AIRCRAFT_PEN, autoDownsampleFactor=1.0)
-        self.cue_curves[key] = item.plot(pen=CUE_PEN, autoDownsampleFactor=1.0)
+        self._aircraft_curves[key] = item.plot(pen=AIRCRAFT_PEN, autoDownsampleFactor=1.0)
+        self._cue_curves[key] = item.plot(pen=CUE_PEN, autoDownsampleFactor=1.0)
         marks = pg.ScatterPlotItem(symbol="t", size=11, pen=LIMITED_PEN,
                                    brush=pg.mkBrush(200, 30, 30))
         item.addItem(marks)
-        self.marks[key] = marks
-        self.items[key] = item
+        self._marks[key] = marks
+        self._items[key] = item
         perceived = self._plot_item(f"{key}~", f"{key} perceived [{unit}]", row, 2 * column + 1)
-        self.perceived_aircraft_curves[key] = perceived.plot(pen=AIRCRAFT_PEN,
+        self._perceived_aircraft_curves[key] = perceived.plot(pen=AIRCRAFT_PEN,
                                                              autoDownsampleFactor=1.0)
-        self.perceived_cue_curves[key] = perceived.plot(pen=CUE_PEN, autoDownsampleFactor=1.0)
-        self.perceived_items[key] = perceived
+        self._perceived_cue_curves[key] = perceived.plot(pen=CUE_PEN, autoDownsampleFactor=1.0)
+        self._perceived_items[key] = perceived
 
     def _plot_item(self, key: str, title: str, row: int, column: int) -> pg.PlotItem:
-        item = self.canvas.addPlot(row=row, col=column)
+        item = self.canvas.addPlot(row=row, col=column, enableMenu=False)  # (no menu made)
         fitting_title(item, title)
         item.showGrid(x=True, y=True, alpha=0.25)
         item.setDownsampling(auto=True, mode="peak")
         item.setClipToView(True)
-        item.setMenuEnabled(False)
         item.getAxis("left").setWidth(AXIS_WIDTH)  # the linked time axes line up
         item.setMinimumWidth(60)
         if row == 2:
@@ -333,7 +381,7 @@ class CuePanel(QWidget):
                                  hoverPen=pg.mkPen((0, 90, 200), width=3))
         cursor.sigDragged.connect(lambda line: self.timeRequested.emit(float(line.value())))
         item.addItem(cursor, ignoreBounds=True)
-        self.cursors[key] = cursor
+        self._cursors[key] = cursor
         self._bands[key] = []
         return item
 
@@ -350,20 +398,21 @@ class CuePanel(QWidget):
             if self._empty:  # already so (every platform edit of a trajectory comes here)
                 return
             self._empty = True
-            for key in self.items:
-                for curves in (self.aircraft_curves, self.cue_curves,
-                               self.perceived_aircraft_curves, self.perceived_cue_curves):
+            for key in self._items:
+                for curves in (self._aircraft_curves, self._cue_curves,
+                               self._perceived_aircraft_curves, self._perceived_cue_curves):
                     curves[key].setData([], [])
-                self.marks[key].setData([], [])
+                self._marks[key].setData([], [])
             self._show_spans(np.zeros(0), np.zeros(0, dtype=bool), None)
             self._perceived.clear()
-            self.score = {}
+            self._score = {}
             self._show_scores(reports.Table([], [], "No perception score: no aircraft "
                                                 "motion."))
-            self.info.setText("  No aircraft motion: load a flight CSV or fly JSBSim "
+            self._info.setText("  No aircraft motion: load a flight CSV or fly JSBSim "
                               "(Trajectory menu or Aircraft… below) to see the cues.")
             return
         self._empty = False
+        self._ensure_plots()
         time = motion.time
         flight = self.flight_values(motion.specific_force, motion.angular_rate)
         felt = self.flight_values(cueing.cue_specific_force, cueing.cue_angular_rate)
@@ -374,16 +423,16 @@ class CuePanel(QWidget):
                              motion.step, gravity)
         flight_perceived = self.flight_values(aircraft.specific_force, aircraft.angular_rate)
         felt_perceived = self.flight_values(cue.specific_force, cue.angular_rate)
-        for key in self.items:
-            self.aircraft_curves[key].setData(time, flight[key])
-            self.cue_curves[key].setData(time, felt[key])
-            self.marks[key].setData(time[starts], felt[key][starts])
-            self.perceived_aircraft_curves[key].setData(time, flight_perceived[key])
-            self.perceived_cue_curves[key].setData(time, felt_perceived[key])
-            self.items[key].enableAutoRange(axis="y")
-            self.perceived_items[key].enableAutoRange(axis="y")
+        for key in self._items:
+            self._aircraft_curves[key].setData(time, flight[key])
+            self._cue_curves[key].setData(time, felt[key])
+            self._marks[key].setData(time[starts], felt[key][starts])
+            self._perceived_aircraft_curves[key].setData(time, flight_perceived[key])
+            self._perceived_cue_curves[key].setData(time, felt_perceived[key])
+            self._items[key].enableAutoRange(axis="y")
+            self._perceived_items[key].enableAutoRange(axis="y")
         compare = {CLASSICAL: cueing} if compare is None else compare
-        self.score = {}
+        self._score = {}
         notes = [f"{TUNED}: {self.tuned_text[0]}"] if TUNED in compare else []
         for name, result in compare.items():
             if result is None:
@@ -391,26 +440,26 @@ class CuePanel(QWidget):
                 continue
             perceived_cue = self._perceive(result, result.cue_specific_force,
                                            result.cue_angular_rate, motion.step, gravity)
-            self.score[name] = score_cues(aircraft, perceived_cue, motion.step)
+            self._score[name] = score_cues(aircraft, perceived_cue, motion.step)
             if hasattr(result, "fallback"):
                 notes.append(f"MPC: {fallback_text(result)}")
-        self._show_scores(score_table(self.score, notes))
+        self._show_scores(score_table(self._score, notes))
         self._forget(motion, cueing, *compare.values())
-        self.items["f_x"].setXRange(float(time[0]), float(time[-1]), padding=0.01)
+        self._items["f_x"].setXRange(float(time[0]), float(time[-1]), padding=0.01)
         self._show_spans(time, cueing.limited, getattr(cueing, "fallback", None))
         share = 100.0 * float(np.mean(cueing.limited))
         acting = (f"safety layer acting on {share:.2f} % of the samples, in "
-                  f"{len(self.spans)} stretch(es)" if self.spans else
+                  f"{len(self._spans)} stretch(es)" if self._spans else
                   "the safety layer never had to act")
-        self.info.setText(f"  Playing the command of the {playing}: {len(time)} samples; "
+        self._info.setText(f"  Playing the command of the {playing}: {len(time)} samples; "
                           f"{acting}.")
 
     def _show_scores(self, table: reports.Table) -> None:
         """The score table, its algorithms' cells saying what each is, and every row in
         view (the splitter gives the table the height it needs when its rows change)."""
-        rows_before = self.scores.table.rowCount()
-        self.scores.show_table(table)
-        grid = self.scores.table
+        rows_before = self._scores.table.rowCount()
+        self._scores.show_table(table)
+        grid = self._scores.table
         what = {CLASSICAL: "The classical washout with the platform's [washout] parameters "
                            "(the tree's washout group)",
                 TUNED: f"The tuned classical washout: {self.tuned_text[0]}\n\n"
@@ -424,8 +473,8 @@ class CuePanel(QWidget):
     def _fit_scores(self) -> None:
         """Give the score table the height its verdict, header and rows need (at most half
         the splitter), the plots the rest."""
-        grid = self.scores.table
-        panel = self.scores
+        grid = self._scores.table
+        panel = self._scores
         width = max(panel.width(), 400) - 8
         needed = (panel.verdict.heightForWidth(width) + grid.horizontalHeader().sizeHint().height()
                   + sum(grid.rowHeight(r) for r in range(grid.rowCount()))
@@ -463,15 +512,15 @@ class CuePanel(QWidget):
 
     def _show_spans(self, time: np.ndarray, limited: np.ndarray,
                     fallback: np.ndarray | None) -> None:
-        self.spans = limited_spans(time, limited) if time.size else []
-        self.fallback_spans = (limited_spans(time, fallback)
+        self._spans = limited_spans(time, limited) if time.size else []
+        self._fallback_spans = (limited_spans(time, fallback)
                                if time.size and fallback is not None else [])
-        for key, item in self.items.items():
+        for key, item in self._items.items():
             for band in self._bands[key]:
                 item.removeItem(band)
             self._bands[key] = []
-            for spans, brush in ((self.fallback_spans, FALLBACK_BRUSH),
-                                 (self.spans, LIMITED_BRUSH)):
+            for spans, brush in ((self._fallback_spans, FALLBACK_BRUSH),
+                                 (self._spans, LIMITED_BRUSH)):
                 for span in spans:
                     band = pg.LinearRegionItem(span, movable=False, brush=brush,
                                                pen=pg.mkPen(None))
@@ -481,11 +530,12 @@ class CuePanel(QWidget):
 
     def show_time(self, time: float) -> None:
         """Put every cursor at ``time`` [s]."""
-        for cursor in self.cursors.values():
+        self._time = time
+        for cursor in self._cursors.values():
             cursor.blockSignals(True)
             cursor.setValue(time)
             cursor.blockSignals(False)
 
     @property
     def cursor_time(self) -> float:
-        return float(self.cursors["f_x"].value())
+        return float(self._cursors["f_x"].value()) if self._cursors else self._time

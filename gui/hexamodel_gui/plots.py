@@ -9,6 +9,7 @@ Curves are made once; a new result only calls ``setData``.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -68,15 +69,18 @@ class PlotPanel(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.canvas)
-        self.plots: dict[str, _Plot] = {}
+        self._plots: dict[str, _Plot] = {}
+        #: Called before the panel's contents are read (the window brings them up to date).
+        self.before_reading: Callable[[], None] = lambda: None
         self._time = np.zeros(1)
         self._values: dict[str, np.ndarray] = {}
         self._within: dict[str, np.ndarray] = {}  # the limit flags the marks show
+        self._ranges: dict[str, tuple] = {}  # by plot: (range asked, range then shown)
         for number, (key, title, unit, names, limits) in enumerate(self.LAYOUT):
             row, column = divmod(number, 2)
-            self.plots[key] = self._make_plot(row + 1, column, title, unit, names, limits)
-        first = self.plots["lengths"].item
-        for plot in self.plots.values():
+            self._plots[key] = self._make_plot(row + 1, column, title, unit, names, limits)
+        first = self._plots["lengths"].item
+        for plot in self._plots.values():
             if plot.item is not first:
                 plot.item.setXLink(first)
         # Row 0: the legends, outside every plot. The pose's x, y, z and roll, pitch, yaw are
@@ -86,24 +90,29 @@ class PlotPanel(QWidget):
                         "pose": pg.LegendItem(colCount=3, **LEGEND)}
         for column, legend in enumerate(self.legends.values()):
             self.canvas.addItem(legend, row=0, col=column)
-        for curve, name in zip(self.plots["forces"].curves, self.plots["forces"].names,
+        for curve, name in zip(self._plots["forces"].curves, self._plots["forces"].names,
                                strict=True):
             self.legends["legs"].addItem(curve, name)
         self.legends["legs"].addItem(self._limit_sample, "limit")
-        for translation, rotation in zip(self.plots["translation"].curves,
-                                         self.plots["rotation"].curves, strict=True):
+        for translation, rotation in zip(self._plots["translation"].curves,
+                                         self._plots["rotation"].curves, strict=True):
             self.legends["pose"].addItem(translation, f"{translation.name()} / "
                                                       f"{rotation.name()}")
         self.canvas.ci.layout.setRowStretchFactor(0, 0)
         self.canvas.scene().sigMouseMoved.connect(self._hovered)
 
+    @property
+    def plots(self) -> dict[str, _Plot]:
+        """The plots by key (see :attr:`LAYOUT`), brought up to date first."""
+        self.before_reading()
+        return self._plots
+
     def _make_plot(self, row, column, title, unit, names, limits) -> _Plot:
-        item = self.canvas.addPlot(row=row, col=column)
+        item = self.canvas.addPlot(row=row, col=column, enableMenu=False)  # (no menu made)
         fitting_title(item, f"{title}" + (f" [{unit}]" if unit else ""), size="9pt")
         item.showGrid(x=True, y=True, alpha=0.25)
         item.setDownsampling(auto=True, mode="peak")
         item.setClipToView(True)
-        item.setMenuEnabled(False)
         if row == 3:
             item.setLabel("bottom", "time", units="s")
         # ~1 sample per pixel (peak-preserving): a 60 s, 100 Hz trajectory repaints quickly
@@ -161,7 +170,7 @@ class PlotPanel(QWidget):
             "forces": result.within_force,
             "condition": ~result.singular[:, None],
         }
-        for key, plot in self.plots.items():
+        for key, plot in self._plots.items():
             values = self._values[key]
             for line, value in zip(plot.limits, limits.get(key, ()), strict=True):
                 if float(line.value()) != value:
@@ -184,7 +193,11 @@ class PlotPanel(QWidget):
         self._autorange()
 
     def _autorange(self) -> None:
-        for key, plot in self.plots.items():
+        """Each plot's value range: its curves and its limit lines (the condition number's
+        line only when near the curve), padded. A range is set again only where it would
+        change: another range wanted, or the plot zoomed or panned since (setting a range
+        lays the plot's axes out again even when it is the same)."""
+        for key, plot in self._plots.items():
             values = self._values[key]
             low, high = float(np.min(values)), float(np.max(values))
             for line in plot.limits:
@@ -192,27 +205,36 @@ class PlotPanel(QWidget):
                 if key != "condition" or value < 2 * high:
                     low, high = min(low, value), max(high, value)
             pad = 0.06 * (high - low or 1.0)
-            plot.item.setYRange(low - pad, high + pad, padding=0)
-        self.plots["lengths"].item.setXRange(float(self._time[0]), float(self._time[-1]),
-                                             padding=0.01)
+            self._set_range(key, plot.item.setYRange, 1, (low - pad, high + pad), 0)
+        self._set_range("time", self._plots["lengths"].item.setXRange, 0,
+                        (float(self._time[0]), float(self._time[-1])), 0.01)
+
+    def _set_range(self, key: str, set_range, axis: int, wanted: tuple[float, float],
+                   padding: float) -> None:
+        box = self._plots["lengths" if key == "time" else key].item.vb
+        if self._ranges.get(key) == (wanted, box.viewRange()[axis]):
+            return
+        set_range(*wanted, padding=padding)
+        self._ranges[key] = (wanted, box.viewRange()[axis])
 
     def show_time(self, time: float) -> None:
         """Put the cursor of every plot at ``time`` [s]."""
-        for plot in self.plots.values():
+        for plot in self._plots.values():
             plot.cursor.blockSignals(True)
             plot.cursor.setValue(time)
             plot.cursor.blockSignals(False)
 
     @property
     def cursor_time(self) -> float:
-        return float(self.plots["lengths"].cursor.value())
+        return float(self._plots["lengths"].cursor.value())
 
     # -- hover -------------------------------------------------------------------------------
 
     def values_text(self, key: str, time: float) -> str:
         """The text hovering at ``time`` over plot ``key``: the time and every curve's value at
         the sample nearest ``time``."""
-        plot = self.plots[key]
+        self.before_reading()
+        plot = self._plots[key]
         index = int(np.argmin(np.abs(self._time - time)))
         values = self._values[key][index]
         unit = f" {plot.unit}" if plot.unit else ""
@@ -222,7 +244,7 @@ class PlotPanel(QWidget):
         return "\n".join(lines)
 
     def _hovered(self, position) -> None:
-        for key, plot in self.plots.items():
+        for key, plot in self._plots.items():
             box = plot.item.vb
             if box.sceneBoundingRect().contains(position):
                 point = box.mapSceneToView(position)
@@ -234,4 +256,5 @@ class PlotPanel(QWidget):
 
     def render_image(self) -> QImage:
         """The plots as a picture."""
+        self.before_reading()
         return self.canvas.grab().toImage()

@@ -32,6 +32,7 @@ from .analysis import TablePanel, WorkspacePanel
 from .cue_plots import CLASSICAL, TUNED, CuePanel
 from .design_view import DesignPanel, read_design_folder
 from .flights import FlightDialog, FlightRunner, ah1s_flights, jsbsim_missing
+from .lazy import WhenShown
 from .mpc_runner import compiler_found, describe, gui_parameters, mpc_missing
 from .omct_panel import OmctPanel
 from .parameter_panel import ParameterPanel
@@ -86,6 +87,14 @@ class MainWindow(QMainWindow):
         self.analysis.addTab(self.workspace, "Workspace slice")
         self._envelope_of = None  # the platform whose envelope the table shows
         self.analysis.currentChanged.connect(lambda _index: self._show_envelope())
+        # The plots, the cues and the summary are brought up to date when they can be seen:
+        # an edit updates the tabs in front; a tab brought forward later is updated then,
+        # once (lazy.py). Reading their contents brings them up to date first.
+        self._plots_shown = WhenShown(self.plots, self._show_plots)
+        self._cues_shown = WhenShown(self.cues, self._show_cues)
+        self._summary_shown = WhenShown(summary_tab, self._show_summary)
+        self.plots.before_reading = self._plots_shown.current
+        self.cues.before_reading = self._cues_shown.current
         self._lay_out()
         self._make_menus()
 
@@ -199,16 +208,26 @@ class MainWindow(QMainWindow):
         self.omct.set_configuration(self.session.platform, washout)
 
     def _show_result(self, result) -> None:
-        platform = self.session.platform
         self._usage = result.limit_usage
-        self.plots.show_result(platform, result)
-        self._show_cues()
-        summary, drive = reports.summary_tables(platform, result)
+        self._plots_shown.changed()
+        self._cues_changed()
+        self._summary_shown.changed()
+        self._show_time(self.session.index)
+
+    def _show_plots(self) -> None:
+        self.plots.show_result(self.session.platform, self.session.result)
+
+    def _show_summary(self) -> None:
+        summary, drive = reports.summary_tables(self.session.platform, self.session.result)
         self.summary.show_table(summary)
         if drive is not None:
             self.drive.show_table(drive)
         self.drive.setVisible(drive is not None)
-        self._show_time(self.session.index)
+
+    def current_tables(self) -> None:
+        """Bring the trajectory summary (and the drives' table) up to date if their tab is
+        hidden (they are shown when it is brought forward): for code that reads them."""
+        self._summary_shown.current()
 
     @property
     def mpc_parameters(self):
@@ -238,6 +257,17 @@ class MainWindow(QMainWindow):
             raise known[1]
         return known[1]
 
+    def _cues_changed(self) -> None:
+        """The flight, the configuration, the algorithm or the tuned set changed: ask for
+        the MPC's cueing if it is played and not computed (even with the tab hidden: it is
+        what the platform plays), and show the cues when the tab is seen."""
+        session, motion = self.session, self.session.aircraft
+        if motion is not None and self.cues.algorithm_key == "mpc":
+            runner, mpc = self.cues.mpc, self.mpc_parameters
+            if runner.result_for(motion, session.platform, session.washout, mpc) is None:
+                runner.request(motion, session.platform, session.washout, mpc)
+        self._cues_shown.changed()
+
     def _show_cues(self) -> None:
         session = self.session
         motion, classical = session.aircraft, session.classical_cueing
@@ -256,8 +286,7 @@ class MainWindow(QMainWindow):
             runner, mpc = self.cues.mpc, self.mpc_parameters
             result = runner.result_for(motion, session.platform, session.washout, mpc)
             if self.cues.algorithm_key == "mpc":
-                if result is None:
-                    runner.request(motion, session.platform, session.washout, mpc)
+                if result is None:  # (asked for by _cues_changed)
                     playing = "classical washout (the MPC is being computed)"
                 elif session.cueing is result:
                     playing = describe(mpc)
@@ -287,7 +316,7 @@ class MainWindow(QMainWindow):
         if motion is not None and session.cueing is not (wanted or session.classical_cueing):
             session.use_cueing(wanted)  # resultChanged: shows the cues (and asks for the MPC)
             return
-        self._show_cues()
+        self._cues_changed()
 
     def _mpc_computed(self, result) -> None:
         """The MPC's cueing of the current flight, configuration and mode: play it."""
@@ -309,7 +338,7 @@ class MainWindow(QMainWindow):
         self.tuned, self._tuned_cueing = chosen, None
         self.last_error = ""
         self.status.setText(f"tuned washout: {chosen.label}")
-        self._show_cues()
+        self._cues_changed()
         return True
 
     def _mpc_failed(self, message: str) -> None:
