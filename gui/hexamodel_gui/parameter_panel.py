@@ -192,8 +192,13 @@ class ParameterPanel(QWidget):
         self._pending = 0
         self._messages: set[str] = set()  # names whose message column is not empty
         self._leaves: dict[str, Parameter] = {}
-        self.root = Parameter.create(name="platform", type="group",
-                                     children=tree_structure(_values(session), _defaults()))
+        structure = tree_structure(_values(session), _defaults())
+        # The drive's fields are made when a platform first has a [drive] (or one is asked
+        # for): some fifteen per cent of the tree's making, for a group hidden without one.
+        drive = next(group for group in structure if group["name"] == "drive")
+        self._drive_fields: list[dict] | None = drive["children"]
+        drive["children"] = []
+        self.root = Parameter.create(name="platform", type="group", children=structure)
         self.tree = ParameterTree(showHeader=True)
         self.tree.setColumnCount(3)
         self.tree.setHeaderLabels(["Parameter", "Value", ""])
@@ -221,9 +226,20 @@ class ParameterPanel(QWidget):
         """The tree's parameter of dotted name ``name`` (a :data:`TABLE` or :data:`DERIVED`
         name)."""
         leaf = self._leaves.get(name)
+        if leaf is None and _is_drive(name):
+            self._make_drive_fields()
         if leaf is None:  # (looked up by name some hundred times an edit)
             leaf = self._leaves[name] = self.root.child(_group_of(name) or "general", name)
         return leaf
+
+    def _make_drive_fields(self) -> None:
+        fields, self._drive_fields = self._drive_fields, None
+        if fields is not None:
+            syncing, self._syncing = self._syncing, True  # (not an edit)
+            try:
+                self.root.child("drive").addChildren(fields)
+            finally:
+                self._syncing = syncing
 
     def message(self, name: str) -> str:
         """The message shown beside ``name`` ("" when none)."""
@@ -246,7 +262,8 @@ class ParameterPanel(QWidget):
                                            QHeaderView.ResizeMode.ResizeToContents)
         self._show_message_column(False)
         scroll_bar = tree.style().pixelMetric(QStyle.PixelMetric.PM_ScrollBarExtent, None, tree)
-        values = max(self._item(info.name).sizeHint(VALUE_COLUMN).width() for info in TABLE)
+        values = max(self._item(info.name).sizeHint(VALUE_COLUMN).width() for info in TABLE
+                     if not (_is_drive(info.name) and self._drive_fields is not None))
         tree.setMinimumWidth(tree.sizeHintForColumn(0) + values + scroll_bar
                              + 2 * tree.frameWidth())
 
@@ -319,12 +336,16 @@ class ParameterPanel(QWidget):
                            or self._messages or not self.refusal.isHidden()) else {
             name for name, value in values.items() if before[name] != value}
         self.refusal.hide()
+        if platform.drive is not None:
+            self._make_drive_fields()
         self._syncing = True
         try:
             self.root.child("drive").setOpts(visible=platform.drive is not None)
             for info in TABLE:
                 if changed is not None and info.name not in changed:
                     continue
+                if _is_drive(info.name) and self._drive_fields is not None:
+                    continue  # not made yet: no platform has had a drive
                 param = self.leaf(info.name)
                 used = info.name in values
                 shown = float(values[info.name]) * display_factor(info.name) if used else 0.0
