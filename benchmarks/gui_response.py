@@ -10,7 +10,9 @@ widget the edit changed (events are processed until a pass paints nothing more) 
 3D view on, until its OpenGL window has drawn any frame asked for. The target is
 50 ms per edit (issue 21; 0.2 s in issue 6). Each edit is made twice, with the compiled batch
 core and with the numpy core (``HEXAMODEL_NO_NATIVE_CORE=1``), alternating, so that both see
-the same load.
+the same load; each timed edit (of 20 kg) follows an untimed one with the same core, as a
+user's edits follow each other (the two cores' results differ in the last bits, so an edit
+right after the other core's would redraw every plot, not only those the edit changed).
 """
 
 from __future__ import annotations
@@ -125,9 +127,13 @@ def main() -> None:
             simulate(session.platform.replace(**{"payload.mass": float(mass) + 0.25}),
                      session.trajectory)
             core[mode].append((time.perf_counter() - start, time.process_time() - start_cpu))
-            start, start_cpu = time.perf_counter(), time.process_time()
-            # a new value every time (the numpy edit half a kilogram on), so each recomputes
+            # a new value every time (the numpy edits half a kilogram on), so each recomputes
             value = float(mass) + (0.5 if mode == "numpy" else 0.0)
+            # first 20 kg less with this core, untimed: the timed edit then changes what a
+            # 20 kg edit changes (the forces, their peaks in the summary)
+            window.parameters.leaf("payload.mass").setValue(value - 20.0)
+            settle(app, counter, drawn)
+            start, start_cpu = time.perf_counter(), time.process_time()
             window.parameters.leaf("payload.mass").setValue(value)
             paints[mode].append(settle(app, counter, drawn))
             edits[mode].append((time.perf_counter() - start, time.process_time() - start_cpu))
