@@ -120,6 +120,11 @@ class MainWindow(QMainWindow):
                                                                    message))
         self._show_platform(session.platform)
         self._show_result(session.result)
+        # The tabs in front at the start are filled now, before the window is first laid out
+        # and shown, as they always were (pyqtgraph's peak downsampling then draws the curves
+        # exactly as before; filled at the show, a few pixels differ).
+        self._plots_shown.current()
+        self._summary_shown.current()
 
     # -- layout ------------------------------------------------------------------------------
 
