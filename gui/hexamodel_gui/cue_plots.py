@@ -226,9 +226,9 @@ class CuePanel(QWidget):
                                    "platform TOML")
         self._scores = TablePanel()
         self._scores.setToolTip("The core's perception score (hexamodel.cueing.perception."
-                               "score_cues) of each algorithm's cues against the aircraft's "
-                               "motion, both perceived: the classical washout with the "
-                               "platform's [washout], the tuned classical washout, the MPC")
+                                "score_cues) of each algorithm's cues against the aircraft's "
+                                "motion, both perceived: the classical washout with the "
+                                "platform's [washout], the tuned classical washout, the MPC")
         controls = QHBoxLayout()
         controls.addWidget(QLabel("  Algorithm:"))
         controls.addWidget(self.algorithm)
@@ -363,7 +363,7 @@ class CuePanel(QWidget):
         self._items[key] = item
         perceived = self._plot_item(f"{key}~", f"{key} perceived [{unit}]", row, 2 * column + 1)
         self._perceived_aircraft_curves[key] = perceived.plot(pen=AIRCRAFT_PEN,
-                                                             autoDownsampleFactor=1.0)
+                                                              autoDownsampleFactor=1.0)
         self._perceived_cue_curves[key] = perceived.plot(pen=CUE_PEN, autoDownsampleFactor=1.0)
         self._perceived_items[key] = perceived
 
@@ -409,7 +409,7 @@ class CuePanel(QWidget):
             self._show_scores(reports.Table([], [], "No perception score: no aircraft "
                                                 "motion."))
             self._info.setText("  No aircraft motion: load a flight CSV or fly JSBSim "
-                              "(Trajectory menu or Aircraft… below) to see the cues.")
+                               "(Trajectory menu or Aircraft… below) to see the cues.")
             return
         self._empty = False
         self._ensure_plots()
@@ -452,7 +452,7 @@ class CuePanel(QWidget):
                   f"{len(self._spans)} stretch(es)" if self._spans else
                   "the safety layer never had to act")
         self._info.setText(f"  Playing the command of the {playing}: {len(time)} samples; "
-                          f"{acting}.")
+                           f"{acting}.")
 
     def _show_scores(self, table: reports.Table) -> None:
         """The score table, its algorithms' cells saying what each is, and every row in
