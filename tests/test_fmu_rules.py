@@ -370,19 +370,33 @@ def test_c_hosts_under_valgrind(fmu2_sources, tmp_path):
 
 def test_c_hosts_under_address_and_undefined_behaviour_sanitizers(fmu2_sources, tmp_path):
     """The FMU's own sources (sources/ of HexaPlatformC.fmu) and the hosts built with
-    -fsanitize=address,undefined: every host runs clean (a finding aborts the run)."""
+    -fsanitize=address,undefined: every host runs clean (a finding aborts the run). The
+    counter check links the FMU's copy of the step library (the checkout's files, copied)."""
     compiler = require_compiler()
-    sources = sorted((fmu2_sources / "sources").glob("*.c"))
-    binary = _compile(compiler, sources, tmp_path / "HexaPlatformC.so", *SANITIZE, "-shared",
-                      "-fPIC", "-fno-fast-math", "-ffp-contract=off",
-                      f"-I{fmu2_sources / 'sources'}", libraries=("-lm",))
+    folder = fmu2_sources / "sources"
+    step_names = {path.name for path in _step_library_sources()[0] if path.suffix == ".c"}
+    sources = sorted(folder.glob("*.c"))
+    step = [path for path in sources if path.name in step_names]
+    assert len(step) == len(step_names)  # the FMU carries the whole step library
+    # The step library (most of the compile) instrumented once, linked into the FMU and into
+    # counter_check alike: the same flags as either build had compiled it with.
+    objects = tmp_path / "step"
+    objects.mkdir()
+    subprocess.run([*compiler, *HOST_FLAGS, *SANITIZE, "-fPIC", "-fno-fast-math",
+                    "-ffp-contract=off", f"-I{folder}", "-c", *map(str, step)], cwd=objects,
+                   check=True)
+    step_objects = sorted(objects.glob("*.o"))
+    binary = _compile(compiler, [path for path in sources if path not in step] + step_objects,
+                      tmp_path / "HexaPlatformC.so", *SANITIZE, "-shared", "-fPIC",
+                      "-fno-fast-math", "-ffp-contract=off", f"-I{folder}",
+                      libraries=("-lm",))
     rules = _compile(compiler, [SCRIPTS / "rules_host.c"], tmp_path / "rules_host", *SANITIZE)
     host = _compile(compiler, [SCRIPTS / "standalone_host.c"], tmp_path / "host", *SANITIZE)
-    library, folder = _step_library_sources()
-    counter = _compile(compiler, [SCRIPTS / "counter_check.c", *library], tmp_path / "counter",
-                       *SANITIZE, f"-I{folder}", "-fno-fast-math", "-ffp-contract=off")
+    counter = _compile(compiler, [SCRIPTS / "counter_check.c", *step_objects],
+                       tmp_path / "counter", *SANITIZE, f"-I{folder}", "-fno-fast-math",
+                       "-ffp-contract=off")
     state = _compile(compiler, [SCRIPTS / "state_check.c"], tmp_path / "state_check",
-                     *SANITIZE, f"-I{fmu2_sources / 'sources'}")
+                     *SANITIZE, f"-I{folder}")
     env = _clean_env() | {"ASAN_OPTIONS": "abort_on_error=0:exitcode=98",
                           "UBSAN_OPTIONS": "print_stacktrace=1:exitcode=97"}
     commands = [[str(rules), str(binary), str(fmu2_sources / "plan.txt")], [str(counter)],
