@@ -250,17 +250,20 @@ def test_many_processes(fmu2):
     assert f"{PROCESSES} of {PROCESSES} exited 0" in done.stdout
 
 
-@pytest.mark.parametrize("version", ["2.0", "3.0"])
-def test_fmpy_builds_from_sources(standalone_fmus, version, tmp_path):
+@pytest.mark.parametrize("version, configuration", [("2.0", "Release"), ("3.0", "Debug")])
+def test_fmpy_builds_from_sources(standalone_fmus, version, configuration, tmp_path):
     """The FMU without its binaries, built by fmpy.build.build_platform_binary, runs and gives
-    the same numbers as the Python core."""
+    the same numbers as the Python core. Each version's own source list (FMI 2.0's
+    modelDescription.xml, FMI 3.0's buildDescription.xml) is read by FMPy's CMake project;
+    FMI 2.0 in FMPy's default Release build, FMI 3.0 in its Debug build (the same sources
+    at -O0 with assertions on: 12.5 -> 2.8 CPU-s of compiling)."""
     from fmpy.build import build_platform_binary
     unzipdir = tmp_path / "unzipped"
     with zipfile.ZipFile(standalone_fmus[version]) as archive:
         archive.extractall(unzipdir)
     shutil.rmtree(unzipdir / "binaries")
     (tmp_path / "build").mkdir()
-    build_platform_binary(unzipdir, build_dir=tmp_path / "build")
+    build_platform_binary(unzipdir, build_dir=tmp_path / "build", configuration=configuration)
     rebuilt = tmp_path / "rebuilt.fmu"
     with zipfile.ZipFile(rebuilt, "w") as archive:
         for path in sorted(unzipdir.rglob("*")):
