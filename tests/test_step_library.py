@@ -863,35 +863,33 @@ def test_the_check_excitation_reaches_the_safety_layer_and_the_tilt_limit():
 
 
 def test_shared_kernel_builds_once_per_user_and_never_raises(tmp_path, monkeypatch):
-    require_compiler()
-    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
-    monkeypatch.setattr(native, "_shared", {})
-    kernel = native.shared_kernel()
-    assert kernel is not None and kernel.complete
-    assert kernel.path.parent.parent == tmp_path / "cache" / "hexamodel"
-    assert native.shared_kernel() is kernel  # once per process
-    built = kernel.path.stat().st_mtime_ns
-    monkeypatch.setattr(native, "_shared", {})
-    assert native.shared_kernel().path == kernel.path  # once per user: reused, not rebuilt
-    assert kernel.path.stat().st_mtime_ns == built
-    assert not [p for p in kernel.path.parent.iterdir() if p != kernel.path]  # no leftovers
-    monkeypatch.setattr(native, "_shared", {})
-    monkeypatch.setenv("CC", str(tmp_path / "no-such-cc"))
-    assert native.shared_kernel() is None  # another compiler, which fails: None, no error
-
-
-def test_parallel_processes_share_one_build(tmp_path):
     """Two processes building into an empty cache at once both load a whole library, the one
     file left in the cache (each compiles into a file of its own and renames it into place;
-    a third process would race the same way, at another compile's cost)."""
+    a third process would race the same way, at another compile's cost). This process then
+    finds that build (once per user: not rebuilt), keeps it (once per process), and gets None,
+    not an error, where the compiler fails."""
     require_compiler()
     from fmu_support import checkout_env
 
-    env = checkout_env() | {"XDG_CACHE_HOME": str(tmp_path / "cache")}
+    cache = tmp_path / "cache"
+    env = checkout_env() | {"XDG_CACHE_HOME": str(cache)}
     script = ("from hexamodel.step.native import shared_kernel; k = shared_kernel(); "
               "print(k.path if k is not None and k.complete else 'none')")
     processes = [subprocess.Popen([__import__("sys").executable, "-c", script], env=env,
                                   stdout=subprocess.PIPE, text=True) for _ in range(2)]
     paths = {process.communicate(timeout=300)[0].strip() for process in processes}
     assert len(paths) == 1 and "none" not in paths
-    assert [p.name for p in Path(paths.pop()).parent.iterdir()] == [native.kernel_filename()]
+    built = Path(paths.pop())
+    assert [p.name for p in built.parent.iterdir()] == [native.kernel_filename()]
+    assert built.parent.parent == cache / "hexamodel"
+    made = built.stat().st_mtime_ns
+    monkeypatch.setenv("XDG_CACHE_HOME", str(cache))
+    monkeypatch.setattr(native, "_shared", {})
+    kernel = native.shared_kernel()
+    assert kernel is not None and kernel.complete
+    assert kernel.path == built and built.stat().st_mtime_ns == made  # reused, not rebuilt
+    assert native.shared_kernel() is kernel  # once per process
+    assert [p.name for p in built.parent.iterdir()] == [native.kernel_filename()]
+    monkeypatch.setattr(native, "_shared", {})
+    monkeypatch.setenv("CC", str(tmp_path / "no-such-cc"))
+    assert native.shared_kernel() is None  # another compiler, which fails: None, no error
