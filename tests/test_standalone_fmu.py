@@ -4,6 +4,8 @@ slave's description and the Python core's numbers; error semantics; FMU states."
 from __future__ import annotations
 
 import ctypes
+import re
+import zipfile
 
 import numpy as np
 import pytest
@@ -350,11 +352,28 @@ def test_build_is_warning_free(standalone_fmus):
 def test_two_builds_are_byte_identical(standalone_fmus, tmp_path):
     """Archives and binaries alike (fixed dates, sorted names; mingw writes no link time and
     takes the default image base, not one hashed from the temporary output path), whatever
-    the folder they are built in."""
+    the folder they are built in.
+
+    The FMI 2.0 FMU is built again, for every platform. FMI 3.0's binaries come from the same
+    compile (flags, folders, the step library) and its archive from the same writer, so of
+    its own only its two descriptions are made again here (without compiling): a time, a
+    random token or a folder in either fails; and no source uses the compiler's date and time
+    macros, the one way its entry point (fmi3.c) alone could differ between two builds."""
     platforms = standalone.platforms_of(standalone_fmus["2.0"])
-    again = standalone.build_fmus(tmp_path / "again", platforms)  # FMI 2.0's folder names
-    for version, fmu in standalone_fmus.items():
-        assert again[version].read_bytes() == fmu.read_bytes(), version
+    again = standalone.build_fmus(tmp_path / "again", platforms, versions=("2.0",))
+    assert again["2.0"].read_bytes() == standalone_fmus["2.0"].read_bytes()
+    with zipfile.ZipFile(standalone_fmus["3.0"]) as archive:
+        build = archive.read("sources/buildDescription.xml")
+        c_files = re.findall(r'<SourceFile name="([^"]+)"', build.decode())
+        assert sorted(c_files) == sorted(name.removeprefix("sources/") for name in
+                                         archive.namelist() if name.endswith(".c"))
+        assert archive.read("modelDescription.xml") == standalone.model_description_3(TABLE)
+        assert build == standalone.build_description_3(c_files)
+        for name in archive.namelist():
+            if name.startswith("sources/") and name.endswith((".c", ".h")):
+                text = archive.read(name).decode()
+                assert not any(macro in text for macro in
+                               ("__DATE__", "__TIME__", "__TIMESTAMP__")), name
     if ON_CI:
         assert platforms == ["linux64", "win64"]
 
