@@ -61,12 +61,15 @@ def test_a_given_fmu_older_than_the_sources_is_used_as_it_is(built_fmu, tmp_path
     assert mine.stat().st_mtime == oldest - 10 and mine.read_bytes() == content
 
 
-def test_the_default_fmu_is_built_when_missing_and_then_reused(tmp_path):
-    from hexamodel.fmi.build import ensure_fmu
+def test_the_default_fmu_is_built_when_missing_and_then_reused(tmp_path, monkeypatch):
+    from hexamodel.fmi.build import bundled_kernel, ensure_fmu
 
+    # A compiler that fails: the FMU is built without the compiled step (a C compile, not
+    # what is tested here, and the build's own fallback)
+    monkeypatch.setenv("CC", str(tmp_path / "no-such-cc"))
     default = tmp_path / "out" / "HexaPlatform.fmu"
     path, built = ensure_fmu(default=default)
-    assert built and path == default and path.is_file()
+    assert built and path == default and path.is_file() and bundled_kernel(path) is None
     assert ensure_fmu(default=default) == (path, False)
 
 

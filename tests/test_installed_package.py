@@ -116,8 +116,11 @@ def test_the_installed_package_is_not_the_checkout(installed, tmp_path):
 def test_build_fmu_from_the_installed_package(installed, tmp_path):
     require_compiler()
     # linux64 only: a win64 build compiles the same package sources with mingw (tested from
-    # the checkout, tests/test_standalone_hosts.py), about 8 CPU-s more here
-    completed = run(installed, tmp_path, "build-fmu", "--out", "fmus", "--platform", "linux64")
+    # the checkout, tests/test_standalone_hosts.py), about 8 CPU-s more here; the pythonfmu
+    # FMU without the compiled step (--no-native: what is checked is what it bundles, the
+    # step's C sources are the wheel's, test_the_wheel_holds_the_fmu_sources), 7 CPU-s less
+    completed = run(installed, tmp_path, "build-fmu", "--out", "fmus", "--platform", "linux64",
+                    "--no-native")
     assert completed.returncode == 0, completed.stderr
     fmu = tmp_path / "fmus" / "HexaPlatform.fmu"
     names = zipfile.ZipFile(fmu).namelist()
