@@ -194,13 +194,9 @@ def test_a_kernel_wrong_in_speeds_or_limits_alone_is_not_used(kernel, tmp_path, 
     assert isinstance(step_model(frictionless, kernel=StepKernel(wrong)), StepModel)
 
 
-def test_fast_math_from_the_environment_is_overridden(kernel, tmp_path, monkeypatch):
-    # The limit check relies on NaN comparing false; CC="cc -ffast-math" must not break it.
-    monkeypatch.setenv("CC", f"{find_compiler()[0]} -ffast-math")
-    model = NativeStepModel(DEFAULT, load_kernel(compile_kernel(tmp_path)))
-    zero = [0.0] * 6
-    assert not model.evaluate_relative(zero, [math.nan] * 6, zero).limits_ok
-    assert model.evaluate_relative(zero, zero, zero).limits_ok
+# CC="cc -ffast-math" overridden by the build: tests/test_step_library.py's
+# test_shared_kernel_builds_once_per_user_and_never_raises checks it on the library its racing
+# processes build with that CC (one compile for both).
 
 
 def test_a_kernel_of_another_layout_is_refused(kernel, tmp_path):

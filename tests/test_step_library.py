@@ -867,12 +867,13 @@ def test_shared_kernel_builds_once_per_user_and_never_raises(tmp_path, monkeypat
     file left in the cache (each compiles into a file of its own and renames it into place;
     a third process would race the same way, at another compile's cost). This process then
     finds that build (once per user: not rebuilt), keeps it (once per process), and gets None,
-    not an error, where the compiler fails."""
-    require_compiler()
+    not an error, where the compiler fails. The builds run with CC="cc -ffast-math", which the
+    build must override: the step's limit check relies on NaN comparing false."""
     from fmu_support import checkout_env
 
+    fast_math = f"{require_compiler()[0]} -ffast-math"
     cache = tmp_path / "cache"
-    env = checkout_env() | {"XDG_CACHE_HOME": str(cache)}
+    env = checkout_env() | {"XDG_CACHE_HOME": str(cache), "CC": fast_math}
     script = ("from hexamodel.step.native import shared_kernel; k = shared_kernel(); "
               "print(k.path if k is not None and k.complete else 'none')")
     processes = [subprocess.Popen([__import__("sys").executable, "-c", script], env=env,
@@ -884,10 +885,15 @@ def test_shared_kernel_builds_once_per_user_and_never_raises(tmp_path, monkeypat
     assert built.parent.parent == cache / "hexamodel"
     made = built.stat().st_mtime_ns
     monkeypatch.setenv("XDG_CACHE_HOME", str(cache))
+    monkeypatch.setenv("CC", fast_math)
     monkeypatch.setattr(native, "_shared", {})
     kernel = native.shared_kernel()
     assert kernel is not None and kernel.complete
     assert kernel.path == built and built.stat().st_mtime_ns == made  # reused, not rebuilt
+    model = native.NativeStepModel(Platform.default(), kernel)
+    zero = [0.0] * 6
+    assert not model.evaluate_relative(zero, [math.nan] * 6, zero).limits_ok
+    assert model.evaluate_relative(zero, zero, zero).limits_ok
     assert native.shared_kernel() is kernel  # once per process
     assert [p.name for p in built.parent.iterdir()] == [native.kernel_filename()]
     monkeypatch.setattr(native, "_shared", {})
