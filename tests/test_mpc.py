@@ -478,8 +478,13 @@ def test_parameters_are_validated_by_name(field, value, message):
 
 
 def test_braking_time_shorter_than_an_interval_is_refused(platform, cache):
+    # refused when the cueing is made, before its problem is built (then at no cost)
     with pytest.raises(ValueError, match="mpc.braking_time"):
-        make(platform, cache, braking_time=0.1, step=0.15).step(REST, np.zeros(3))
+        make(platform, cache, braking_time=0.1, step=0.15)
+    # and when a new step makes one interval longer than the braking time
+    cueing = make(platform, cache, braking_time=0.15, step=0.15)
+    with pytest.raises(ValueError, match="mpc.braking_time"):
+        cueing.step(REST, np.zeros(3), dt=0.02)   # intervals of 8 samples: 0.16 s
 
 
 def test_weights_take_a_number_or_three():

@@ -148,6 +148,7 @@ class MpcCueing:
         self._onset = OnsetFilter(m.onset_time_force, dt)
         self._cue_perception = PerceptionState(dt, perception)
         self._aircraft_perception = PerceptionState(dt, perception)
+        self._check_braking_time()  # before the problem is built: a bad value fails at once
         self._build(ca)
         self.reset()
 
@@ -207,15 +208,21 @@ class MpcCueing:
         deceleration ``2 v / (h + T_b)`` is within the acceleration bounds."""
         return self._u_max * 0.5 * (self._grid() * self.dt + self.mpc.braking_time)
 
+    def _check_braking_time(self) -> float:
+        """The horizon's interval at the current step [s]; ValueError if ``braking_time`` is
+        shorter."""
+        h = self._grid() * self.dt
+        if self.mpc.braking_time < h * (1.0 - 1e-9):
+            raise ValueError(f"mpc.braking_time = {self.mpc.braking_time} s must be at "
+                             f"least one interval of the horizon ({h:g} s)")
+        return h
+
     def _condensing(self, phase: int):
         samples = self._grid()
         key = (phase, self.dt)
         found = self._condensings.get(key)
         if found is None:
-            h = samples * self.dt
-            if self.mpc.braking_time < h * (1.0 - 1e-9):
-                raise ValueError(f"mpc.braking_time = {self.mpc.braking_time} s must be at "
-                                 f"least one interval of the horizon ({h:g} s)")
+            h = self._check_braking_time()  # the step may have changed since
             if len(self._condensings) > 4 * samples + 8:
                 self._condensings.clear()
             found = self._problem.Condensing((samples - phase) * self.dt, h, self.mpc.horizon,
