@@ -34,9 +34,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 import numpy as np  # noqa: E402
 from docs_block import check_block, replace_block  # noqa: E402
 from mpc_flights import HELD_OUT, window  # noqa: E402
-from mpc_scores import tune  # noqa: E402
+from mpc_scores import CUEINGS, cued, tune  # noqa: E402
 
-from hexamodel import MotionCueing, Platform, WashoutParameters  # noqa: E402
+from hexamodel import Platform  # noqa: E402
 from hexamodel.cueing.perception import PerceptionParameters, perceive, score_cues  # noqa: E402
 
 BLOCK = "mpc_liftoff_start"
@@ -63,25 +63,13 @@ def judged(aircraft, cue, step: float) -> tuple[float, float, float, float]:
 
 
 def rows(tuned: Path, cache: Path) -> list[str]:
-    from hexamodel.cueing.mpc import MpcCueing, MpcParameters
-
     platform = Platform.default()
     _, variant, start, length = HELD_OUT[-1]
     motion = window(variant, start, length, cache).motion
-    cueings = {
-        "classical, default": MotionCueing(platform, dt=motion.step),
-        "classical, tuned": MotionCueing(platform, WashoutParameters.from_file(tuned),
-                                         dt=motion.step),
-        "MPC, defaults": MpcCueing(platform, dt=motion.step,
-                                   mpc=MpcParameters(compiled=True, budget=None)),
-        "MPC, preview": MpcCueing(platform, dt=motion.step,
-                                  mpc=MpcParameters(prediction="preview", compiled=True,
-                                                    budget=None)),
-    }
     skip = int(round(SKIPPED / motion.step))
     lines = []
-    for name, cueing in cueings.items():
-        result = cueing.run(motion.specific_force, motion.angular_rate)
+    for name in CUEINGS[:4]:   # both washouts, the MPC's defaults and its preview
+        result = cued(name, platform, motion, str(tuned))
         cells = []
         for from_rest, first in ((False, 0), (True, 0), (False, skip)):
             aircraft = perceived(motion.specific_force, motion.angular_rate, motion.step,

@@ -68,31 +68,37 @@ def cue_window(scored, tuned: str, cache: str, overrides: dict | None = None,
                physical: dict | None = None) -> list[dict]:
     """All the cueings of one window (run-in and window cued, the window judged): rows of
     :func:`mpc_flights.judge`."""
-    from hexamodel import MotionCueing, Platform, WashoutParameters
-    from hexamodel.cueing.mpc import MpcCueing, MpcParameters
+    from hexamodel import Platform
 
     name, variant, start, duration = scored
     platform = Platform.default()
     flown = window(variant, start, duration, Path(cache))
-    motion = flown.motion
+    return [dict(judge(platform, flown, cued(cueing, platform, flown.motion, tuned, overrides,
+                                             physical)),
+                 window=name, cueing=cueing, held_out=scored in HELD_OUT)
+            for cueing in CUEINGS]
+
+
+def cued(cueing: str, platform, motion, tuned: str, overrides: dict | None = None,
+         physical: dict | None = None):
+    """The cueing named ``cueing`` (one of :data:`CUEINGS`) of the whole ``motion``: the
+    default or tuned (``tuned``, a file) washout, or the MPC (compiled, every solve used) with
+    its prediction and tracking, ``overrides`` (and, for physical tracking, ``physical``)
+    over its defaults."""
+    from hexamodel import MotionCueing, WashoutParameters
+    from hexamodel.cueing.mpc import MpcCueing, MpcParameters
+
     force, rate = motion.specific_force, motion.angular_rate
-    rows = []
-    for cueing in CUEINGS:
-        if cueing.startswith("classical"):
-            washout = (WashoutParameters() if cueing.endswith("default")
-                       else WashoutParameters.from_file(tuned))
-            result = MotionCueing(platform, washout, dt=motion.step).run(force, rate)
-        else:
-            prediction = "preview" if "preview" in cueing else "decay"
-            fields = dict(overrides or {})
-            if cueing.endswith("physical tracking"):
-                fields.update(physical or {}, tracking="physical")
-            mpc = MpcParameters(**dict(fields, compiled=True, budget=None,
-                                       prediction=prediction))
-            result = MpcCueing(platform, dt=motion.step, mpc=mpc).run(force, rate)
-        rows.append(dict(judge(platform, flown, result), window=name, cueing=cueing,
-                         held_out=scored in HELD_OUT))
-    return rows
+    if cueing.startswith("classical"):
+        washout = (WashoutParameters() if cueing.endswith("default")
+                   else WashoutParameters.from_file(tuned))
+        return MotionCueing(platform, washout, dt=motion.step).run(force, rate)
+    prediction = "preview" if "preview" in cueing else "decay"
+    fields = dict(overrides or {})
+    if cueing.endswith("physical tracking"):
+        fields.update(physical or {}, tracking="physical")
+    mpc = MpcParameters(**dict(fields, compiled=True, budget=None, prediction=prediction))
+    return MpcCueing(platform, dt=motion.step, mpc=mpc).run(force, rate)
 
 
 HEADER = ("| total | f_x | f_y | f_z | p | q | r | corr. f_z | safety layer | fallback | "
@@ -217,8 +223,7 @@ def figure(scored, tuned: str, cache: Path):
     (cued from the run-in on, shown over the window)."""
     import numpy as np
 
-    from hexamodel import MotionCueing, Platform, WashoutParameters
-    from hexamodel.cueing.mpc import MpcCueing, MpcParameters
+    from hexamodel import Platform
     from hexamodel.cueing.perception import perceive
     from hexamodel.plotting.base import new_figure
 
@@ -228,13 +233,9 @@ def figure(scored, tuned: str, cache: Path):
     motion, k = flown.motion, flown.first
     force, rate = motion.specific_force, motion.angular_rate
     series = {"aircraft": perceive(force, rate, motion.step, platform.gravity).stacked()[k:]}
-    for label, cueing in (
-            ("classical, default", MotionCueing(platform, dt=motion.step)),
-            ("classical, tuned", MotionCueing(platform, WashoutParameters.from_file(tuned),
-                                              dt=motion.step)),
-            ("MPC, defaults", MpcCueing(platform, dt=motion.step,
-                                       mpc=MpcParameters(compiled=True, budget=None)))):
-        result = cueing.run(force, rate)
+    for label, cueing in zip(("classical, default", "classical, tuned", "MPC, defaults"),
+                             CUEINGS[:3], strict=True):
+        result = cued(cueing, platform, motion, tuned)
         series[label] = perceive(result.cue_specific_force, result.cue_angular_rate,
                                  motion.step, platform.gravity).stacked()[k:]
     fig = new_figure(figsize=(11, 7.5))
