@@ -7,11 +7,13 @@ same code whether or not the project is installed.
 
 from __future__ import annotations
 
+import contextlib
 import gc
 import os
 import shutil
 import subprocess
 import sys
+import weakref
 from pathlib import Path
 
 import pytest
@@ -26,6 +28,12 @@ for folder in (ROOT / "gui", ROOT / "src"):
 pytest.importorskip("PySide6", reason="the GUI extra (PySide6) is not installed")
 pytest.importorskip("pyqtgraph", reason="the GUI extra (pyqtgraph) is not installed")
 pytest.importorskip("pytestqt", reason="pytest-qt is not installed")
+
+# optuna keeps the errors of its optional imports, tracebacks and all. Imported for the first
+# time inside a test, it would hold that test's frame, and so its window, until the end of the
+# run, and such a window cannot be destroyed safely (_destroy_closed_windows).
+with contextlib.suppress(ImportError):
+    import optuna  # noqa: F401
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -72,32 +80,84 @@ def child_env():
     return make
 
 
-@pytest.fixture
-def window(qtbot):
-    """A main window over the default platform and trajectory, closed after the test."""
+#: Windows their tests have closed, destroyed before the next window is built (see window).
+_closed_windows: list = []
+
+
+def _destroy_closed_windows() -> None:
+    """Destroy the closed windows, each while this function holds its only reference.
+
+    A window's C++ side must go while nothing else holds its Python side. Some of its Python
+    wrappers are of objects C++ made that are not QObjects (the invisible root item of
+    pyqtgraph's parameter tree); Qt does not tell PySide when such an object goes, so while
+    the window's Python side is held, the wrapper stays registered after its object is freed,
+    and PySide hands it out for a new object at the freed address (seen as a rare abort, or a
+    spin box's line edit coming back as a QTreeWidgetItem). pytest lets go of a test's
+    fixture values only after its teardown, so the window of one test is destroyed when the
+    next window is built, or when the session finishes."""
     from PySide6.QtCore import QEvent
+    from PySide6.QtWidgets import QApplication, QTreeWidget
+
+    from hexamodel_gui.jobs import Worker
+
+    roots = []
+    while _closed_windows:
+        main = _closed_windows.pop()
+        for worker in main.findChildren(Worker):  # a QThread destroyed running aborts
+            worker.wait()
+        # the trees' root items: made by C++ and not QObjects, Qt does not tell PySide when
+        # they go, so their wrappers are the ones a held window leaves stale
+        roots += [weakref.ref(tree.invisibleRootItem()) for tree in main.findChildren(QTreeWidget)]
+        main.deleteLater()
+        QApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
+        del main
+    gc.collect()
+    assert not [root for root in roots if root() is not None], \
+        "a destroyed window's tree root item still has its Python wrapper"
+
+
+def pytest_sessionfinish(session):
+    """The last closed window is destroyed once pytest has let go of it (see window)."""
+    if _closed_windows:
+        _destroy_closed_windows()
+
+
+@pytest.fixture
+def adopt_window():
+    """``adopt_window(window)`` (returns it): ``window``, built by the test, is closed after
+    the test and destroyed before the next window is built (_destroy_closed_windows says why).
+    Not ``qtbot.addWidget``: it destroys the window during the teardown."""
     from PySide6.QtWidgets import QApplication
 
     from hexamodel_gui.jobs import Worker
+
+    _destroy_closed_windows()
+    adopted = []
+
+    def adopt(main):
+        adopted.append(main)
+        return main
+
+    yield adopt
+    for main in adopted:
+        main.close()
+    QApplication.processEvents()
+    _closed_windows.extend(adopted)
+    for main in adopted:
+        assert not [worker for worker in main.findChildren(Worker) if worker.isRunning()]
+    assert not [widget for widget in QApplication.topLevelWidgets() if widget.isVisible()]
+
+
+@pytest.fixture
+def window(qtbot, adopt_window):
+    """A main window over the default platform and trajectory, closed after the test and
+    destroyed before the next window is built (_destroy_closed_windows says why)."""
     from hexamodel_gui.window import MainWindow
 
-    main = MainWindow()
-    qtbot.addWidget(main)
+    main = adopt_window(MainWindow())
     main.show()
     qtbot.waitExposed(main)
-    yield main
-    main.close()
-    QApplication.processEvents()
-    assert not [worker for worker in main.findChildren(Worker) if worker.isRunning()]
-    assert not [widget for widget in QApplication.topLevelWidgets() if widget.isVisible()]
-    # Destroy the window now, and its Python side with it. Left to pytest-qt's deleteLater, it
-    # is destroyed whenever the next test first spins the event loop, typically while that
-    # test builds its own window, and PySide may then hand out a stale wrapper for a new object
-    # at a freed address (seen as a rare crash or a QMenu coming back as a QTreeWidgetItem).
-    main.deleteLater()
-    QApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
-    del main
-    gc.collect()
+    return main
 
 
 @pytest.fixture(scope="session")

@@ -3,12 +3,8 @@ choice reaches the Motion cues tab, and what cannot run is refused before any wi
 
 from __future__ import annotations
 
-import gc
-
 import pytest
 from cli_support import error_line, hexamodel
-from PySide6.QtCore import QEvent
-from PySide6.QtWidgets import QApplication
 
 from hexamodel.cli import build_parser
 from hexamodel.cli.gui import check_arguments, window_options
@@ -26,14 +22,6 @@ def window_of(*argv: str):
     return build_window(**window_options(args))
 
 
-def close(window) -> None:
-    """Close and destroy the window now (as the ``window`` fixture does, and why)."""
-    window.close()
-    window.deleteLater()
-    QApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
-    gc.collect()
-
-
 @pytest.fixture
 def out(tmp_path):
     """The folder the refused commands would write their picture in (the command runs in
@@ -49,16 +37,14 @@ def out(tmp_path):
     (("--algorithm", "mpc", "--prediction", "hold", "--tracking", "physical"),
      ("mpc", "hold", "physical")),
 ])
-def test_the_algorithm_and_the_mpcs_mode_reach_the_motion_cues_tab(qapp, argv, expected):
+def test_the_algorithm_and_the_mpcs_mode_reach_the_motion_cues_tab(qapp, adopt_window, argv,
+                                                                   expected):
     if "mpc" in argv:
         require("casadi", "mpc")
-    window = window_of(*argv)
-    try:
-        cues = window.cues
-        assert (cues.algorithm_key, *cues.mpc_mode) == expected
-        assert window.last_error == ""  # the MPC was not refused (CasADi is here)
-    finally:
-        close(window)
+    window = adopt_window(window_of(*argv))
+    cues = window.cues
+    assert (cues.algorithm_key, *cues.mpc_mode) == expected
+    assert window.last_error == ""  # the MPC was not refused (CasADi is here)
 
 
 def test_the_mpcs_mode_without_the_mpc_is_refused_before_a_window_opens(out):

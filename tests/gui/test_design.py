@@ -64,13 +64,12 @@ def test_a_folder_that_is_not_a_design_result_is_refused(window, tmp_path):
     assert window.design.design is None
 
 
-def test_the_command_line_opens_a_design_result_in_the_design_tab(qtbot, design_folder,
+def test_the_command_line_opens_a_design_result_in_the_design_tab(adopt_window, design_folder,
                                                                    tmp_path):
     # what --screenshot --design DIR (and --tab design) reach: the tab, by its name
     from hexamodel_gui.app import build_window
 
-    window = build_window(design=design_folder)
-    qtbot.addWidget(window)
+    window = adopt_window(build_window(design=design_folder))
     assert window.right.currentWidget() is window.design
     assert window.design.design.folder == design_folder
     window.show_tab("omct")
