@@ -4,7 +4,7 @@ choice reaches the Motion cues tab, and what cannot run is refused before any wi
 from __future__ import annotations
 
 import pytest
-from cli_support import error_line, hexamodel
+from cli_support import error_line, hexamodel, main_in_process
 
 from hexamodel.cli import build_parser
 from hexamodel.cli.gui import check_arguments, window_options
@@ -47,9 +47,12 @@ def test_the_algorithm_and_the_mpcs_mode_reach_the_motion_cues_tab(qapp, adopt_w
     assert window.last_error == ""  # the MPC was not refused (CasADi is here)
 
 
-def test_the_mpcs_mode_without_the_mpc_is_refused_before_a_window_opens(out):
-    run = hexamodel("gui", "--prediction", "hold", "--screenshot", out / "shot.png",
-                    cwd=out.parent)
+def test_the_mpcs_mode_without_the_mpc_is_refused_before_a_window_opens(out, monkeypatch,
+                                                                        capfd):
+    # the command's main in this process: refused before Qt is started (the next test runs
+    # the real command)
+    run = main_in_process(["gui", "--prediction", "hold", "--screenshot", out / "shot.png"],
+                          out.parent, monkeypatch, capfd)
     assert error_line(run) == "hexamodel gui: error: --prediction: only with --algorithm mpc"
     assert list(out.iterdir()) == []  # no picture, not even a partial one
     args = build_parser().parse_args(["gui", "--tracking", "perceived"])

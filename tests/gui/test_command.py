@@ -5,6 +5,7 @@ import sys
 
 import numpy as np
 import pytest
+from cli_support import error_line, main_in_process
 from PySide6.QtGui import QImage
 
 
@@ -27,37 +28,44 @@ def test_screenshot_mode_writes_the_window_and_exits(hexamodel, tmp_path):
     assert grey.std() > 10.0
 
 
-def test_bad_input_gives_a_one_line_error(hexamodel, tmp_path):
-    run = hexamodel("gui", "--trajectory", "no such manoeuvre", "--screenshot",
-                    str(tmp_path / "x.png"), QT_QPA_PLATFORM="offscreen")
-    assert run.returncode == 2
-    assert run.stderr.count("\n") == 1
-    assert "unknown trajectory" in run.stderr
-    run = hexamodel("gui", "--config", str(tmp_path / "missing.toml"))
-    assert run.returncode == 2
-    assert "no such file" in run.stderr
+@pytest.fixture
+def refused(monkeypatch, capfd):
+    """``refused(*args, **env)``: the one error line of ``hexamodel ARGS``, refused before any
+    window is built, run as the command's ``main`` in this process with ``env`` set (a
+    subprocess would spend seconds starting Qt to print one line: the screenshot tests run the
+    real command)."""
+    def run(*args, **env):
+        for name, value in env.items():
+            monkeypatch.setenv(name, value)
+        return error_line(main_in_process(args, None, monkeypatch, capfd))
+    return run
 
 
-def test_without_a_display_a_screenshot_is_made_offscreen(hexamodel, tmp_path):
+def test_bad_input_gives_a_one_line_error(refused, tmp_path):
+    assert "unknown trajectory" in refused("gui", "--trajectory", "no such manoeuvre",
+                                           "--screenshot", tmp_path / "x.png")
+    assert not (tmp_path / "x.png").exists()
+    assert "no such file" in refused("gui", "--config", tmp_path / "missing.toml")
+
+
+def test_without_a_display_a_screenshot_is_made_offscreen(hexamodel, refused, tmp_path):
     path = tmp_path / "shot.png"
     run = hexamodel("gui", "--screenshot", str(path), QT_QPA_PLATFORM="", DISPLAY="",
                     WAYLAND_DISPLAY="")
     assert run.returncode == 0, run.stderr
     assert not QImage(str(path)).isNull()
-    run = hexamodel("gui", QT_QPA_PLATFORM="", DISPLAY="", WAYLAND_DISPLAY="")
-    assert run.returncode == 2
-    assert "no display" in run.stderr and run.stderr.count("\n") == 1
+    line = refused("gui", QT_QPA_PLATFORM="", DISPLAY="", WAYLAND_DISPLAY="")
+    assert "no display" in line
     # it suggests what does show a window (an X server such as Xvfb) or needs none
     # (--screenshot), not the offscreen platform, which would open a window nobody sees
-    assert "Xvfb" in run.stderr and "--screenshot" in run.stderr
-    assert "offscreen" not in run.stderr
+    assert "Xvfb" in line and "--screenshot" in line
+    assert "offscreen" not in line
 
 
-def test_the_window_is_not_opened_on_an_invisible_qt_platform(hexamodel):
-    run = hexamodel("gui", QT_QPA_PLATFORM="offscreen")
-    assert run.returncode == 2
-    assert run.stderr.count("\n") == 1 and "QT_QPA_PLATFORM=offscreen shows no window" in run.stderr
-    assert "Xvfb" in run.stderr and "--screenshot" in run.stderr
+def test_the_window_is_not_opened_on_an_invisible_qt_platform(refused):
+    line = refused("gui", QT_QPA_PLATFORM="offscreen")
+    assert "QT_QPA_PLATFORM=offscreen shows no window" in line
+    assert "Xvfb" in line and "--screenshot" in line
 
 
 def test_without_the_gui_extra_the_command_says_what_to_install(child_env):

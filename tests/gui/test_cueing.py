@@ -7,6 +7,7 @@ import sys
 
 import numpy as np
 import pytest
+from cli_support import error_line, main_in_process
 
 from hexamodel import Platform, WashoutParameters, simulate
 from hexamodel.cueing.aircraft import AircraftMotion
@@ -243,7 +244,8 @@ def test_a_jsbsim_flight_can_be_cancelled_and_a_bad_script_is_reported(window, q
     assert window.session.trajectory is before
 
 
-def test_the_command_line_opens_a_cueing_session(child_env, tmp_path):
+def test_the_command_line_opens_a_cueing_session(child_env, tmp_path, monkeypatch,
+                                                  capfd):
     path = tmp_path / "flight.csv"
     write_aircraft_motion(path, gentle_flight())
     shot = tmp_path / "shot.png"
@@ -253,18 +255,14 @@ def test_the_command_line_opens_a_cueing_session(child_env, tmp_path):
                          text=True, timeout=120)
     assert run.returncode == 0, run.stderr
     assert shot.stat().st_size > 10000
-    run = subprocess.run([sys.executable, "-m", "hexamodel", "gui", "--aircraft",
-                          str(tmp_path / "missing.csv"), "--screenshot", str(shot)],
-                         env=child_env(QT_QPA_PLATFORM="offscreen"), capture_output=True,
-                         text=True, timeout=120)
-    assert run.returncode == 2
-    assert "no such file" in run.stderr and run.stderr.count("\n") == 1
-    run = subprocess.run([sys.executable, "-m", "hexamodel", "gui", "--aircraft", str(path),
-                          "--trajectory", "hover_sequence"],
-                         env=child_env(QT_QPA_PLATFORM="offscreen"), capture_output=True,
-                         text=True, timeout=120)
-    assert run.returncode == 2
-    assert "give one of them" in run.stderr and run.stderr.count("\n") == 1
+    # refused before any window is built: the command's main in this process
+    shot.unlink()
+    run = main_in_process(["gui", "--aircraft", tmp_path / "missing.csv", "--screenshot", shot],
+                          None, monkeypatch, capfd)
+    assert "no such file" in error_line(run) and not shot.exists()
+    run = main_in_process(["gui", "--aircraft", path, "--trajectory", "hover_sequence"], None,
+                          monkeypatch, capfd)
+    assert "give one of them" in error_line(run)
 
 
 def test_results_export_of_a_flight_carries_the_aircraft_motion_commands_and_cues(window,
