@@ -165,6 +165,8 @@ class WorkspacePanel(QWidget):
         layout.addLayout(controls)
         layout.addWidget(self.plot)
         self._platform: Platform | None = None
+        #: True while the slice shown is not the current platform's (computed when shown).
+        self._stale = False
         self.jobs = JobSlot(self)
         self.slice: reports.WorkspaceSlice | None = None
         self._settle = QTimer(self)
@@ -180,13 +182,20 @@ class WorkspacePanel(QWidget):
 
     def set_platform(self, platform: Platform) -> None:
         """A new platform: recompute the coarse slice once the edits pause (so the worker
-        does not compete with the plots' update for the interpreter); the slice being
-        computed is dropped, not waited for."""
+        does not compete with the plots' update for the interpreter), if the tab is shown,
+        else when it is next shown; the slice being computed is dropped, not waited for."""
         self._settle.stop()
         self.jobs.retire()
         self.cancel.setEnabled(False)
         self._platform = platform
-        self._settle.start()
+        self._stale = True
+        if self.isVisible():
+            self._settle.start()
+
+    def showEvent(self, event) -> None:  # noqa: N802 - Qt's name
+        super().showEvent(event)
+        if self._stale and not self.jobs.running and not self._settle.isActive():
+            self._settle.start()
 
     def compute(self, points: int) -> None:
         """Start computing the slice on a ``points`` x ``points`` grid (the one running is
@@ -195,6 +204,7 @@ class WorkspacePanel(QWidget):
         platform = self._platform
         if platform is None:
             return
+        self._stale = False
         self.progress.setValue(0)
         self.cancel.setEnabled(True)
         self.info.setText(f"computing {points}×{points}…")

@@ -82,6 +82,18 @@ def child_env():
 
 #: Windows their tests have closed, destroyed before the next window is built (see window).
 _closed_windows: list = []
+#: Windows of failed tests, closed and never destroyed: the failure's traceback holds them.
+_kept_windows: list = []
+_FAILED = pytest.StashKey[bool]()
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_makereport(item, call):
+    """Marks a test whose call failed (adopt_window keeps its windows)."""
+    report = yield
+    if report.when == "call" and report.failed:
+        item.stash[_FAILED] = True
+    return report
 
 
 def _destroy_closed_windows() -> None:
@@ -123,7 +135,7 @@ def pytest_sessionfinish(session):
 
 
 @pytest.fixture
-def adopt_window():
+def adopt_window(request):
     """``adopt_window(window)`` (returns it): ``window``, built by the test, is closed after
     the test and destroyed before the next window is built (_destroy_closed_windows says why).
     Not ``qtbot.addWidget``: it destroys the window during the teardown."""
@@ -142,7 +154,7 @@ def adopt_window():
     for main in adopted:
         main.close()
     QApplication.processEvents()
-    _closed_windows.extend(adopted)
+    (_kept_windows if request.node.stash.get(_FAILED, False) else _closed_windows).extend(adopted)
     for main in adopted:
         assert not [worker for worker in main.findChildren(Worker) if worker.isRunning()]
     assert not [widget for widget in QApplication.topLevelWidgets() if widget.isVisible()]

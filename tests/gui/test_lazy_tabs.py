@@ -137,3 +137,25 @@ def test_an_in_place_table_update_fits_the_columns_as_a_fresh_layout_does(window
     expected = [w + spare // count + (1 if c < spare % count else 0)
                 for c, w in enumerate(fitted)]
     assert widths == expected
+
+
+def test_a_hidden_workspace_slice_is_computed_when_shown_for_the_edited_platform(window,
+                                                                                 qtbot):
+    from hexamodel_gui.analysis import COARSE_POINTS, SETTLE_MS
+    from hexamodel_gui.reports import workspace_slice
+
+    panel = window.workspace
+    assert not panel.isVisible()
+    qtbot.wait(SETTLE_MS + 200)  # the window's start: no slice computed for a hidden tab
+    assert not panel.pending and panel.slice is None
+    before = window.session.platform
+    window.parameters.leaf("actuator.max_length").setValue(before.actuator.max_length + 0.1)
+    qtbot.wait(SETTLE_MS + 200)  # nor after an edit
+    assert not panel.pending and panel.slice is None
+    with qtbot.waitSignal(panel.computed, timeout=20000) as blocker:
+        window.show_tab("Workspace slice")
+    shown = blocker.args[0]
+    edited = workspace_slice(window.session.platform, COARSE_POINTS, lambda *_: None)
+    old = workspace_slice(before, COARSE_POINTS, lambda *_: None)
+    assert shown.area == pytest.approx(edited.area) and edited.area != pytest.approx(old.area)
+    np.testing.assert_array_equal(shown.reachable, edited.reachable)
