@@ -137,6 +137,12 @@ def table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def _error(value: float) -> str:
+    """A normalised error as the targets print it: three decimals, or two significant digits
+    below 0.01 (where three decimals would print 0.000 > 0.000)."""
+    return f"{value:.3f}" if value >= 0.01 else f"{value:.2g}"
+
+
 def targets(rows: list[dict]) -> str:
     """The targets of docs/mpc.md on the held-out windows, met or not, with the numbers."""
     held = [r for r in rows if r["held_out"]]
@@ -153,7 +159,7 @@ def targets(rows: list[dict]) -> str:
         lines.append(f"- {cueing}: held-out total {total:.4f} against the tuned classical's "
                      f"{tuned:.4f} ({change:+.1f} %; target -15 %): "
                      f"{'met' if change <= -15 else 'NOT met'}")
-        worse = [f"{r['window']} {a} {r['axes'][a]:.3f} > {d['axes'][a]:.3f}"
+        worse = [f"{r['window']} {a} {_error(r['axes'][a])} > {_error(d['axes'][a])}"
                  for r, d in zip(mpc, of("classical, default"), strict=True) for a in AXES
                  if r["axes"][a] > d["axes"][a] + 1e-9]
         lines.append(f"  - no axis worse than the default classical's: "
