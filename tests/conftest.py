@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import os
+import shutil
+import tempfile
+
 import numpy as np
 import pytest
 from dask_support import dask_client  # noqa: F401 - a module's Dask cluster
@@ -11,6 +15,23 @@ from shared_builds import build_once
 from standalone_support import standalone_fmus  # noqa: F401 - the standalone C FMUs, built once
 
 from hexamodel import Platform
+
+
+def pytest_configure(config):
+    """With ``PYTHONDONTWRITEBYTECODE`` set (some sandboxes and CI images set it), every
+    process the suite starts (the xdist workers, each ``python -m hexamodel``, each Dask
+    worker) would compile this checkout's modules from source again, about 0.1 s of CPU each.
+    The run's processes share one bytecode cache instead, in a folder of their own
+    (``PYTHONPYCACHEPREFIX``) removed at the end, so nothing is written into the checkout
+    or site-packages. Without the variable, Python's own ``__pycache__`` folders serve."""
+    if hasattr(config, "workerinput") or not os.environ.get("PYTHONDONTWRITEBYTECODE"):
+        return
+    if os.environ.get("PYTHONPYCACHEPREFIX"):
+        return
+    folder = tempfile.mkdtemp(prefix="hexamodel-tests-pycache-")
+    config.add_cleanup(lambda: shutil.rmtree(folder, ignore_errors=True))
+    os.environ["PYTHONPYCACHEPREFIX"] = folder
+    del os.environ["PYTHONDONTWRITEBYTECODE"]
 
 
 def pytest_collection_modifyitems(config, items):
