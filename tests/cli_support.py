@@ -7,11 +7,12 @@ A hidden package fails to import for real in that process and in every process i
 interpreter without the package would.
 
 :func:`hexamodel_forked` runs many such commands from one interpreter: it imports
-``hexamodel.cli`` once (what ``python -m hexamodel`` imports before it parses the command
-line), then forks a child per command, which hides the command's packages as the
-``sitecustomize`` does and runs ``main``. A child first checks that no hidden package was
-imported before it was hidden (by ``hexamodel.cli``'s own imports), so a command cannot pass
-on a package a fresh interpreter would not have had.
+``hexamodel.cli`` and every command's module once (what ``python -m hexamodel --help``
+imports, a superset of what a command line naming its command imports), then forks a child
+per command, which hides the command's packages as the ``sitecustomize`` does and runs
+``main``. A child first checks that no hidden package was imported before it was hidden (by
+``hexamodel.cli``'s own imports), so a command cannot pass on a package a fresh interpreter
+would not have had.
 """
 
 from __future__ import annotations
@@ -85,6 +86,8 @@ import sys
 import traceback
 
 import hexamodel.cli
+
+hexamodel.cli.build_parser()  # every command's module, as --help imports them
 
 for case in json.loads(sys.stdin.read()):
     pid = os.fork()

@@ -4,68 +4,68 @@ Poses are ``[x, y, z, roll, pitch, yaw]`` in the base frame (Z up, X forward, Y 
 radians; ZYX Euler angles), arrays of shape ``(..., 6)``; see the docs' Conventions page.
 """
 
-from hexamodel.analysis.envelope import Envelope, motion_envelope
-from hexamodel.analysis.simulation import SimulationResult, simulate
-from hexamodel.analysis.summary import SimulationSummary
-from hexamodel.analysis.workspace import (
-    Workspace,
-    constant_orientation_workspace,
-    orientation_workspace,
-)
-from hexamodel.cueing.aircraft import AircraftMotion, body_to_platform
-from hexamodel.cueing.pipeline import CueingResult, MotionCueing
-from hexamodel.cueing.washout import WashoutFilter, WashoutOutput
-from hexamodel.errors import ConvergenceError
-from hexamodel.io.trajectory_files import load_trajectory, read_trajectory, write_trajectory
-from hexamodel.kinematics.forward import ForwardKinematicsResult
-from hexamodel.model.drive import Drive
-from hexamodel.model.geometry import JointGeometry, SeedGeometry
-from hexamodel.model.parts import Actuator, JointLimits, Legs, Payload
-from hexamodel.model.platform import PARAMETERS, Platform
-from hexamodel.model.washout_parameters import WashoutParameters
-from hexamodel.trajectories.manoeuvres import (
-    DEFAULT_MANOEUVRE,
-    MANOEUVRES,
-    list_manoeuvres,
-    manoeuvre,
-)
-from hexamodel.trajectories.trajectory import Trajectory
+import importlib
 
-__all__ = [
-    "DEFAULT_MANOEUVRE",
-    "MANOEUVRES",
-    "PARAMETERS",
-    "Actuator",
-    "AircraftMotion",
-    "ConvergenceError",
-    "CueingResult",
-    "Drive",
-    "Envelope",
-    "ForwardKinematicsResult",
-    "JointGeometry",
-    "JointLimits",
-    "Legs",
-    "MotionCueing",
-    "Payload",
-    "Platform",
-    "SeedGeometry",
-    "SimulationResult",
-    "SimulationSummary",
-    "Trajectory",
-    "WashoutFilter",
-    "WashoutOutput",
-    "WashoutParameters",
-    "Workspace",
-    "body_to_platform",
-    "constant_orientation_workspace",
-    "list_manoeuvres",
-    "load_trajectory",
-    "manoeuvre",
-    "motion_envelope",
-    "orientation_workspace",
-    "read_trajectory",
-    "simulate",
-    "write_trajectory",
-]
+#: Each public name and the module that defines it. A name is imported when first used (PEP
+#: 562's module ``__getattr__``), so ``import hexamodel`` imports nothing (numpy included)
+#: until then, and a program (the command line, an FMU's slave, a Dask worker) imports the
+#: parts it uses.
+_ORIGINS = {
+    "DEFAULT_MANOEUVRE": ".trajectories.manoeuvres",
+    "MANOEUVRES": ".trajectories.manoeuvres",
+    "PARAMETERS": ".model.platform",
+    "Actuator": ".model.parts",
+    "AircraftMotion": ".cueing.aircraft",
+    "ConvergenceError": ".errors",
+    "CueingResult": ".cueing.pipeline",
+    "Drive": ".model.drive",
+    "Envelope": ".analysis.envelope",
+    "ForwardKinematicsResult": ".kinematics.forward",
+    "JointGeometry": ".model.geometry",
+    "JointLimits": ".model.parts",
+    "Legs": ".model.parts",
+    "MotionCueing": ".cueing.pipeline",
+    "Payload": ".model.parts",
+    "Platform": ".model.platform",
+    "SeedGeometry": ".model.geometry",
+    "SimulationResult": ".analysis.simulation",
+    "SimulationSummary": ".analysis.summary",
+    "Trajectory": ".trajectories.trajectory",
+    "WashoutFilter": ".cueing.washout",
+    "WashoutOutput": ".cueing.washout",
+    "WashoutParameters": ".model.washout_parameters",
+    "Workspace": ".analysis.workspace",
+    "body_to_platform": ".cueing.aircraft",
+    "constant_orientation_workspace": ".analysis.workspace",
+    "list_manoeuvres": ".trajectories.manoeuvres",
+    "load_trajectory": ".io.trajectory_files",
+    "manoeuvre": ".trajectories.manoeuvres",
+    "motion_envelope": ".analysis.envelope",
+    "orientation_workspace": ".analysis.workspace",
+    "read_trajectory": ".io.trajectory_files",
+    "simulate": ".analysis.simulation",
+    "write_trajectory": ".io.trajectory_files",
+}
+#: The sub-packages an attribute imports (``hexamodel.analysis`` after ``import hexamodel``).
+_SUBPACKAGES = frozenset({"analysis", "cli", "constants", "cueing", "dynamics", "errors", "fmi",
+                          "io", "kinematics", "model", "plotting", "step", "trajectories"})
+
+__all__ = list(_ORIGINS)
+
+
+def __getattr__(name: str) -> object:
+    if name in _ORIGINS:
+        value = getattr(importlib.import_module(_ORIGINS[name], __name__), name)
+    elif name in _SUBPACKAGES:
+        value = importlib.import_module(f".{name}", __name__)
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value  # looked up once
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})
+
 
 __version__ = "0.1.0"

@@ -18,9 +18,13 @@ from hexamodel.errors import ConvergenceError, FmuStepError
 #: Sub-command modules, in the order ``--help`` lists them.
 COMMAND_MODULES = ("demo", "info", "simulate", "cue", "omct", "envelope", "workspace",
                    "manoeuvres", "design", "tune", "build_fmu", "gui")
+#: Each command's name and its module.
+COMMANDS = {module.replace("_", "-"): module for module in COMMAND_MODULES}
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The command line's parser: with every command, or with ``command``'s alone (the
+    parser of a command line naming it, which then imports no other command's module)."""
     parser = argparse.ArgumentParser(
         prog="hexamodel",
         description="Kinematics, dynamics and co-simulation of Stewart-Gough motion platforms. "
@@ -29,17 +33,16 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"hexamodel {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name in COMMAND_MODULES:
+    for name in (COMMANDS[command],) if command in COMMANDS else COMMAND_MODULES:
         importlib.import_module(f"hexamodel.cli.{name}").add_parser(subparsers)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
     argv = sys.argv[1:] if argv is None else list(argv)
     if not argv or (argv[0].startswith("-") and argv[0] not in ("-h", "--help", "--version")):
         argv = ["info", *argv]  # no command: 'info', with its options (hexamodel --config X)
-    args = parser.parse_args(argv)
+    args = build_parser(argv[0]).parse_args(argv)
     try:
         return int(args.run(args) or 0)
     except (ValueError, OSError, ConvergenceError, FmuStepError) as error:

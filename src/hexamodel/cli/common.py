@@ -18,9 +18,10 @@ import shutil
 import sys
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from hexamodel.model.platform import Platform
+if TYPE_CHECKING:
+    from hexamodel.model.platform import Platform
 
 #: The packages of each optional extra, as imported (``[project.optional-dependencies]`` of
 #: pyproject.toml names their distributions; a test keeps the two in step).
@@ -92,6 +93,8 @@ def add_config_argument(parser: argparse.ArgumentParser) -> None:
 
 def load_config(args: argparse.Namespace) -> Platform:
     """The platform named by ``--config``, or the default one."""
+    from hexamodel.model.platform import Platform
+
     if getattr(args, "config", None) is None:
         return Platform.default()
     if not args.config.is_file():
