@@ -113,7 +113,11 @@ def test_the_installed_package_is_not_the_checkout(installed, tmp_path):
     assert fmu_sources == package.parent / "fmu_src"  # the FMUs' sources: the package's own
 
 
-def test_build_fmu_from_the_installed_package(installed, tmp_path):
+def test_build_fmu_and_the_demo_from_the_installed_package(installed, tmp_path):
+    """``hexamodel build-fmu`` builds the FMUs from the installed package's sources, and
+    ``hexamodel demo`` runs the standalone C FMU it built (in the demo's folder and newer
+    than the package: not built twice; the demo's build when one is missing or stale is
+    tests/test_demo.py's, from the same builder)."""
     require_compiler()
     # linux64 only: a win64 build compiles the same package sources with mingw (tested from
     # the checkout, tests/test_standalone_hosts.py), about 8 CPU-s more here; the pythonfmu
@@ -133,14 +137,14 @@ def test_build_fmu_from_the_installed_package(installed, tmp_path):
         assert {"sources/hexa_model.c", "sources/hexa_fmu.c", f"sources/{own}"} <= set(
             sources), name
 
-
-def test_demo_from_the_installed_package(installed, tmp_path):
-    completed = run(installed, tmp_path, "demo", "--output", "demo")
+    built = (tmp_path / "fmus" / "HexaPlatformC.fmu").stat().st_mtime_ns
+    completed = run(installed, tmp_path, "demo", "--output", "fmus")
     assert completed.returncode == 0, completed.stderr
     assert "peak" in completed.stdout.lower()
     assert "HexaPlatformC.fmu (the standalone C FMU" in completed.stdout
-    for name in ("HexaPlatformC.fmu", "demo_results.csv", "demo_plot.png"):
-        assert (tmp_path / "demo" / name).is_file(), name
+    assert (tmp_path / "fmus" / "HexaPlatformC.fmu").stat().st_mtime_ns == built
+    for name in ("demo_results.csv", "demo_plot.png"):
+        assert (tmp_path / "fmus" / name).is_file(), name
 
 
 def test_the_installed_gui_carries_its_tuned_washout(installed, tmp_path):
