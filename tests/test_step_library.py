@@ -725,30 +725,54 @@ def test_instances_are_independent(library, flight):
 DRIVER = ROOT / "tests" / "fmu_scripts" / "step_flight_driver.c"
 
 
+#: The flags of the valgrind build (tests/fmu_scripts/step_flight_driver.c): the strict C99
+#: compile of the warnings check, with debug information and the library's exact arithmetic.
+VALGRIND_FLAGS = ("-O2", "-g", "-std=c99", *WARNINGS, "-fno-fast-math", "-ffp-contract=off")
+
+
+def compile_each(folder, flags) -> dict[str, subprocess.CompletedProcess]:
+    """Each source of the step library compiled alone into ``folder`` with ``flags``."""
+    compiler = require_compiler()
+    return {source.name: subprocess.run(
+        [*compiler, *flags, f"-I{native.SOURCE_DIR}", "-c", str(source), "-o",
+         str(folder / (source.stem + ".o"))], capture_output=True, text=True, check=False)
+        for source in native.sources()}
+
+
+@pytest.fixture(scope="module")
+def c99_objects(tmp_path_factory):
+    """The step library's objects in strict C99 with the warnings as errors and the valgrind
+    build's flags, compiled once for both tests that need them; with each compile's result."""
+    folder = tmp_path_factory.mktemp("c99-objects")
+    return folder, compile_each(folder, VALGRIND_FLAGS)
+
+
 @pytest.mark.parametrize("standard", ["c99", "gnu17"])
-def test_the_library_compiles_without_a_warning(tmp_path, standard):
+def test_the_library_compiles_without_a_warning(tmp_path, standard, request):
     """Every file, in strict C99 and in GNU mode (FMPy's source build): no name clashes with
     the C library (glibc declares finite(), for one, in GNU mode), no warning."""
-    compiler = require_compiler()
-    for source in native.sources():
-        done = subprocess.run([*compiler, f"-std={standard}", *WARNINGS, "-O2",
-                               f"-I{native.SOURCE_DIR}", "-c", str(source), "-o",
-                               str(tmp_path / (source.stem + ".o"))],
-                              capture_output=True, text=True, check=False)
-        assert done.returncode == 0, f"{source.name}: {done.stderr}"
+    if standard == "c99":
+        _, done = request.getfixturevalue("c99_objects")
+    else:
+        done = compile_each(tmp_path, (f"-std={standard}", *WARNINGS, "-O2"))
+    assert set(done) == {source.name for source in native.sources()}
+    for name, result in done.items():
+        assert result.returncode == 0, f"{name}: {result.stderr}"
 
 
-def test_a_flight_under_valgrind(tmp_path, flight):
+def test_a_flight_under_valgrind(tmp_path, flight, c99_objects):
     compiler = require_compiler()
     if shutil.which("valgrind") is None:
         skip_or_fail("valgrind is not installed")
     times, force, rate, _ = flight
     data = tmp_path / "flight.bin"
     np.hstack([force, rate])[:3000].astype("<f8").tofile(data)
+    objects, done = c99_objects
+    assert all(result.returncode == 0 for result in done.values())
     program = tmp_path / "flight_driver"
-    subprocess.run([*compiler, "-O2", "-g", "-std=c99", *WARNINGS, "-fno-fast-math",
-                    "-ffp-contract=off", f"-I{native.SOURCE_DIR}", "-o", str(program),
-                    str(DRIVER), *map(str, native.sources()), "-lm"], check=True)
+    subprocess.run([*compiler, *VALGRIND_FLAGS, f"-I{native.SOURCE_DIR}", "-o", str(program),
+                    str(DRIVER), *(str(objects / (source.stem + ".o"))
+                                   for source in native.sources()), "-lm"], check=True)
     done = subprocess.run(["valgrind", "--tool=memcheck", "--error-exitcode=3",
                            "--leak-check=full", "--track-origins=yes", str(program), str(data)],
                           capture_output=True, text=True, timeout=900, check=False)
