@@ -82,6 +82,10 @@ def test_pythonfmu_reads_freed_memory_at_exit(built_fmu, tmp_path):
 
     description = read_model_description(str(built_fmu))
     refs = {v.name: v.valueReference for v in description.modelVariables}
+    # The slave's modules compiled to bytecode first, outside valgrind, where the embedded
+    # interpreter finds them (the bug is in pythonfmu's exit, not in compiling Python)
+    subprocess.run([sys.executable, "-m", "compileall", "-q", str(unpacked / "resources")],
+                   check=True)
     completed = subprocess.run(
         ["valgrind", "--error-exitcode=99", "--num-callers=12",
          "--undef-value-errors=no", str(host),  # only addressing errors matter here: -17% CPU
