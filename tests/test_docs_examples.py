@@ -9,6 +9,8 @@ how it runs; the markers are documented in docs/development.md:
 
 - ``<!-- example: not run: REASON -->``: the block is not run (an install, a window, an output
   listing); the reason is required.
+  The reason ``the same commands as the first block of PAGE, which runs them`` is checked:
+  each of the block's lines is one of that block's.
 - ``<!-- example: smaller: OLD => NEW -->`` (one or more): the block runs with ``OLD``
   replaced by ``NEW``, a smaller run of the same code; each ``OLD`` must be in the block.
 - ``<!-- example files: NAME ... -->`` (anywhere on the page): before its first block, the
@@ -333,3 +335,25 @@ def test_every_page_has_examples_or_none_to_run():
         text = page.read_text(encoding="utf-8")
         opening = len(re.findall(r"^[ \t]*```(?:python|bash|sh|shell)\b", text, re.MULTILINE))
         assert len(collect(page)[0]) == opening, page
+
+
+#: The reason of a block not run because another page runs the same commands.
+SAME_AS = re.compile(r"the same commands as the first block of (?P<page>\S+), which runs them")
+
+
+def test_a_block_not_run_as_another_page_s_runs_the_same_commands():
+    """A block left out as the same commands as another page's is that: each of its lines is
+    one of the other block's as run (an edit of either page that makes them differ fails)."""
+    found = 0
+    for page in PAGES:
+        for example in collect(page)[0]:
+            match = SAME_AS.fullmatch(example.reason)
+            if match is None:
+                continue
+            first = collect(ROOT / match.group("page"))[0][0]
+            assert first.run, first.where
+            lines = {line.strip() for line in first.runnable_code().splitlines()}
+            for line in filter(str.strip, example.code.splitlines()):
+                assert line.strip() in lines, (example.where, line)
+            found += 1
+    assert found >= 1
