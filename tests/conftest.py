@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import os
-import shutil
-import tempfile
 
 import numpy as np
 import pytest
@@ -21,17 +19,12 @@ def pytest_configure(config):
     """With ``PYTHONDONTWRITEBYTECODE`` set (some sandboxes and CI images set it), every
     process the suite starts (the xdist workers, each ``python -m hexamodel``, each Dask
     worker) would compile this checkout's modules from source again, about 0.1 s of CPU each.
-    The run's processes share one bytecode cache instead, in a folder of their own
-    (``PYTHONPYCACHEPREFIX``) removed at the end, so nothing is written into the checkout
-    or site-packages. Without the variable, Python's own ``__pycache__`` folders serve."""
-    if hasattr(config, "workerinput") or not os.environ.get("PYTHONDONTWRITEBYTECODE"):
-        return
-    if os.environ.get("PYTHONPYCACHEPREFIX"):
-        return
-    folder = tempfile.mkdtemp(prefix="hexamodel-tests-pycache-")
-    config.add_cleanup(lambda: shutil.rmtree(folder, ignore_errors=True))
-    os.environ["PYTHONPYCACHEPREFIX"] = folder
-    del os.environ["PYTHONDONTWRITEBYTECODE"]
+    The processes the run starts write and reuse bytecode as Python does by default instead
+    (``__pycache__`` folders beside the sources, ignored by git and by the FMU and wheel
+    builds). A ``PYTHONPYCACHEPREFIX`` folder would not do: bytecode is then read from that
+    folder alone, so every installed package would be compiled again into it."""
+    if not hasattr(config, "workerinput"):
+        os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
 
 
 def pytest_collection_modifyitems(config, items):
