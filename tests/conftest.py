@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 from dask_support import dask_client  # noqa: F401 - a module's Dask cluster
@@ -11,6 +13,18 @@ from shared_builds import build_once
 from standalone_support import standalone_fmus  # noqa: F401 - the standalone C FMUs, built once
 
 from hexamodel import Platform
+
+
+def pytest_configure(config):
+    """With ``PYTHONDONTWRITEBYTECODE`` set (some sandboxes and CI images set it), every
+    process the suite starts (the xdist workers, each ``python -m hexamodel``, each Dask
+    worker) would compile this checkout's modules from source again, about 0.1 s of CPU each.
+    The processes the run starts write and reuse bytecode as Python does by default instead
+    (``__pycache__`` folders beside the sources, ignored by git and by the FMU and wheel
+    builds). A ``PYTHONPYCACHEPREFIX`` folder would not do: bytecode is then read from that
+    folder alone, so every installed package would be compiled again into it."""
+    if not hasattr(config, "workerinput"):
+        os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
 
 
 def pytest_collection_modifyitems(config, items):
