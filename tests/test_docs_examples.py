@@ -262,25 +262,31 @@ SCHEDULER = "SCHEDULER"
 def test_the_examples_of_the_page_run(page, tmp_path):
     examples, files = collect(page)
     prepare(tmp_path, files)
-    env = example_env(tmp_path)
-    with contextlib.ExitStack() as stack:
-        if any(SCHEDULER in example.runnable_code() for example in examples if example.run):
-            from hexamodel.analysis.cluster import open_client
-
-            env[SCHEDULER] = stack.enter_context(open_client(workers=1)).scheduler.address
-        run_page(examples, tmp_path, env)
+    run_page(examples, tmp_path, example_env(tmp_path))
 
 
 def run_page(examples: list[Example], folder: Path, env: dict[str, str]) -> None:
-    """Run a page's runnable blocks in order in ``folder``; the first that fails fails."""
-    for number, example in enumerate(examples):
-        if not example.run:
-            continue
-        done = run_example(example, folder, env, number)
-        assert done.returncode == 0, (
-            f"{example.where}: the example failed (exit {done.returncode})\n"
-            f"--- code ---\n{example.runnable_code()}\n--- stdout ---\n{done.stdout[-3000:]}\n"
-            f"--- stderr ---\n{done.stderr[-3000:]}")
+    """Run a page's runnable blocks in order in ``folder``; the first that fails fails. The
+    blocks that name ``$SCHEDULER`` share a local cluster of one worker, started before the
+    first of them and closed after the last (an idle cluster costs CPU)."""
+    users = [number for number, example in enumerate(examples)
+             if example.run and SCHEDULER in example.runnable_code()]
+    with contextlib.ExitStack() as cluster:
+        for number, example in enumerate(examples):
+            if not example.run:
+                continue
+            if users and number == users[0]:
+                from hexamodel.analysis.cluster import open_client
+
+                client = cluster.enter_context(open_client(workers=1))
+                env = dict(env, **{SCHEDULER: client.scheduler.address})
+            done = run_example(example, folder, env, number)
+            assert done.returncode == 0, (
+                f"{example.where}: the example failed (exit {done.returncode})\n"
+                f"--- code ---\n{example.runnable_code()}\n--- stdout ---\n"
+                f"{done.stdout[-3000:]}\n--- stderr ---\n{done.stderr[-3000:]}")
+            if users and number == users[-1]:
+                cluster.close()
 
 
 # -- the collector itself --------------------------------------------------------------------
