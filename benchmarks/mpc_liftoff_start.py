@@ -12,6 +12,12 @@ variants: :data:`mpc_flights.HELD_OUT`) with the default and the tuned classical
   perceptions start where a pilot sitting in a cab at rest starts; scored over 0-60 s;
 - **scored from 10 s**: perceived as scored, the first 10 s left out of the score.
 
+A second table (``--docs`` writes it between ``<!-- begin: mpc_liftoff_pitch -->`` and
+``<!-- end: mpc_liftoff_pitch -->``) splits each cueing's pitch-rate error, as scored, over
+spans of the window: each span's share of the error's mean square (the squares of the
+normalised error summed over the span, divided by the window's samples: the shares add up to
+``q`` squared), and the command's largest pitch rate in the span.
+
 JSBSim's first sample of the flight is its initial condition settling: a vertical specific
 force 0.64 m/s² short of 1 g that is gone within 0.2 s. Perceived from its steady state, it
 makes the aircraft's perceived ``f_z`` fall from +0.6 to -0.6 m/s² in 2 s and return over
@@ -40,8 +46,11 @@ from hexamodel import Platform  # noqa: E402
 from hexamodel.cueing.perception import PerceptionParameters, perceive, score_cues  # noqa: E402
 
 BLOCK = "mpc_liftoff_start"
+PITCH_BLOCK = "mpc_liftoff_pitch"
 #: Seconds left out of the score by the third judging.
 SKIPPED = 10.0
+#: The spans of the window [s] the pitch-rate error is split over.
+SPANS = ((0.0, 1.0), (1.0, 20.0), (20.0, 30.0), (30.0, 60.0))
 
 
 def perceived(force: np.ndarray, rate: np.ndarray, step: float, gravity: float,
@@ -62,14 +71,20 @@ def judged(aircraft, cue, step: float) -> tuple[float, float, float, float]:
             score.axes["f_z"].correlation)
 
 
-def rows(tuned: Path, cache: Path) -> list[str]:
+def cueings(tuned: Path, cache: Path):
+    """The platform, the lift-off's motion and ``(name, result)`` of both washouts, the MPC's
+    defaults and its preview."""
     platform = Platform.default()
     _, variant, start, length = HELD_OUT[-1]
     motion = window(variant, start, length, cache).motion
+    return platform, motion, [(name, cued(name, platform, motion, str(tuned)))
+                              for name in CUEINGS[:4]]
+
+
+def rows(platform, motion, results) -> list[str]:
     skip = int(round(SKIPPED / motion.step))
     lines = []
-    for name in CUEINGS[:4]:   # both washouts, the MPC's defaults and its preview
-        result = cued(name, platform, motion, str(tuned))
+    for name, result in results:
         cells = []
         for from_rest, first in ((False, 0), (True, 0), (False, skip)):
             aircraft = perceived(motion.specific_force, motion.angular_rate, motion.step,
@@ -82,14 +97,41 @@ def rows(tuned: Path, cache: Path) -> list[str]:
     return lines
 
 
-def table(tuned: Path, cache: Path) -> str:
+def table(platform, motion, results) -> str:
     judgings = ("as scored", "perceived from rest", f"scored from {SKIPPED:g} s")
     head = " | ".join(f"{j}: total | f_z | q | corr f_z" for j in judgings)
     return "\n".join(
-        [f"| cueing | {head} |", "|---|" + "---:|" * 12, *rows(tuned, cache),
+        [f"| cueing | {head} |", "|---|" + "---:|" * 12, *rows(platform, motion, results),
          "",
          "The lift-off, 0-60 s of the AH-1S flight test; per-axis normalised errors "
          "(lower is better) and the perceived-`f_z` correlation (higher is better)."])
+
+
+def pitch_table(platform, motion, results) -> str:
+    """Each cueing's pitch-rate error, as scored, split over :data:`SPANS`."""
+    perception = PerceptionParameters()
+    aircraft = perceived(motion.specific_force, motion.angular_rate, motion.step,
+                         platform.gravity, False)
+    time = motion.time - motion.time[0]
+    spans = [(time >= low) & (time < high) for low, high in SPANS]
+    spans[-1] |= time >= SPANS[-1][1]   # the window's last sample
+    lines = []
+    for name, result in results:
+        cue = perceived(result.cue_specific_force, result.cue_angular_rate, motion.step,
+                        platform.gravity, False)
+        score = score_cues(aircraft, cue, motion.step, perception)
+        scale = score.axes["q"].rms / score.normalised["q"]  # max(RMS(a), threshold)
+        error = (cue.angular_rate[:, 1] - aircraft.angular_rate[:, 1]) / scale
+        pitch_rate = np.degrees(np.abs(result.velocity[:, 4]))
+        cells = [f"{np.sum(error[span] ** 2) / len(time):.4f} | {np.max(pitch_rate[span]):.2f}"
+                 for span in spans]
+        lines.append(f"| {name} | {score.normalised['q']:.3f} | " + " | ".join(cells) + " |")
+    head = " | ".join(f"{low:g}-{high:g} s: share | rate" for low, high in SPANS)
+    return "\n".join(
+        [f"| cueing | q | {head} |", "|---|---:|" + "---:|" * 2 * len(SPANS), *lines, "",
+         "The lift-off as scored: the pitch rate's normalised error `q`, each span's share "
+         "of its mean square (the shares add up to `q` squared) and the command's largest "
+         "pitch rate there [°/s]."])
 
 
 def main() -> None:
@@ -101,12 +143,15 @@ def main() -> None:
     args = parser.parse_args()
     if args.docs is not None:
         check_block(args.docs, BLOCK)
+        check_block(args.docs, PITCH_BLOCK)
     tuned = tune(args.tuned)
     with tempfile.TemporaryDirectory() as scratch:
-        text = table(tuned, args.cache or Path(scratch))
-    print(text)
+        cued_ = cueings(tuned, args.cache or Path(scratch))
+    text, pitch = table(*cued_), pitch_table(*cued_)
+    print(text + "\n\n" + pitch)
     if args.docs is not None:
         replace_block(args.docs, BLOCK, text)
+        replace_block(args.docs, PITCH_BLOCK, pitch)
 
 
 if __name__ == "__main__":
