@@ -17,14 +17,19 @@ def result_with(platform, lengths, velocities, forces):
                                       np.zeros_like(lengths), forces, np.ones(len(lengths)))
 
 
-def test_a_leg_at_one_limit_uses_all_of_it_and_the_largest_usage_counts():
-    platform = Platform.default()
+def legs_at_rest(platform, samples):
+    """The actuator, its mid-stroke length and half stroke [m], and ``samples`` samples of
+    legs at mid-stroke, still and unloaded: lengths, velocities, forces, (samples, 6) each."""
     actuator = platform.actuator
     middle = 0.5 * (actuator.min_length + actuator.max_length)
     half = 0.5 * (actuator.max_length - actuator.min_length)
-    lengths = np.full((5, 6), middle)
-    velocities = np.zeros((5, 6))
-    forces = np.zeros((5, 6))
+    return (actuator, middle, half, np.full((samples, 6), middle), np.zeros((samples, 6)),
+            np.zeros((samples, 6)))
+
+
+def test_a_leg_at_one_limit_uses_all_of_it_and_the_largest_usage_counts():
+    platform = Platform.default()
+    actuator, middle, half, lengths, velocities, forces = legs_at_rest(platform, 5)
     velocities[0, 0] = actuator.max_velocity          # leg 1 at its speed limit
     velocities[0, 1] = -actuator.max_velocity         # leg 2 too, retracting
     lengths[1, 2] = actuator.max_length               # leg 3 at the end of its stroke
@@ -66,12 +71,7 @@ def test_each_limits_peak_is_its_own_largest_usage_over_legs_and_samples():
     """peak_usage: per limit, the largest usage anywhere; the three peaks come from different
     legs and samples, so a peak taken over the wrong quantity or one sample fails."""
     platform = Platform.default()
-    actuator = platform.actuator
-    middle = 0.5 * (actuator.min_length + actuator.max_length)
-    half = 0.5 * (actuator.max_length - actuator.min_length)
-    lengths = np.full((4, 6), middle)
-    velocities = np.zeros((4, 6))
-    forces = np.zeros((4, 6))
+    actuator, middle, half, lengths, velocities, forces = legs_at_rest(platform, 4)
     lengths[0, 5] = middle - 0.9 * half               # 0.9 of the stroke, retracted
     lengths[2, 1] = middle + 0.4 * half
     velocities[1, 3] = -0.3 * actuator.max_velocity   # 0.3 of the speed
