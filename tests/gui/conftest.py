@@ -117,8 +117,8 @@ def _destroy_closed_windows() -> None:
         main = _closed_windows.pop()
         for worker in main.findChildren(Worker):  # a QThread destroyed running aborts
             worker.wait()
-        # the trees' root items: made by C++ and not QObjects, Qt does not tell PySide when
-        # they go, so their wrappers are the ones a held window leaves stale
+        # the trees' invisible root items (pyqtgraph's tree returns its own Python object,
+        # which holds the wrapper of the C++ item): what a held window leaves stale
         roots += [weakref.ref(tree.invisibleRootItem()) for tree in main.findChildren(QTreeWidget)]
         main.deleteLater()
         QApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
