@@ -252,12 +252,12 @@ def simulate(lib, platform, pose, rate, acceleration, scale: float,
              outs: list[np.ndarray], limits: np.ndarray | None = None,
              flags: list[np.ndarray] | None = None) -> None:
     """Into ``outs`` (C-contiguous, T rows each): lengths, speeds, accelerations, forces
-    (T, 6), condition (T,), joint angles and cosines (T, 6) of a trajectory's (T, 6) poses
-    and derivatives; with ``limits`` (7 floats: min and max length, max speed, max force, max
-    condition, the joints' cosine limits), the limit rule into ``flags`` (bool, C-contiguous:
-    stroke, speed, force, joint (T, 6), singular (T,)), as
-    :func:`hexamodel.step.contract.within_limits`; :class:`Refused` as inverse_dynamics and
-    condition."""
+    (T, 6), condition (T,), joint angles and cosines (T, 6; the cosines may be None: not
+    written) of a trajectory's (T, 6) poses and derivatives; with ``limits`` (7 floats: min
+    and max length, max speed, max force, max condition, the joints' cosine limits), the
+    limit rule into ``flags`` (bool, C-contiguous: stroke, speed, force, joint (T, 6),
+    singular (T,)), as :func:`hexamodel.step.contract.within_limits`; :class:`Refused` as
+    inverse_dynamics and condition."""
     _, (pose, rate, acceleration) = _flat(pose, rate, acceleration)
     checks = [None] * 5 if limits is None else flags
     if lib.hexa_batch_simulate(platform_constants(platform).ctypes.data, pose.shape[0],

@@ -158,14 +158,16 @@ class SimulationResult:
                                joint_cosines=(joint_angles.base_cosine,
                                               joint_angles.platform_cosine))
         return cls._of(platform, trajectory, lengths, velocities, accelerations, forces,
-                       condition, singularity_threshold, joint_angles, within)
+                       condition, singularity_threshold, joint_angles.base,
+                       joint_angles.platform, within)
 
     @classmethod
     def _of(cls, platform: Platform, trajectory: Trajectory, lengths: np.ndarray,
             velocities: np.ndarray, accelerations: np.ndarray, forces: np.ndarray,
-            condition: np.ndarray, singularity_threshold: float, joint_angles: JointAngles,
-            within: dict[str, np.ndarray]) -> SimulationResult:
-        """A result from leg quantities and their limit checks (``within_limits``'s dict)."""
+            condition: np.ndarray, singularity_threshold: float, base_angles: np.ndarray,
+            platform_angles: np.ndarray, within: dict[str, np.ndarray]) -> SimulationResult:
+        """A result from leg quantities, the joint angles (T, 6) and their limit checks
+        (``within_limits``'s dict)."""
         return cls(
             trajectory=trajectory,
             lengths=lengths,
@@ -179,8 +181,8 @@ class SimulationResult:
             singular=within["singular"],
             platform=platform,
             singularity_threshold=float(singularity_threshold),
-            base_joint_angles=joint_angles.base,
-            platform_joint_angles=joint_angles.platform,
+            base_joint_angles=base_angles,
+            platform_joint_angles=platform_angles,
             within_joint=within["joint"],
         )
 
@@ -235,12 +237,7 @@ def simulate(
     """
     lib = _batch.library(compiled)
     count = len(trajectory)
-    outs = [np.empty((count, 6)) for _ in range(4)] + [np.empty(count)] + [
-        np.empty((count, 6)) for _ in range(4)]
-    # The limit rule's parts, checked in the same C pass (as within_limits, which the numpy
-    # path and a refused block run): stroke, speed, force, joint (T, 6) and singular (T,).
-    flags = [np.empty((count, 6), dtype=bool) for _ in range(4)] + [np.empty(count,
-                                                                             dtype=bool)]
+    outs, flags = _outputs(count)
     limits = np.array([*limit_values(platform, singularity_threshold),
                        *platform.joint_limits.cosine_limits()])
 
@@ -251,19 +248,21 @@ def simulate(
             if lib is None:
                 raise _batch.Refused
             _batch.simulate(lib, platform, pose, velocity, acceleration,
-                            platform.geometry.platform_scale, [out[block] for out in outs],
-                            limits, [flag[block] for flag in flags])
+                            platform.geometry.platform_scale,
+                            [out[block] for out in outs] + [None, None], limits,
+                            [flag[block] for flag in flags])
         except _batch.Refused:   # numpy, or a sample numpy treats its own way (singular)
             for begin in range(0, len(pose), BLOCK):
                 part = slice(begin, begin + BLOCK)
                 rows = slice(block.start + begin, block.start + min(begin + BLOCK, len(pose)))
-                for out, values in zip(outs, _simulated_block(
-                        platform, pose[part], velocity[part], acceleration[part]), strict=True):
-                    out[rows] = values
-                lengths, velocities, _, forces, condition, _, _, base, top = (
-                    out[rows] for out in outs)
+                *values, base_cosine, top_cosine = _simulated_block(
+                    platform, pose[part], velocity[part], acceleration[part])
+                for out, value in zip(outs, values, strict=True):
+                    out[rows] = value
+                lengths, velocities, _, forces, condition, _, _ = (out[rows] for out in outs)
                 within = within_limits(platform, lengths, velocities, forces, condition,
-                                       singularity_threshold, joint_cosines=(base, top))
+                                       singularity_threshold,
+                                       joint_cosines=(base_cosine, top_cosine))
                 for flag, name in zip(flags, _FLAGS, strict=True):
                     flag[rows] = within[name]
         return len(pose)
@@ -281,10 +280,32 @@ def simulate(
     finally:
         if pool is not None:
             pool.shutdown()
-    lengths, velocities, accelerations, forces, condition, *angles = outs
+    lengths, velocities, accelerations, forces, condition, base, top = outs
     return SimulationResult._of(platform, trajectory, lengths, velocities, accelerations,
-                                forces, condition, float(singularity_threshold),
-                                JointAngles(*angles), dict(zip(_FLAGS, flags, strict=True)))
+                                forces, condition, float(singularity_threshold), base, top,
+                                dict(zip(_FLAGS, flags, strict=True)))
+
+
+def _outputs(count: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """simulate's outputs for ``count`` samples, C-contiguous views of one allocation:
+    lengths, speeds, accelerations, forces (T, 6), condition (T,), base and platform joint
+    angles (T, 6) (float); the limit rule's stroke, speed, force, joint (T, 6) and singular
+    (T,) (bool).
+
+    One block, not fourteen arrays: numpy asks the kernel for huge pages for an allocation of
+    4 MiB or more, and at 60 001 samples the first touch of fourteen arrays in 4 KiB pages
+    cost more than a third of the whole pass."""
+    floats, booleans = [(count, 6)] * 4 + [(count,)] + [(count, 6)] * 2, [(count, 6)] * 4 + [
+        (count,)]
+    sizes = [8 * int(np.prod(shape)) for shape in floats] + [int(np.prod(shape))
+                                                               for shape in booleans]
+    memory = np.empty(sum(sizes), dtype=np.uint8)
+    views, offset = [], 0
+    for shape, size, dtype in zip(floats + booleans, sizes, [np.float64] * len(floats)
+                                  + [np.bool_] * len(booleans), strict=True):
+        views.append(memory[offset:offset + size].view(dtype).reshape(shape))
+        offset += size
+    return views[:len(floats)], views[len(floats):]
 
 
 #: The parts of the limit rule, in ``hexa_batch_simulate``'s order (within_limits' keys).

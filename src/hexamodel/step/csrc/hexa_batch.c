@@ -624,6 +624,8 @@ size_t hexa_batch_condition(const double *c, size_t n, const double *pose, doubl
     for (size_t s = 0; s < n; s += 2) {   /* in pairs: see conditions_of */
         const size_t count = n - s < 2 ? n - s : 2;
         double J[2][6][6];
+        /* The joints' cosines are needed only by the limit rule: written out when asked. */
+        double cosines[2][2][6];
         for (size_t k = 0; k < count; ++k) {
             geometry(c, pose + 6 * (s + k), &m);
             scaled_twist(&m, scale, J[k]);
@@ -677,6 +679,8 @@ size_t hexa_batch_simulate(const double *c, size_t n, const double *pose, const 
     for (size_t s = 0; s < n; s += 2) {   /* in pairs: see conditions_of */
         const size_t count = n - s < 2 ? n - s : 2;
         double J[2][6][6];
+        /* The joints' cosines are needed only by the limit rule: written out when asked. */
+        double cosines[2][2][6];
         for (size_t k = 0; k < count; ++k) {
             const size_t t = s + k;
             dynamics_of(c, pose + 6 * t, rate + 6 * t, acceleration + 6 * t, &m);
@@ -687,14 +691,19 @@ size_t hexa_batch_simulate(const double *c, size_t n, const double *pose, const 
             }
             refused += (size_t)forces_of(c, &m, 1, 1, forces + 6 * t);
             scaled_twist(&m, scale, J[k]);
-            angles_of(c, &m, base + 6 * t, top + 6 * t, base_cosine + 6 * t,
-                      top_cosine + 6 * t);
+            angles_of(c, &m, base + 6 * t, top + 6 * t, cosines[k][0], cosines[k][1]);
+            for (int i = 0; base_cosine && i < 6; ++i) {
+                base_cosine[6 * t + i] = cosines[k][0][i];
+                top_cosine[6 * t + i] = cosines[k][1][i];
+            }
         }
         refused += (size_t)conditions_of(RO66(J), condition + s, count);
-        for (size_t t = s; limits && t < s + count; ++t)
+        for (size_t k = 0; limits && k < count; ++k) {
+            const size_t t = s + k;
             limits_of(limits, lengths + 6 * t, speeds + 6 * t, forces + 6 * t, condition[t],
-                      base_cosine + 6 * t, top_cosine + 6 * t, stroke + 6 * t, speed + 6 * t,
+                      cosines[k][0], cosines[k][1], stroke + 6 * t, speed + 6 * t,
                       force + 6 * t, joint + 6 * t, singular + t);
+        }
     }
     return refused;
 }

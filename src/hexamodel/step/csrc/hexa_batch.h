@@ -61,8 +61,8 @@ size_t hexa_batch_inverse_dynamics(const double *c, size_t n, const double *pose
                                    int friction, double *forces);
 
 /* Everything hexamodel.analysis.simulate needs in one pass: lengths, speeds, accelerations,
-   forces (legs and friction), condition number (scale), joint angles and cosines, and the
-   limit rule (hexamodel.step.contract.within_limits) where limits is not NULL: limits = min
+   forces (legs and friction), condition number (scale), joint angles and (where base_cosine
+   and top_cosine are not NULL) their cosines, and the limit rule (hexamodel.step.contract.within_limits) where limits is not NULL: limits = min
    and max length [m], max speed [m/s], max force [N], max condition, cos of the base and
    platform joints' angle limits (-2: none); stroke, speed, force, joint (N, 6) and singular
    (N) out, 0/1 bytes. Returns the samples inverse_dynamics or condition would hand back. */
