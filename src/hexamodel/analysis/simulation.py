@@ -293,8 +293,8 @@ def _outputs(count: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
     (T,) (bool).
 
     One block, not fourteen arrays: numpy asks the kernel for huge pages for an allocation of
-    4 MiB or more, and at 60 001 samples the first touch of fourteen arrays in 4 KiB pages
-    cost more than a third of the whole pass."""
+    4 MiB or more; at 60 001 samples, fourteen arrays first touched in 4 KiB pages cost
+    about a third as much as the whole pass."""
     floats, booleans = [(count, 6)] * 4 + [(count,)] + [(count, 6)] * 2, [(count, 6)] * 4 + [
         (count,)]
     sizes = [8 * int(np.prod(shape)) for shape in floats] + [int(np.prod(shape))
