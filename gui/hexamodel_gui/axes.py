@@ -113,8 +113,9 @@ def log_ticks(low: float, high: float, pixels: float, measure: Callable[[str], f
     def spaced(values) -> bool:
         if len(values) < 2:
             return False
-        room = max(measure(log_label(v)) for v in values) + LABEL_GAP
-        return float(np.min(np.diff(values))) * per_decade >= room
+        gap = float(np.min(np.diff(values))) * per_decade
+        # (a label takes no less than no room: too close for the gap alone is too close)
+        return gap >= LABEL_GAP and gap >= max(measure(log_label(v)) for v in values) + LABEL_GAP
 
     labelled: list[float] = []
     for mantissas in MANTISSAS:
@@ -138,10 +139,11 @@ def log_ticks(low: float, high: float, pixels: float, measure: Callable[[str], f
                         if middle else [])
     if len(labelled) < 2 and span < 1.0:  # within about a decade: round values
         def thinned(values):  # every n-th value, the fewest n that spaces them
+            positions = np.asarray(values)
             for n in range(1, len(values)):
-                best = max((values[k::n] for k in range(n)), key=len)
-                if spaced(best):
-                    return best
+                # (from the first value: of the n ways to take every n-th, it has the most)
+                if spaced(positions[::n]):
+                    return values[::n]
             return []
 
         labelled = max((thinned(values) for values in _round_ticks(low, high)), key=len,
