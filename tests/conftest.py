@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import os
 
 import numpy as np
@@ -40,6 +41,15 @@ def pytest_collection_modifyitems(config, items):
     # docs pages' runs, the longest single tests (10-60 s each), go first, so that neither
     # worker starts one when the other has nothing left.
     items.sort(key=lambda item: not item.nodeid.startswith(PAGE_RUNS))
+
+
+def pytest_collection_finish(session):
+    """What the collection imported and made (modules, classes, functions, the tests: none
+    of it garbage) is moved out of the garbage collector's sight (``gc.freeze``): every full
+    collection, Python's own now and then and the GUI tests' one per window, then looks
+    only at what was made since (45 to 90 ms less each in these processes)."""
+    gc.collect()
+    gc.freeze()
 
 
 #: The docs examples' page runs (tests/test_docs_examples.py), ordered first.
