@@ -136,18 +136,7 @@ class WorkspacePanel(QWidget):
 
     def __init__(self, parent=None) -> None:
         super().__init__(parent)
-        self.plot = pg.PlotWidget(background="w", enableMenu=False)  # (no menu made)
-        self.plot.setLabel("bottom", "x", units="m")
-        self.plot.setLabel("left", "y", units="m")
-        for side in ("left", "bottom"):
-            self.plot.getAxis(side).enableAutoSIPrefix(False)
-        self.plot.setToolTip("Reachable positions at the neutral height and orientation, "
-                             "coloured by the condition number of the Jacobian")
-        self.image = pg.ImageItem()
-        self.plot.addItem(self.image)
-        self.colour_bar = pg.ColorBarItem(values=(1.0, 10.0), colorMap=pg.colormap.get("viridis"),
-                                          label="condition number", interactive=False)
-        self.colour_bar.setImageItem(self.image, insert_in=self.plot.getPlotItem())
+        self._plot: pg.PlotWidget | None = None  # made when first shown or drawn (_ensure_plot)
         self.info = QLabel("")
         self.info.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
         self.fine = QPushButton(f"Fine ({FINE_POINTS}×{FINE_POINTS})")
@@ -163,7 +152,6 @@ class WorkspacePanel(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
         layout.addLayout(controls)
-        layout.addWidget(self.plot)
         self._platform: Platform | None = None
         #: True while the slice shown is not the current platform's (computed when shown).
         self._stale = False
@@ -180,6 +168,46 @@ class WorkspacePanel(QWidget):
         self.jobs.failed.connect(self._failed)
         self.jobs.ended.connect(self._ended)
 
+    def _ensure_plot(self) -> None:
+        """Make the slice's plot, image and colour bar the first time they are shown or
+        drawn (a window whose slice is never looked at does without them)."""
+        if self._plot is not None:
+            return
+        plot = self._plot = pg.PlotWidget(background="w", enableMenu=False)  # (no menu made)
+        plot.setLabel("bottom", "x", units="m")
+        plot.setLabel("left", "y", units="m")
+        for side in ("left", "bottom"):
+            plot.getAxis(side).enableAutoSIPrefix(False)
+        plot.setToolTip("Reachable positions at the neutral height and orientation, "
+                        "coloured by the condition number of the Jacobian")
+        self._image = pg.ImageItem()
+        plot.addItem(self._image)
+        self._colour_bar = pg.ColorBarItem(values=(1.0, 10.0),
+                                           colorMap=pg.colormap.get("viridis"),
+                                           label="condition number", interactive=False)
+        self._colour_bar.setImageItem(self._image, insert_in=plot.getPlotItem())
+        self.layout().addWidget(plot)
+        plot.show()  # (at once, not when the event loop next runs: it is made while shown)
+        self.layout().activate()  # its size now: the slice's range is fitted to it
+
+    @property
+    def plot(self) -> pg.PlotWidget:
+        """The slice's plot (made first if need be)."""
+        self._ensure_plot()
+        return self._plot
+
+    @property
+    def image(self) -> pg.ImageItem:
+        """The slice's image: the condition number where reachable."""
+        self._ensure_plot()
+        return self._image
+
+    @property
+    def colour_bar(self) -> pg.ColorBarItem:
+        """The colour bar of the image's condition number."""
+        self._ensure_plot()
+        return self._colour_bar
+
     def set_platform(self, platform: Platform) -> None:
         """A new platform: recompute the coarse slice once the edits pause (so the worker
         does not compete with the plots' update for the interpreter), if the tab is shown,
@@ -193,6 +221,7 @@ class WorkspacePanel(QWidget):
             self._settle.start()
 
     def showEvent(self, event) -> None:  # noqa: N802 - Qt's name
+        self._ensure_plot()
         super().showEvent(event)
         if self._stale and not self.jobs.running and not self._settle.isActive():
             self._settle.start()

@@ -112,18 +112,7 @@ class DesignPanel(QWidget):
         self.folder.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
         self.info = QLabel(EMPTY_HINT)
         self.info.setWordWrap(True)
-        self.plot = pg.PlotWidget(background="w", enableMenu=False)  # (no menu made)
-        self.plot.showGrid(x=True, y=True, alpha=0.25)
-        for side in ("left", "bottom"):
-            self.plot.getAxis(side).enableAutoSIPrefix(False)
-        self.front = pg.ScatterPlotItem(size=10, pen=pg.mkPen("k", width=0.5), hoverable=True,
-                                        tip=None)
-        self.start = pg.ScatterPlotItem(symbol="star", size=18, brush=START_BRUSH,
-                                        pen=pg.mkPen("k", width=0.8))
-        self.chosen = pg.ScatterPlotItem(size=16, pen=CHOSEN_PEN, brush=pg.mkBrush(None))
-        for item in (self.front, self.start, self.chosen):
-            self.plot.addItem(item)
-        self.front.sigClicked.connect(self._clicked)
+        self._plot: pg.PlotWidget | None = None  # made when first shown or drawn (_ensure_plot)
         self.open_button.clicked.connect(self.openRequested)
         for box in (self.x_axis, self.y_axis):
             box.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToContents)
@@ -144,12 +133,61 @@ class DesignPanel(QWidget):
         layout.setContentsMargins(4, 4, 4, 4)
         layout.addLayout(axes)
         layout.addWidget(key)
-        layout.addWidget(self.plot, stretch=1)
         layout.addWidget(self.info)
         self.x_axis.currentIndexChanged.connect(self._draw)
         self.y_axis.currentIndexChanged.connect(self._draw)
         self.chosen_index: int | None = None
         self._show_axes(False)
+
+    def _ensure_plot(self) -> None:
+        """Make the scatter plot the first time it is shown or drawn (a window whose
+        Design tab is never looked at does without it)."""
+        if self._plot is not None:
+            return
+        plot = self._plot = pg.PlotWidget(background="w", enableMenu=False)  # (no menu made)
+        plot.showGrid(x=True, y=True, alpha=0.25)
+        for side in ("left", "bottom"):
+            plot.getAxis(side).enableAutoSIPrefix(False)
+        self._front = pg.ScatterPlotItem(size=10, pen=pg.mkPen("k", width=0.5),
+                                         hoverable=True, tip=None)
+        self._start = pg.ScatterPlotItem(symbol="star", size=18, brush=START_BRUSH,
+                                         pen=pg.mkPen("k", width=0.8))
+        self._chosen = pg.ScatterPlotItem(size=16, pen=CHOSEN_PEN, brush=pg.mkBrush(None))
+        for item in (self._front, self._start, self._chosen):
+            plot.addItem(item)
+        self._front.sigClicked.connect(self._clicked)
+        layout = self.layout()
+        layout.insertWidget(layout.indexOf(self.info), plot, stretch=1)  # above the info line
+        plot.show()  # (at once, not when the event loop next runs: it is made while shown)
+        layout.activate()  # its size now: the front's range is fitted to it
+
+    def showEvent(self, event) -> None:  # noqa: N802 - Qt's name
+        self._ensure_plot()
+        super().showEvent(event)
+
+    @property
+    def plot(self) -> pg.PlotWidget:
+        """The scatter plot of the front (made first if need be)."""
+        self._ensure_plot()
+        return self._plot
+
+    @property
+    def front(self) -> pg.ScatterPlotItem:
+        """The Pareto designs' points (each point's data: its index)."""
+        self._ensure_plot()
+        return self._front
+
+    @property
+    def start(self) -> pg.ScatterPlotItem:
+        """The starting design's star."""
+        self._ensure_plot()
+        return self._start
+
+    @property
+    def chosen(self) -> pg.ScatterPlotItem:
+        """The ring around the chosen design."""
+        self._ensure_plot()
+        return self._chosen
 
     def _show_axes(self, shown: bool) -> None:
         for box in (self.x_axis, self.y_axis):

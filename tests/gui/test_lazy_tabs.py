@@ -121,6 +121,29 @@ def test_the_cue_plots_are_made_only_when_the_tab_is_first_shown(window):
                for curve in window.cues._cue_curves.values())
 
 
+def test_the_workspace_and_design_plots_are_made_when_their_tabs_are_first_shown(window,
+                                                                                 qtbot):
+    workspace, design = window.workspace, window.design
+    assert workspace._plot is None and design._plot is None
+    window.parameters.leaf("payload.mass").setValue(1500.0)
+    assert workspace._plot is None and design._plot is None
+    window.show_tab("Design")
+    assert design._plot.isVisible() and workspace._plot is None  # shown with the tab
+    window.show_tab("Workspace slice")
+    assert workspace._plot.isVisible()
+    qtbot.wait(20)
+    # laid out as before: the slice under its controls, the front between its axis boxes and
+    # its info line, each taking the room its tab leaves
+    plot = workspace._plot.geometry()
+    assert plot.top() >= workspace.info.geometry().bottom()
+    assert plot.bottom() <= workspace.height() and plot.height() > workspace.height() / 2
+    window.show_tab("Design")
+    plot = design._plot.geometry()
+    assert design.x_axis.geometry().bottom() < plot.top()
+    assert plot.bottom() < design.info.geometry().top()
+    assert plot.height() > design.height() / 2
+
+
 def test_an_in_place_table_update_fits_the_columns_as_a_fresh_layout_does(window):
     """An edit sets only the changed cells and widths; the widths must be those that
     resizing every column to its contents and sharing the spare width gives."""
