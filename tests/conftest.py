@@ -37,6 +37,16 @@ def pytest_collection_modifyitems(config, items):
         definitions = getattr(getattr(item, "_fixtureinfo", None), "name2fixturedefs", {})
         if any(defs and defs[-1].scope == "module" for defs in definitions.values()):
             item.add_marker(pytest.mark.xdist_group(f"module:{item.module.__name__}"))
+    # A module's Dask cluster (dask_support.py) lives from the first test that asks for it
+    # to the module's end: those tests run last in their module, so that the cluster does
+    # not idle through the module's other tests (an idle cluster burns CPU).
+    first = {}
+    for number, item in enumerate(items):
+        first.setdefault(getattr(item, "module", None), number)
+    order = {id(item): number for number, item in enumerate(items)}
+    items.sort(key=lambda item: (first[getattr(item, "module", None)],
+                                 "dask_client" in getattr(item, "fixturenames", ()),
+                                 order[id(item)]))
     # xdist hands out the groups first (largest first), then single tests in this order: the
     # docs pages' runs, the longest single tests (10-60 s each), go first, so that neither
     # worker starts one when the other has nothing left.
