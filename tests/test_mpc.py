@@ -312,17 +312,18 @@ def test_the_perceived_error_model_predicts_the_canals_and_otoliths(cache):
     errors, z0 = rng.normal(size=(N, 6)), rng.normal(size=(6, 2))
     got = (c.M_z @ z0.reshape(-1) + c.M_e @ errors.reshape(-1))[:6 * N].reshape(N, 6)
     expected = np.zeros((N, 6))
-    for a in range(6):
-        z = z0[a].copy()
-        for k, h in enumerate(c.steps):
-            substeps = 4000
-            dt = h / substeps
-            total = 0.0
-            for _ in range(substeps):  # midpoint rule, the input held over the interval
-                half = z + 0.5 * dt * (model[0][a] @ z + model[1][a] * errors[k, a])
-                total += (model[2][a] @ half + model[3][a] * errors[k, a]) * dt
-                z = z + dt * (model[0][a] @ half + model[1][a] * errors[k, a])
-            expected[k, a] = total / h
+    A, B, C, D = model
+    z = z0.copy()  # the six axes' models side by side
+    for k, h in enumerate(c.steps):
+        substeps = 4000
+        dt = h / substeps
+        total = np.zeros(6)
+        drive = B * errors[k][:, None]
+        for _ in range(substeps):  # midpoint rule, the input held over the interval
+            half = z + 0.5 * dt * (np.einsum("aij,aj->ai", A, z) + drive)
+            total += (np.einsum("ai,ai->a", C, half) + D * errors[k]) * dt
+            z = z + dt * (np.einsum("aij,aj->ai", A, half) + drive)
+        expected[k] = total / h
     # The model takes each interval's mean as the mean of its ends' (trapezoid): 1 % here.
     np.testing.assert_allclose(got, expected, atol=0.01 * np.abs(expected).max())
 
