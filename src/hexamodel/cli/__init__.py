@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from hexamodel import __version__
@@ -35,16 +36,30 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in (COMMANDS[command],) if command in COMMANDS else COMMAND_MODULES:
         importlib.import_module(f"hexamodel.cli.{name}").add_parser(subparsers)
+    parser.set_defaults(command_parsers=subparsers.choices)
     return parser
+
+
+def parse(argv: list[str]) -> argparse.Namespace:
+    """``argv`` parsed; an argument the command does not take is refused by the command's own
+    parser (its usage and ``hexamodel CMD: error: ...``), not by the top-level one."""
+    args, unknown = build_parser(argv[0]).parse_known_args(argv)
+    if unknown:
+        args.command_parsers[args.command].error(
+            f"unrecognized arguments: {' '.join(unknown)}")
+    return args
 
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if not argv or (argv[0].startswith("-") and argv[0] not in ("-h", "--help", "--version")):
         argv = ["info", *argv]  # no command: 'info', with its options (hexamodel --config X)
-    args = build_parser(argv[0]).parse_args(argv)
+    args = parse(argv)
     try:
         return int(args.run(args) or 0)
+    except BrokenPipeError:  # stdout closed early (hexamodel manoeuvres | head -1): not an error
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no flush error at exit
+        return 141  # as a shell reports a command ended by SIGPIPE
     except (ValueError, OSError, ConvergenceError, FmuStepError) as error:
         print(f"hexamodel {args.command}: error: {error}", file=sys.stderr)
         return 2
