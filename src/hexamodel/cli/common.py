@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import importlib
+import math
 import os
 import secrets
 import shutil
@@ -148,6 +149,12 @@ def add_mpc_mode_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--tracking", choices=TRACKINGS,
                         help="mpc: track the cues, or the cues as the otoliths and canals "
                         f"perceive them (default: {default.tracking})")
+
+
+def check_budget(args: argparse.Namespace) -> None:
+    """``ValueError`` when ``--budget`` is given but not a finite number of seconds >= 0."""
+    if args.budget is not None and not (math.isfinite(args.budget) and args.budget >= 0):
+        raise ValueError(f"--budget must be a finite number of seconds >= 0, got {args.budget}")
 
 
 def check_mpc_mode(args: argparse.Namespace, options: tuple[str, ...] = ()) -> None:

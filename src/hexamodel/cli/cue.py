@@ -99,6 +99,7 @@ def check_arguments(args: argparse.Namespace) -> None:
         common.require("cosim", "jsbsim", purpose="--jsbsim")
         common.check_jsbsim("--jsbsim", args.jsbsim, args.variant, "--variant")
     common.check_mpc_mode(args, ("budget",))
+    common.check_budget(args)
     if args.plot is not None:
         common.require("fmu", "matplotlib", purpose="--plot")
 
@@ -158,8 +159,12 @@ def cue(args: argparse.Namespace, platform, parameters, out: Path | None,
                                           result.acceleration, platform.neutral_pose, name)
     with ProgressBar(f"legs {motion.time.size} samples") as bar:
         legs = simulate(platform, trajectory, progress=bar)
+    algorithm = ("classical washout" if args.algorithm == "classical"
+                 else "mpc cueing (fallback: the classical washout)")
+    washout = (f"washout parameters from {args.config}" if args.config
+               else "default washout parameters")
     print(f"{name}: {motion.time.size} samples over {motion.time[-1] - motion.time[0]:g} s, "
-          f"washout {'with' if args.config else 'default'} parameters")
+          f"{algorithm}, {washout}")
     print(legs.summary().to_text())
     print(f"safety layer acting: {100 * result.limited.mean():.1f} % of the samples")
     if args.algorithm == "mpc":

@@ -226,8 +226,7 @@ def _check_algorithm(args: argparse.Namespace, tuning) -> None:
     """--algorithm, --budget and --run-in, before any work; a missing CasADi is one line."""
     if args.budget is not None and args.algorithm != "mpc":
         raise ValueError("--budget: only with --algorithm mpc")
-    if args.budget is not None and not (math.isfinite(args.budget) and args.budget >= 0):
-        raise ValueError(f"--budget must be a finite number of seconds >= 0, got {args.budget}")
+    common.check_budget(args)
     if args.run_in is not None and not (math.isfinite(args.run_in) and args.run_in >= 0):
         raise ValueError(f"--run-in must be a finite number of seconds >= 0, got {args.run_in}")
     try:
