@@ -50,8 +50,8 @@ def run(args: argparse.Namespace) -> int:
     if args.pythonfmu:
         common.require("fmu", "pythonfmu", purpose="HexaPlatform.fmu (or give --no-pythonfmu)")
     if args.standalone:
-        common.require("fmu", "fmpy", purpose="the standalone C FMUs' FMI headers (or give "
-                       "--no-standalone)")
+        common.require("fmu", "fmpy", purpose="building the standalone C FMUs (FMPy brings "
+                       "their FMI headers; or give --no-standalone)")
     outputs = common.Outputs()
     stage = outputs.folder(args.out, "--out", merge=True)
     lines = []

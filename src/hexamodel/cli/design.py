@@ -67,6 +67,7 @@ def run(args: argparse.Namespace) -> int:
     common.check_input_file("--variables", args.variables)
     common.check_at_least("--generations", args.generations, 1)
     common.check_at_least("--population", args.population, design.MIN_POPULATION)
+    common.check_at_least("--seed", args.seed, 0)
     common.check_workers(args)
     if not args.no_plot:
         common.require("fmu", "matplotlib", purpose="pareto.png (or give --no-plot)")
