@@ -21,6 +21,8 @@ def _pairs(items: list[str] | None, option: str) -> dict[str, float]:
             pairs[name] = float(value)
         except ValueError:
             raise ValueError(f"{option} {item!r}: the weight must be a number") from None
+        if not (math.isfinite(pairs[name]) and pairs[name] >= 0):
+            raise ValueError(f"{option} {item!r}: the weight must be a finite number >= 0")
     return pairs
 
 
@@ -144,12 +146,24 @@ def check_problem(args: argparse.Namespace, platform, start, variables,
 
     from hexamodel.analysis import tuning
     from hexamodel.cueing.aircraft import AircraftMotion
+    from hexamodel.cueing.perception import AXES
 
     names = [*map(str, args.jsbsim), *(Path(path).stem for path in args.motion)]
     unknown = sorted(set(weights) - set(names))
     if unknown:
         raise ValueError(f"--weight: no flight {', '.join(unknown)} (flights: "
                          f"{', '.join(names)})")
+    held = [*map(str, args.held_out), *(Path(path).stem for path in args.held_out_motion)]
+    both = sorted(set(held) & set(names))
+    if both:
+        raise ValueError(f"{', '.join(both)}: both a training and a held-out flight (the "
+                         "held-out ones are compared afterwards, not tuned on)")
+    unknown = sorted(set(axis_weights) - set(AXES))
+    if unknown:
+        raise ValueError(f"--axis-weight: no axis {', '.join(unknown)} (axes: "
+                         f"{', '.join(AXES)})")
+    if args.max_limited is not None and not 0 <= args.max_limited <= 1:
+        raise ValueError(f"--max-limited must be a fraction in [0, 1], got {args.max_limited:g}")
     still = AircraftMotion(np.array([0.0, args.step]), np.zeros((2, 3)), np.zeros((2, 3)))
     stand_ins = tuple(tuning.Flight(name, still, weights.get(name, 1.0)) for name in names)
     tuning.TuningProblem(platform, start, variables, stand_ins, axis_weights=axis_weights,
