@@ -160,12 +160,32 @@ def runs_where(args: argparse.Namespace) -> Iterator[tuple[object | None, int]]:
         yield client_mapper(client), len(client.scheduler_info()["workers"]) or args.workers
 
 
+def check_derive_alone(args: argparse.Namespace) -> None:
+    """Refuse, with ``--derive-amplitudes``, the options of an OMCT run it would ignore: the
+    rule searches every test and frequency of the classical washout's commanded chain."""
+    ignored = [option for option, given in (
+        ("--frequencies", args.frequencies is not None), ("--tests", args.tests is not None),
+        ("--amplitudes", args.amplitudes is not None), ("--regions", args.regions is not None),
+        ("--scale", args.scale != 1.0), ("--algorithm", args.algorithm != "classical"),
+        ("--json", args.json), ("--out", args.out is not None),
+        ("--overwrite", args.overwrite)) if given]
+    if ignored:
+        raise ValueError(f"--derive-amplitudes: not with {', '.join(ignored)} (the rule "
+                         "searches every test and frequency of the classical washout's "
+                         "commanded chain)")
+
+
 def run(args: argparse.Namespace) -> int:
     from hexamodel.cli.progress import ProgressBar
     from hexamodel.cueing import omct
     from hexamodel.model.washout_parameters import WashoutParameters
 
     common.check_workers(args)
+    if args.dashboard is not None and args.scheduler is None and args.workers == 1:
+        raise ValueError("--dashboard: only with a local cluster of 2 or more workers "
+                         "(--workers 1 runs in this process)")
+    if args.derive_amplitudes is not None:
+        check_derive_alone(args)
     if args.algorithm == "mpc":  # here, not in each worker process
         common.require("mpc", purpose="--algorithm mpc")
     if args.scheduler is not None or args.workers > 1:
