@@ -74,9 +74,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         type=Path, metavar="FILE.csv",
                         help="aircraft-motion CSV files not tuned on, compared afterwards")
     parser.add_argument("--start", type=float, default=0.0, metavar="S",
-                        help="JSBSim flights: keep them from this time on (default: 0)")
+                        help="JSBSim flights: score them from this time on, cued from "
+                        "--run-in seconds before (default: 0)")
     parser.add_argument("--duration", type=float, default=60.0, metavar="S",
-                        help="JSBSim flights: seconds kept from --start (default: 60)")
+                        help="JSBSim flights: seconds scored from --start (default: 60)")
     parser.add_argument("--step", type=float, default=0.01, metavar="H",
                         help="JSBSim flights: sampling step (default: 0.01)")
     parser.add_argument("--weight", action="append", metavar="FLIGHT=W",
