@@ -12,8 +12,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         "envelope", help="single-DOF excursions, velocities and accelerations",
         description="Print the motion envelope: for surge, sway, heave, roll, pitch and yaw "
-        "the excursions from neutral (the other axes at neutral; stroke and leg interference), "
-        "the largest rate the actuator speed allows at neutral and the largest acceleration "
+        "the excursions from neutral (the other axes at neutral; stroke, joint-angle limits and "
+        "leg interference), the largest rate the actuator speed allows at neutral and the "
+        "largest acceleration "
         "from rest at neutral the actuator force allows.",
     )
     add_config_argument(parser)
@@ -21,7 +22,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         help="print JSON keyed surge ... yaw, each with max, min (negative), "
                         "velocity and acceleration figures, SI units (m, rad)")
     parser.add_argument("--no-interference", action="store_true",
-                        help="limit by the stroke only, ignoring leg interference")
+                        help="ignore leg interference (limit by the stroke and the joint-angle "
+                        "limits only)")
     parser.set_defaults(run=run)
 
 

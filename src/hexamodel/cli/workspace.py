@@ -26,9 +26,10 @@ def _triple(text: str, option: str) -> np.ndarray:
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         "workspace", help="reachable positions at a fixed orientation (or the reverse)",
-        description="Compute the constant-orientation workspace (positions reachable within "
-        "the stroke without leg interference) on a grid, print its volume, and write the "
-        "reachable points (CSV: x, y, z relative to neutral [m] and the condition number) or "
+        description="Compute the constant-orientation workspace (positions where every leg "
+        "is inside its stroke and joint-angle limits and clear of the others) on a grid, "
+        "print its volume, and write the reachable points (CSV: x, y, z relative to neutral "
+        "[m] and the condition number) or "
         "a picture of three slices through neutral coloured by condition number (PNG). With "
         "--position, the orientation workspace at that position instead (CSV: roll, pitch, "
         "yaw [rad]).",
@@ -42,7 +43,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--points", type=int, default=41, metavar="N",
                         help="grid points per axis (default 41)")
     parser.add_argument("--no-interference", action="store_true",
-                        help="check the stroke only, not leg interference")
+                        help="do not check leg interference (only the stroke and the "
+                        "joint-angle limits)")
     parser.add_argument("--out", type=Path, required=True, metavar="FILE.csv|FILE.png",
                         help="reachable points (.csv) or slices (.png, needs matplotlib)")
     parser.set_defaults(run=run)
