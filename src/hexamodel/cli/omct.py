@@ -71,15 +71,19 @@ NOT_RUN = "not run"
 
 def table_lines(result) -> list[str]:
     """The text table of an OMCT: per test a row of gains (``*`` where a limit acted) and a
-    row of phases [deg], one column per frequency that was run (those not run for any test
-    are left out and named below; a point not run in a column that was shows ``not run``)."""
+    row of phases [deg], one column per frequency that was run (those not run for any test,
+    and the tests not run at any frequency, are left out and named below; a point not run in
+    a column that was shows ``not run``)."""
     measured = np.isfinite(result.gain)
     columns = [k for k in range(len(result.frequencies)) if measured[:, k].any()]
+    idle = [test.number for i, test in enumerate(result.tests) if not measured[i].any()]
     lines = [f"OMCT, {result.chain} chain, {result.algorithm} cueing: gain (output/input, "
              "SI) and phase [deg] in (-180, 180]; * = a limit acted",
              f"{FREQUENCY_HEADER:<16}" + "".join(f"{result.frequencies[k]:>{CELL - 1}.3g} "
                                        for k in columns)]
     for i, test in enumerate(result.tests):
+        if test.number in idle and columns:
+            continue
         gains, phases = [], []
         for k in columns:
             if not measured[i, k]:
@@ -97,6 +101,8 @@ def table_lines(result) -> list[str]:
     elif skipped:
         lines.append("not run: " + ", ".join(f"{result.frequencies[k]:.3g}" for k in skipped)
                      + " rad/s (k = " + " ".join(str(k) for k in skipped) + ")")
+    if idle and columns:
+        lines.append("tests not run: " + " ".join(str(number) for number in idle))
     return [line.rstrip() for line in lines]
 
 
@@ -119,12 +125,16 @@ def write_html(path: Path, result, regions, title: str) -> None:
     columns = [k for k in range(len(result.frequencies)) if measured[:, k].any()]
     rows = []
     for i, test in enumerate(result.tests):
+        if not measured[i].any():
+            continue  # a test not run at any frequency: named below the table
         cells = "".join(
             f"<td class='{'lim' if result.limited[i, k] else ''}'>{result.gain[i, k]:.3g}<br>"
             f"{result.phase_deg[i, k]:.0f}°</td>" if measured[i, k] else f"<td>{NOT_RUN}</td>"
             for k in columns)
         rows.append(f"<tr><th>{test.number}: {test.input} → {test.output}</th>{cells}</tr>")
     head = "".join(f"<th>{result.frequencies[k]:.3g}</th>" for k in columns)
+    idle = [str(test.number) for i, test in enumerate(result.tests) if not measured[i].any()]
+    idle = f"<p>Tests not run: {' '.join(idle)}.</p>" if idle else ""
     source = html.escape(regions.source) if regions.defined() else (
         "none: no published region could be obtained (docs/omct.md)")
     text = f"""<!DOCTYPE html>
@@ -134,11 +144,12 @@ table{{border-collapse:collapse;font-size:12px}}td,th{{border:1px solid #ccc;pad
 text-align:right}}td.lim{{background:#fdd}}img{{max-width:100%}}</style></head><body>
 <h1>{html.escape(title.split(' | ')[0])}</h1>
 <p>Chain: <b>{result.chain}</b>. Gain: output over input amplitude (SI: rad, m/s²); phase
-in degrees, in (−180°, 180°]; frequencies not run are left out. Red cells: a limit
+in degrees, in (−180°, 180°]; frequencies and tests not run are left out. Red cells: a limit
 acted (safety layer, tilt angle or rate, leg force or stroke).
 Input {html.escape(title.split(' | ')[-1])}. Fidelity regions:
 {source}.</p>
 <table><tr><th>{html.escape(FREQUENCY_HEADER)}</th>{head}</tr>{''.join(rows)}</table>
+{idle}
 <h2>Bode plots</h2><img src="omct.png" alt="OMCT Bode plots">
 <p>Data: <a href="omct.json">omct.json</a>, <a href="omct.csv">omct.csv</a>.</p>
 </body></html>
