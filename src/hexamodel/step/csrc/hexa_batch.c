@@ -624,8 +624,6 @@ size_t hexa_batch_condition(const double *c, size_t n, const double *pose, doubl
     for (size_t s = 0; s < n; s += 2) {   /* in pairs: see conditions_of */
         const size_t count = n - s < 2 ? n - s : 2;
         double J[2][6][6];
-        /* The joints' cosines are needed only by the limit rule: written out when asked. */
-        double cosines[2][2][6];
         for (size_t k = 0; k < count; ++k) {
             geometry(c, pose + 6 * (s + k), &m);
             scaled_twist(&m, scale, J[k]);
