@@ -44,6 +44,10 @@ SEARCH = {
     **{f"weight_rate.{i}": (0.3, 3.0) for i in range(3)},
     **{f"prediction_time_force.{i}": (0.3, 3.0) for i in range(3)},
     **{f"prediction_time_rate.{i}": (0.3, 3.0) for i in range(3)},
+    # prediction="extrapolate" only: how long the rate is carried on, heave and pitch first
+    **{f"extrapolation_time_force.{i}": (0.3, 3.0) for i in (2, 0, 1)},
+    **{f"extrapolation_time_rate.{i}": (0.3, 3.0) for i in (1, 0, 2)},
+    "extrapolation_filter_time": (0.5, 2.0),
     "onset_time_force.2": (0.5, 2.0),
     "weight_position": (0.3, 3.0), "weight_velocity": (0.3, 3.0),
     "weight_attitude.2": (0.3, 3.0), "weight_angular_velocity": (0.3, 3.0),
@@ -184,6 +188,9 @@ def main() -> None:
                 if field == "physical_share" and best.get(
                         "tracking", defaults.tracking) != "perceived":
                     continue  # only perceived tracking has it
+                if field.startswith("extrapolation_") and best.get(
+                        "prediction", defaults.prediction) != "extrapolate":
+                    continue  # only the extrapolating prediction has them
                 trials = []
                 for factor in factors:
                     trial = changed(best, defaults, field, factor)

@@ -21,8 +21,9 @@ plan of one sample, shifted, is a plan of the next one (see the terminal conditi
 **Reference.** The aircraft's motion scaled by the MPC's own gains (``scale_force``,
 ``scale_rate``; 1 = as flown), its specific force's onset kept by a high-pass where
 ``onset_time_force`` asks (by default nowhere), predicted over the horizon
-(``prediction``, see :mod:`hexamodel.cueing.mpc_reference`): held, decaying toward rest, or
-the known future.
+(``prediction``, see :mod:`hexamodel.cueing.mpc_reference`): held, decaying toward rest,
+extrapolated by its current rate of change (estimated from past samples) and decaying, or the
+known future.
 
 **Cost.** Over the horizon, the squared error of the cue (``tracking="physical"``) or of the
 *perceived* cue (``"perceived"``, the default: the otolith and canal models of
@@ -73,7 +74,7 @@ import numpy as np
 from hexamodel import _validate
 from hexamodel.cueing.cues import pilot_cues
 from hexamodel.cueing.mpc_parameters import SOLVERS, TRACKINGS, MpcParameters
-from hexamodel.cueing.mpc_reference import OnsetFilter, PerceptionState, predict
+from hexamodel.cueing.mpc_reference import OnsetFilter, PerceptionState, RateFilter, predict
 from hexamodel.cueing.mpc_result import MpcPlan, MpcResult, stack_results
 from hexamodel.cueing.pipeline import CueingResult, MotionCueing
 from hexamodel.cueing.safety import limit_command
@@ -102,7 +103,7 @@ class MpcCueing:
     mpc : MpcParameters, optional
     reference : callable, optional
         ``reference(force, rate) -> (force, rate)``, each (3,) in aircraft body axes, applied
-        to today's scaled motion before it is predicted (``"hold"`` and ``"decay"`` only);
+        to today's scaled motion before it is predicted (not with ``"preview"``);
         stateful hooks are reset by :meth:`reset` if they have a ``reset`` method.
     cache_dir : path, optional
         Where ``mpc.compiled`` keeps its libraries; default ``$HEXAMODEL_CACHE`` or
@@ -132,7 +133,8 @@ class MpcCueing:
         if not isinstance(self.mpc, MpcParameters):
             raise ValueError("mpc must be an MpcParameters")
         if reference is not None and self.mpc.prediction == "preview":
-            raise ValueError('reference=: only with mpc.prediction "hold" or "decay"')
+            raise ValueError('reference=: only with mpc.prediction "hold", "decay" or '
+                             '"extrapolate"')
         self.reference = reference
         if cache_dir is None:
             cache_dir = Path(os.environ.get("HEXAMODEL_CACHE",
@@ -145,7 +147,9 @@ class MpcCueing:
         self._scale = np.array(m.scale_force + m.scale_rate)
         self._decay = np.array(m.prediction_time_force + m.prediction_time_rate)
         self._u_max = np.array(m.max_acceleration + m.max_angular_acceleration)
+        self._extrapolation = np.array(m.extrapolation_time_force + m.extrapolation_time_rate)
         self._onset = OnsetFilter(m.onset_time_force, dt)
+        self._rate = RateFilter(m.extrapolation_filter_time, dt)
         self._cue_perception = PerceptionState(dt, perception)
         self._aircraft_perception = PerceptionState(dt, perception)
         self._check_braking_time()  # before the problem is built: a bad value fails at once
@@ -248,6 +252,7 @@ class MpcCueing:
         self._failing = 0.0               # time since the last fresh solution [s]
         self._blend = 0.0
         self._onset.reset()
+        self._rate.reset()
         self._cue_perception.reset()
         self._aircraft_perception.reset()
         if self.reference is not None and hasattr(self.reference, "reset"):
@@ -324,7 +329,10 @@ class MpcCueing:
         ref_force = self._rest[:3] + self._onset.update(ref_force - self._rest[:3])
         if self.reference is not None:
             ref_force, ref_rate = self.reference(ref_force, ref_rate)
-        return np.concatenate([ref_force, ref_rate])
+        now = np.concatenate([ref_force, ref_rate])
+        if self.mpc.prediction == "extrapolate":
+            self._rate.update(now - self._rest)  # past samples only: causal
+        return now
 
     def _linearised(self, condensing, plan: np.ndarray) -> tuple:
         """The stage linearisations about ``plan`` (N, 6) from the current state, and the
@@ -437,6 +445,7 @@ class MpcCueing:
         if dt is not None and dt != self.dt:
             self.dt = _validate.positive("dt", dt)
             self._onset.set_step(self.dt)
+            self._rate.set_step(self.dt)
             self._cue_perception.set_step(self.dt)
             self._aircraft_perception.set_step(self.dt)
         force = np.asarray(specific_force, dtype=float)
@@ -457,7 +466,7 @@ class MpcCueing:
             future[:, :3] = self._rest[:3] + self._onset.ahead(future[:, :3]
                                                                - self._rest[:3])
         reference = predict(self.mpc.prediction, now, self._rest, condensing.tau,
-                            self._decay, self.dt, future)
+                            self._decay, self.dt, future, self._rate.rate, self._extrapolation)
         plan, elapsed, iterations = self._solve(condensing, reference)
         if plan is not None:
             self._plan = plan

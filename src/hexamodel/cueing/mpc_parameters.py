@@ -24,7 +24,8 @@ TRACKINGS = ("physical", "perceived")
 _AXES3 = ("weight_force", "weight_rate", "weight_position", "weight_velocity",
           "weight_attitude", "weight_angular_velocity", "weight_acceleration",
           "weight_angular_acceleration", "scale_force", "scale_rate")
-_NON_NEGATIVE3 = _AXES3 + ("onset_time_force",)
+_NON_NEGATIVE3 = _AXES3 + ("onset_time_force", "extrapolation_time_force",
+                           "extrapolation_time_rate")
 _POSITIVE3 = ("max_acceleration", "max_angular_acceleration", "prediction_time_force",
               "prediction_time_rate")
 
@@ -60,16 +61,27 @@ class MpcParameters:
     step : float
         Length of the intervals [s], > 0, rounded to whole samples (at least one); the first
         interval runs from now to the next point of that grid.
-    prediction : {"hold", "decay", "preview"}
+    prediction : {"hold", "decay", "extrapolate", "preview"}
         How the reference is predicted over the horizon: held at today's value, decaying
-        toward rest (what a piloted flight allows), or the flight's known future (``run``
-        has it; ``step`` takes ``preview=``).
+        toward rest (what a piloted flight allows), carried on by its current rate of change
+        and then decaying (causal, like ``"decay"``), or the flight's known future (``run``
+        has it; ``step`` takes ``preview=``); see :mod:`hexamodel.cueing.mpc_reference`.
     prediction_time_force, prediction_time_rate : float or 3 floats
-        ``"decay"``'s time constants for the specific force (x, y, z) and the angular rate
-        (p, q, r) [s], > 0: how long a deviation from rest is expected to last (the
-        defaults expect a vertical force to pass within half a second, the angular rates
-        to last some 6 s and the surge and sway forces 16-18 s: a heave onset is cued, not
-        held against the stroke, and a sustained surge or sway force is held by tilt).
+        ``"decay"``'s (and ``"extrapolate"``'s) time constants for the specific force
+        (x, y, z) and the angular rate (p, q, r) [s], > 0: how long a deviation from rest is
+        expected to last (the defaults expect a vertical force to pass within half a second,
+        the angular rates to last some 6 s and the surge and sway forces 16-18 s: a heave
+        onset is cued, not held against the stroke, and a sustained surge or sway force is
+        held by tilt).
+    extrapolation_time_force, extrapolation_time_rate : float or 3 floats
+        ``"extrapolate"``'s ``T_e`` for the specific force (x, y, z) and the angular rate
+        (p, q, r) [s], >= 0: how long the current rate of change of a deviation is expected
+        to go on (it fades as ``exp(-tau / T_e)``; 0: the axis is not extrapolated, as
+        ``"decay"``). Unused by the other predictions.
+    extrapolation_filter_time : float
+        ``"extrapolate"``: the time constant ``T_d`` [s], > 0, of the first-order filtered
+        derivative that estimates the rate of change from past samples
+        (:class:`~hexamodel.cueing.mpc_reference.RateFilter`): longer is smoother and later.
     onset_time_force : float or 3 floats
         Time constants [s], >= 0, of a first-order high-pass on the reference's specific
         force (x, y, z) beyond gravity, before it is predicted; 0 (the default) leaves an axis
@@ -156,6 +168,9 @@ class MpcParameters:
     prediction: str = "decay"
     prediction_time_force: float | tuple[float, float, float] = (16.2, 18.0, 0.5)
     prediction_time_rate: float | tuple[float, float, float] = 6.0
+    extrapolation_time_force: float | tuple[float, float, float] = 1.0
+    extrapolation_time_rate: float | tuple[float, float, float] = 1.0
+    extrapolation_filter_time: float = 0.2
     onset_time_force: float | tuple[float, float, float] = (0.0, 0.0, 0.0)
     tracking: str = "perceived"
     physical_share: float = 0.8
@@ -199,7 +214,8 @@ class MpcParameters:
         if self.checked_middles > self.horizon:
             raise ValueError(f"mpc.checked_middles must be at most mpc.horizon = "
                              f"{self.horizon}, got {self.checked_middles}")
-        for name in ("trust_region", "step", "braking_time", "tolerance"):
+        for name in ("trust_region", "step", "braking_time", "tolerance",
+                     "extrapolation_filter_time"):
             object.__setattr__(self, name, _validate.positive(f"mpc.{name}",
                                                               getattr(self, name)))
         for name in _NON_NEGATIVE3:

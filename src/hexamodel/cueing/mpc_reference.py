@@ -10,8 +10,22 @@ the times ``tau`` ahead (s):
   rest) exp(-tau / T)`` (``T`` per kind: specific force, angular rate), what a piloted
   flight allows: a manoeuvre's force and rate do not last, and the pilot returns toward
   1 g and level flight;
+- ``"extrapolate"``: today's deviation carried on by its rate of change, then decaying like
+  ``"decay"``'s, ``r(tau) = rest + (d + d' T_e (1 - exp(-tau / T_e))) exp(-tau / T)`` with
+  ``d = r(0) - rest`` and ``d'`` its rate now (:class:`RateFilter`, from past samples only):
+  the deviation is expected to go on changing as it changes now, the change itself fading
+  over ``T_e`` (per axis; at most ``d' T_e`` more, ``d' tau`` for ``tau << T_e``), and the
+  whole to return to rest over ``T``. ``T_e = 0`` on an axis, or a rate of zero, is
+  ``"decay"`` exactly;
 - ``"preview"``: the known future of a recorded or replayed flight, linearly interpolated
   between its samples and held past its end (the upper bound of what prediction can give).
+
+**Rate** (:class:`RateFilter`): ``"extrapolate"``'s ``d'``, a first-order filtered derivative
+per axis of the reference's deviation from rest, ``y' = (x' - y) / T_d`` (``T_d =
+extrapolation_filter_time``), discretised exactly for an input linear between samples, ``y_k
+= a y_(k-1) + (1 - a) (x_k - x_(k-1)) / dt`` with ``a = exp(-dt / T_d)``; it starts at zero
+(steady state) and follows a ramp of slope ``c`` as ``c (1 - a^k)``: causal, a sample's rate
+depends on that sample and the ones before it only.
 
 **Onset** (:class:`OnsetFilter`): before it is predicted, the reference's specific force may
 pass a first-order high-pass per axis, ``y' = -y / T + x'`` on the deviation from rest
@@ -33,23 +47,26 @@ the cues and of the aircraft stands when it plans the next ones.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from hexamodel.cueing.discretisation import first_order_hold
 from hexamodel.cueing.perception import PerceptionParameters, state_space
 
 #: Prediction modes of the reference.
-PREDICTIONS = ("hold", "decay", "preview")
+PREDICTIONS = ("hold", "decay", "extrapolate", "preview")
 
 
 def predict(mode: str, now: np.ndarray, rest: np.ndarray, tau: np.ndarray,
             time_constant: np.ndarray, dt: float,
-            preview: np.ndarray | None = None) -> np.ndarray:
+            preview: np.ndarray | None = None, rate: np.ndarray | None = None,
+            extrapolation_time: np.ndarray | None = None) -> np.ndarray:
     """The reference at ``tau`` ahead.
 
     Parameters
     ----------
-    mode : {"hold", "decay", "preview"}
+    mode : {"hold", "decay", "extrapolate", "preview"}
     now : (6,)
         Today's scaled reference ``[f_x, f_y, f_z, p, q, r]``.
     rest : (6,)
@@ -57,12 +74,17 @@ def predict(mode: str, now: np.ndarray, rest: np.ndarray, tau: np.ndarray,
     tau : (N,)
         Times ahead [s], >= 0.
     time_constant : (6,)
-        ``"decay"``'s time constants [s], > 0.
+        ``"decay"``'s and ``"extrapolate"``'s time constants ``T`` [s], > 0.
     dt : float
         ``preview``'s sampling step [s].
     preview : (M, 6), optional
         ``"preview"``: the scaled reference at the next ``M`` samples (``dt``, ``2 dt``, ...
         ahead); with ``M = 0`` today's value is held.
+    rate : (6,), optional
+        ``"extrapolate"``: the rate of change of the reference now, ``d'`` [unit/s]
+        (:class:`RateFilter`).
+    extrapolation_time : (6,), optional
+        ``"extrapolate"``: ``T_e`` per axis [s], >= 0 (0: that axis decays as ``"decay"``).
 
     Returns
     -------
@@ -73,6 +95,16 @@ def predict(mode: str, now: np.ndarray, rest: np.ndarray, tau: np.ndarray,
         return np.tile(now, (tau.size, 1))
     if mode == "decay":
         return rest + (now - rest) * np.exp(-tau[:, None] / time_constant)
+    if mode == "extrapolate":
+        if rate is None or extrapolation_time is None:
+            raise ValueError('prediction "extrapolate" needs the rate and the extrapolation '
+                             'times')
+        T_e = np.asarray(extrapolation_time, dtype=float)
+        # T_e (1 - exp(-tau / T_e)), 0 where T_e = 0 (expm1: exact for small tau / T_e)
+        safe = np.where(T_e > 0.0, T_e, 1.0)
+        carried = np.where(T_e > 0.0, -safe * np.expm1(-tau[:, None] / safe), 0.0)
+        deviation = (now - rest) + np.asarray(rate, dtype=float) * carried
+        return rest + deviation * np.exp(-tau[:, None] / time_constant)
     if mode != "preview":
         raise ValueError(f"prediction must be one of {PREDICTIONS}, got {mode!r}")
     if preview is None:
@@ -163,6 +195,41 @@ class OnsetFilter(_SampledFilter):
             toeplitz = np.where(lag >= 0, self._a[:, None, None] ** np.maximum(lag, 0), 0.0)
             self._ahead[M] = (toeplitz, self._a[None, :] ** np.arange(1, M + 1)[:, None])
         return self._ahead[M]
+
+
+class RateFilter(_SampledFilter):
+    """The filtered derivative of the **Rate** paragraph, six axes, one sample at a time.
+
+    Parameters
+    ----------
+    time_constant : float
+        ``T_d`` [s], > 0.
+    dt : float
+        Sampling step [s], > 0.
+    """
+
+    def __init__(self, time_constant: float, dt: float) -> None:
+        self.time_constant = float(time_constant)
+        self.set_step(dt)
+        self.reset()
+
+    def _discretise(self, dt: float) -> None:
+        self._a = math.exp(-dt / self.time_constant)
+        self._b = (1.0 - self._a) / dt
+
+    def reset(self) -> None:
+        """Before the first sample."""
+        self._input: np.ndarray | None = None
+        self.rate = np.zeros(6)
+
+    def update(self, deviation: np.ndarray) -> np.ndarray:
+        """The rate (6,) at this sample, whose deviation from rest (6,) is ``deviation``."""
+        x = np.asarray(deviation, dtype=float)
+        if self._input is None:
+            self._input = x.copy()
+        self.rate = self._a * self.rate + self._b * (x - self._input)
+        self._input = x.copy()
+        return self.rate.copy()
 
 
 class PerceptionState(_SampledFilter):
