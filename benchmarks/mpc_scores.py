@@ -15,7 +15,11 @@ default platform with
 - the MPC with ``prediction="preview"``: the recorded flight's future known, the upper bound;
 - both again with ``tracking="physical"``: the physical cue tracked instead of the perceived
   one, every other parameter the same (like for like), with ``--physical FIELD=VALUE ...``
-  on top of the rest.
+  on top of the rest;
+- with ``--variant LABEL FIELD=VALUE ...``, one more MPC row, ``MPC, LABEL``: those fields
+  over the defaults (and ``--mpc``), its prediction and tracking among them (e.g.
+  ``--variant extrapolate "prediction='extrapolate'"``); ``--cueings NAME ...`` keeps only
+  those of the rows above (the two classical ones always), to save time.
 
 Per window and cueing: the perception score's total and per-axis normalised errors, the
 perceived-``f_z`` correlation, the safety layer's activity, the fallbacks and the legs' largest
@@ -65,26 +69,28 @@ def tune(directory: Path) -> Path:
 
 
 def cue_window(scored, tuned: str, cache: str, overrides: dict | None = None,
-               physical: dict | None = None) -> list[dict]:
-    """All the cueings of one window (run-in and window cued, the window judged): rows of
-    :func:`mpc_flights.judge`."""
+               physical: dict | None = None, cueings: tuple[str, ...] = CUEINGS,
+               variant: dict | None = None) -> list[dict]:
+    """The cueings ``cueings`` of one window (run-in and window cued, the window judged): rows
+    of :func:`mpc_flights.judge`; a name not in :data:`CUEINGS` is the MPC with ``variant``'s
+    fields."""
     from hexamodel import Platform
 
-    name, variant, start, duration = scored
+    name, number, start, duration = scored
     platform = Platform.default()
-    flown = window(variant, start, duration, Path(cache))
+    flown = window(number, start, duration, Path(cache))
     return [dict(judge(platform, flown, cued(cueing, platform, flown.motion, tuned, overrides,
-                                             physical)),
+                                             physical, variant)),
                  window=name, cueing=cueing, held_out=scored in HELD_OUT)
-            for cueing in CUEINGS]
+            for cueing in cueings]
 
 
 def cued(cueing: str, platform, motion, tuned: str, overrides: dict | None = None,
-         physical: dict | None = None):
-    """The cueing named ``cueing`` (one of :data:`CUEINGS`) of the whole ``motion``: the
-    default or tuned (``tuned``, a file) washout, or the MPC (compiled, every solve used) with
-    its prediction and tracking, ``overrides`` (and, for physical tracking, ``physical``)
-    over its defaults."""
+         physical: dict | None = None, variant: dict | None = None):
+    """The cueing named ``cueing`` (one of :data:`CUEINGS`, or a variant's) of the whole
+    ``motion``: the default or tuned (``tuned``, a file) washout, or the MPC (compiled, every
+    solve used) with its prediction and tracking, ``overrides`` (and, for physical tracking,
+    ``physical``; for a name not in :data:`CUEINGS`, ``variant``) over its defaults."""
     from hexamodel import MotionCueing, WashoutParameters
     from hexamodel.cueing.mpc import MpcCueing, MpcParameters
 
@@ -93,6 +99,10 @@ def cued(cueing: str, platform, motion, tuned: str, overrides: dict | None = Non
         washout = (WashoutParameters() if cueing.endswith("default")
                    else WashoutParameters.from_file(tuned))
         return MotionCueing(platform, washout, dt=motion.step).run(force, rate)
+    if cueing not in CUEINGS:
+        mpc = MpcParameters(**dict(overrides or {}, **(variant or {}), compiled=True,
+                                   budget=None))
+        return MpcCueing(platform, dt=motion.step, mpc=mpc).run(force, rate)
     prediction = "preview" if "preview" in cueing else "decay"
     fields = dict(overrides or {})
     if cueing.endswith("physical tracking"):
@@ -106,6 +116,11 @@ HEADER = ("| total | f_x | f_y | f_z | p | q | r | corr. f_z | safety layer | fa
 RULE = "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 
 
+def _names(rows: list[dict]) -> list[str]:
+    """The cueings of ``rows``, in their order."""
+    return list(dict.fromkeys(r["cueing"] for r in rows))
+
+
 def table(rows: list[dict]) -> str:
     """The sums over the training and over the held-out windows (usage and safety layer:
     the largest), then every window."""
@@ -113,7 +128,7 @@ def table(rows: list[dict]) -> str:
     for held in (False, True):
         tuned = sum(r["total"] for r in rows
                     if r["cueing"] == "classical, tuned" and r["held_out"] == held)
-        for cueing in CUEINGS:
+        for cueing in _names(rows):
             mine = [r for r in rows if r["cueing"] == cueing and r["held_out"] == held]
             total = sum(r["total"] for r in mine)
             axes = " | ".join(f"{sum(r['axes'][a] for r in mine):.3f}" for a in AXES)
@@ -152,7 +167,7 @@ def targets(rows: list[dict]) -> str:
 
     lines = []
     tuned = sum(r["total"] for r in of("classical, tuned"))
-    for cueing in MPCS:
+    for cueing in [c for c in _names(rows) if not c.startswith("classical")]:
         mpc = of(cueing)
         total = sum(r["total"] for r in mpc)
         change = 100 * (total / tuned - 1)
@@ -184,6 +199,10 @@ def main() -> None:
                         help="MpcParameters fields (Python literals) instead of the defaults")
     parser.add_argument("--physical", nargs="*", default=[], metavar="FIELD=VALUE",
                         help="more MpcParameters fields for the physical-tracking rows")
+    parser.add_argument("--variant", nargs="+", metavar="LABEL [FIELD=VALUE]",
+                        help="one more MPC row, 'MPC, LABEL', with these MpcParameters fields")
+    parser.add_argument("--cueings", nargs="+", choices=MPCS, metavar="NAME",
+                        help=f"only these of the MPC rows {MPCS} (default: all)")
     parser.add_argument("--table", type=Path)
     parser.add_argument("--docs", type=Path, help="write the tables into this page's block")
     parser.add_argument("--json", type=Path)
@@ -202,14 +221,20 @@ def main() -> None:
                  (item.split("=", 1) for item in args.mpc)}
     physical = {key: ast.literal_eval(value) for key, value in
                 (item.split("=", 1) for item in args.physical)}
+    names = CUEINGS[:2] + tuple(c for c in MPCS if args.cueings is None or c in args.cueings)
+    variant = None
+    if args.variant:
+        variant = {key: ast.literal_eval(value) for key, value in
+                   (item.split("=", 1) for item in args.variant[1:])}
+        names += (f"MPC, {args.variant[0]}",)
     with open_client(workers=2) as pool:  # a local Dask cluster
         futures = [pool.submit(cue_window, w, str(tuned), str(args.cache), overrides,
-                               physical) for w in windows]
+                               physical, names, variant) for w in windows]
         rows = []
         for scored, future in zip(windows, futures, strict=True):
             rows += future.result()
             print(f"{scored[0]}: " + ", ".join(f"{r['cueing']} {r['total']:.4f}"
-                                               for r in rows[-len(CUEINGS):]), flush=True)
+                                               for r in rows[-len(names):]), flush=True)
     text = table(rows) + "\n\n" + targets(rows)
     print("\n" + text)
     if args.table is not None:

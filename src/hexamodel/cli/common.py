@@ -144,7 +144,8 @@ def add_mpc_mode_arguments(parser: argparse.ArgumentParser) -> None:
     default = MpcParameters()
     parser.add_argument("--prediction", choices=PREDICTIONS,
                         help="mpc: the aircraft's motion over the horizon: held, decaying "
-                        "toward rest (what a piloted flight allows), or the recorded "
+                        "toward rest (what a piloted flight allows), extrapolated by its "
+                        "rate of change and decaying, or the recorded "
                         f"flight's known future (default: {default.prediction})")
     parser.add_argument("--tracking", choices=TRACKINGS,
                         help="mpc: track the cues, or the cues as the otoliths and canals "
