@@ -77,7 +77,9 @@ class MpcParameters:
         ``"extrapolate"``'s ``T_e`` for the specific force (x, y, z) and the angular rate
         (p, q, r) [s], >= 0: how long the current rate of change of a deviation is expected
         to go on (it fades as ``exp(-tau / T_e)``; 0: the axis is not extrapolated, as
-        ``"decay"``). Unused by the other predictions.
+        ``"decay"``). Unused by the other predictions. The defaults were searched on the
+        training flights of ``docs/mpc.md`` (most of them matter little there; the surge
+        force's 3 s costs pitch rate on a start with a transient, as the page says).
     extrapolation_filter_time : float
         ``"extrapolate"``: the time constant ``T_d`` [s], > 0, of the first-order filtered
         derivative that estimates the rate of change from past samples
@@ -168,9 +170,9 @@ class MpcParameters:
     prediction: str = "decay"
     prediction_time_force: float | tuple[float, float, float] = (16.2, 18.0, 0.5)
     prediction_time_rate: float | tuple[float, float, float] = 6.0
-    extrapolation_time_force: float | tuple[float, float, float] = 1.0
-    extrapolation_time_rate: float | tuple[float, float, float] = 1.0
-    extrapolation_filter_time: float = 0.2
+    extrapolation_time_force: float | tuple[float, float, float] = (3.0, 1.0, 0.3)
+    extrapolation_time_rate: float | tuple[float, float, float] = (0.3, 3.0, 0.3)
+    extrapolation_filter_time: float = 0.1
     onset_time_force: float | tuple[float, float, float] = (0.0, 0.0, 0.0)
     tracking: str = "perceived"
     physical_share: float = 0.8
