@@ -24,12 +24,15 @@ makes the aircraft's perceived ``f_z`` fall from +0.6 to -0.6 m/s² in 2 s and r
 about 15 s, a motion the pilot never had. The table shows how much of each cueing's heave
 error and ``f_z`` correlation that start is. ``--docs PAGE.md`` writes the table between the
 page's ``<!-- begin: mpc_liftoff_start -->`` and ``<!-- end: mpc_liftoff_start -->`` lines.
-The numbers do not depend on the machine's load.
+The numbers do not depend on the machine's load. ``--variant LABEL FIELD=VALUE ...``
+(repeatable, as ``mpc_scores.py``'s) adds an MPC row ``MPC, LABEL`` with those
+``MpcParameters`` fields over the defaults.
 """
 
 from __future__ import annotations
 
 import argparse
+import ast
 import sys
 import tempfile
 from pathlib import Path
@@ -71,14 +74,16 @@ def judged(aircraft, cue, step: float) -> tuple[float, float, float, float]:
             score.axes["f_z"].correlation)
 
 
-def cueings(tuned: Path, cache: Path):
+def cueings(tuned: Path, cache: Path, variants: dict | None = None):
     """The platform, the lift-off's motion and ``(name, result)`` of both washouts, the MPC's
-    defaults and its preview."""
+    defaults and its preview, and the MPC with each of ``variants`` (name: fields)."""
     platform = Platform.default()
-    _, variant, start, length = HELD_OUT[-1]
-    motion = window(variant, start, length, cache).motion
-    return platform, motion, [(name, cued(name, platform, motion, str(tuned)))
-                              for name in CUEINGS[:4]]
+    _, number, start, length = HELD_OUT[-1]
+    motion = window(number, start, length, cache).motion
+    variants = variants or {}
+    return platform, motion, [(name, cued(name, platform, motion, str(tuned), None, None,
+                                          variants.get(name)))
+                              for name in (*CUEINGS[:4], *variants)]
 
 
 def rows(platform, motion, results) -> list[str]:
@@ -140,13 +145,19 @@ def main() -> None:
                         help="the classical tuning's directory (tuned first if empty)")
     parser.add_argument("--cache", type=Path, help="flights are kept here")
     parser.add_argument("--docs", type=Path, help="write the table into this page")
+    parser.add_argument("--variant", nargs="+", action="append", default=[],
+                        metavar="LABEL [FIELD=VALUE]", help="one more MPC row, 'MPC, LABEL', "
+                        "with these MpcParameters fields (repeatable)")
     args = parser.parse_args()
+    variants = {f"MPC, {label}": {key: ast.literal_eval(value) for key, value in
+                                  (item.split("=", 1) for item in fields)}
+                for label, *fields in args.variant}
     if args.docs is not None:
         check_block(args.docs, BLOCK)
         check_block(args.docs, PITCH_BLOCK)
     tuned = tune(args.tuned)
     with tempfile.TemporaryDirectory() as scratch:
-        cued_ = cueings(tuned, args.cache or Path(scratch))
+        cued_ = cueings(tuned, args.cache or Path(scratch), variants)
     text, pitch = table(*cued_), pitch_table(*cued_)
     print(text + "\n\n" + pitch)
     if args.docs is not None:

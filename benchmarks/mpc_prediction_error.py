@@ -9,7 +9,7 @@ run-in's start), and compares it with what the flight then does: the RMS over th
 ``predicted - flown`` per axis at ``tau`` = 0.9 s and 1.8 s (the horizon's middle and end).
 No MPC is run: this is the prediction alone, not what the MPC makes of it. The predictions:
 ``"hold"``, ``"decay"`` (the defaults), ``"extrapolate"`` with the parameters given by
-``--extrapolate FIELD=VALUE ...`` (default: the ones chosen in docs/mpc.md), and the same
+``--extrapolate FIELD=VALUE ...`` over its defaults (chosen in docs/mpc.md), and the same
 without the decay (``prediction_time_*`` = 1e9 s, the rate alone). numpy only; seconds.
 ``--docs PAGE.md`` writes the table between the page's ``<!-- begin: mpc_prediction_error
 -->`` and ``<!-- end: mpc_prediction_error -->`` lines.
@@ -37,9 +37,6 @@ from hexamodel.cueing.mpc_reference import RateFilter, predict  # noqa: E402
 
 BLOCK = "mpc_prediction_error"
 TAU = (0.9, 1.8)
-#: ``"extrapolate"``'s parameters chosen on the training windows (docs/mpc.md).
-SEARCHED = {"extrapolation_time_force": (3.0, 1.0, 0.3),
-            "extrapolation_time_rate": (0.3, 3.0, 0.3), "extrapolation_filter_time": 0.1}
 
 
 def predictions(extrapolate: dict) -> dict[str, MpcParameters]:
@@ -102,14 +99,13 @@ def main() -> None:
                         help="the flown windows are kept here")
     parser.add_argument("--extrapolate", nargs="*", metavar="FIELD=VALUE",
                         help="the extrapolation's MpcParameters fields (Python literals; "
-                        "default: the ones chosen in docs/mpc.md)")
+                        "default: MpcParameters' defaults)")
     parser.add_argument("--docs", type=Path, help="write the table into this page's block")
     args = parser.parse_args()
     if args.docs is not None:
         check_block(args.docs, BLOCK)
-    extrapolate = SEARCHED if args.extrapolate is None else {
-        key: ast.literal_eval(value) for key, value in
-        (item.split("=", 1) for item in args.extrapolate)}
+    extrapolate = {key: ast.literal_eval(value) for key, value in
+                   (item.split("=", 1) for item in args.extrapolate or [])}
     text = table(args.cache, extrapolate)
     print(text)
     if args.docs is not None:

@@ -16,10 +16,10 @@ default platform with
 - both again with ``tracking="physical"``: the physical cue tracked instead of the perceived
   one, every other parameter the same (like for like), with ``--physical FIELD=VALUE ...``
   on top of the rest;
-- with ``--variant LABEL FIELD=VALUE ...``, one more MPC row, ``MPC, LABEL``: those fields
-  over the defaults (and ``--mpc``), its prediction and tracking among them (e.g.
-  ``--variant extrapolate "prediction='extrapolate'"``); ``--cueings NAME ...`` keeps only
-  those of the rows above (the two classical ones always), to save time.
+- with ``--variant LABEL FIELD=VALUE ...`` (repeatable), one more MPC row each, ``MPC,
+  LABEL``: those fields over the defaults (and ``--mpc``), its prediction and tracking among
+  them (e.g. ``--variant extrapolate "prediction='extrapolate'"``); ``--cueings NAME ...``
+  keeps only those of the rows above (the two classical ones always), to save time.
 
 Per window and cueing: the perception score's total and per-axis normalised errors, the
 perceived-``f_z`` correlation, the safety layer's activity, the fallbacks and the legs' largest
@@ -70,17 +70,17 @@ def tune(directory: Path) -> Path:
 
 def cue_window(scored, tuned: str, cache: str, overrides: dict | None = None,
                physical: dict | None = None, cueings: tuple[str, ...] = CUEINGS,
-               variant: dict | None = None) -> list[dict]:
+               variants: dict | None = None) -> list[dict]:
     """The cueings ``cueings`` of one window (run-in and window cued, the window judged): rows
-    of :func:`mpc_flights.judge`; a name not in :data:`CUEINGS` is the MPC with ``variant``'s
-    fields."""
+    of :func:`mpc_flights.judge`; a name not in :data:`CUEINGS` is the MPC with the fields
+    ``variants[name]``."""
     from hexamodel import Platform
 
     name, number, start, duration = scored
     platform = Platform.default()
     flown = window(number, start, duration, Path(cache))
     return [dict(judge(platform, flown, cued(cueing, platform, flown.motion, tuned, overrides,
-                                             physical, variant)),
+                                             physical, (variants or {}).get(cueing))),
                  window=name, cueing=cueing, held_out=scored in HELD_OUT)
             for cueing in cueings]
 
@@ -199,8 +199,9 @@ def main() -> None:
                         help="MpcParameters fields (Python literals) instead of the defaults")
     parser.add_argument("--physical", nargs="*", default=[], metavar="FIELD=VALUE",
                         help="more MpcParameters fields for the physical-tracking rows")
-    parser.add_argument("--variant", nargs="+", metavar="LABEL [FIELD=VALUE]",
-                        help="one more MPC row, 'MPC, LABEL', with these MpcParameters fields")
+    parser.add_argument("--variant", nargs="+", action="append", default=[],
+                        metavar="LABEL [FIELD=VALUE]", help="one more MPC row, 'MPC, LABEL', "
+                        "with these MpcParameters fields (repeatable)")
     parser.add_argument("--cueings", nargs="+", choices=MPCS, metavar="NAME",
                         help=f"only these of the MPC rows {MPCS} (default: all)")
     parser.add_argument("--table", type=Path)
@@ -222,14 +223,13 @@ def main() -> None:
     physical = {key: ast.literal_eval(value) for key, value in
                 (item.split("=", 1) for item in args.physical)}
     names = CUEINGS[:2] + tuple(c for c in MPCS if args.cueings is None or c in args.cueings)
-    variant = None
-    if args.variant:
-        variant = {key: ast.literal_eval(value) for key, value in
-                   (item.split("=", 1) for item in args.variant[1:])}
-        names += (f"MPC, {args.variant[0]}",)
+    variants = {f"MPC, {label}": {key: ast.literal_eval(value) for key, value in
+                                  (item.split("=", 1) for item in fields)}
+                for label, *fields in args.variant}
+    names += tuple(variants)
     with open_client(workers=2) as pool:  # a local Dask cluster
         futures = [pool.submit(cue_window, w, str(tuned), str(args.cache), overrides,
-                               physical, names, variant) for w in windows]
+                               physical, names, variants) for w in windows]
         rows = []
         for scored, future in zip(windows, futures, strict=True):
             rows += future.result()
