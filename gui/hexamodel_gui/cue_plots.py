@@ -73,6 +73,11 @@ PREDICTIONS = (
      "piloted flight allows"),
     ("hold (piloted)", "hold", "The MPC assumes the aircraft's motion stays what it is now "
      "over the whole horizon"),
+    ("extrapolate (piloted)", "extrapolate", "The MPC carries the aircraft's motion on as it "
+     "is changing now (the change fading over "
+     f"{_seconds(_MPC.extrapolation_time_force)} s for the specific force, "
+     f"{_seconds(_MPC.extrapolation_time_rate)} s for the rates), then lets it fade to rest "
+     "as 'decay' does"),
     ("preview (recorded)", "preview", "The MPC knows the recorded flight's future: the best "
      "any prediction can do, possible only for a recorded or replayed flight"),
 )

@@ -15,6 +15,7 @@ import pytest
 from PySide6.QtCore import Qt
 
 from hexamodel import MotionCueing, Platform, WashoutParameters
+from hexamodel.cueing import mpc_reference
 from hexamodel.cueing.aircraft import AircraftMotion
 from hexamodel.cueing.mpc import MpcCueing, MpcParameters
 from hexamodel.cueing.perception import AXES, perceive, score_cues
@@ -195,6 +196,9 @@ def test_the_mpc_runs_in_the_chosen_mode_beside_both_washouts(window, flight, qt
     tip = Qt.ItemDataRole.ToolTipRole
     for box in (cues.algorithm, cues.prediction, cues.tracking):  # every choice explained
         assert box.toolTip() and all(box.itemData(i, tip) for i in range(box.count()))
+    # every prediction the core has is offered, and nothing else
+    offered = [cues.prediction.itemData(i) for i in range(cues.prediction.count())]
+    assert sorted(offered) == sorted(mpc_reference.PREDICTIONS)
     cues.prediction.setCurrentIndex(cues.prediction.findData("hold"))
     cues.tracking.setCurrentIndex(cues.tracking.findData("physical"))
     assert not window.mpc_pending  # the classical washout is played: no MPC is run
