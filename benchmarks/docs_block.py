@@ -30,3 +30,13 @@ def replace_block(page: Path, name: str, text: str) -> None:
     """Put ``text`` between ``page``'s markers ``name`` (ValueError if they are missing)."""
     head, begin, end, tail = _split(page, name)
     page.write_text(f"{head}{begin}\n{text.strip()}\n{end}{tail}", encoding="utf-8")
+
+
+def write_blocks(page: Path | None, blocks: dict[str, str]) -> None:
+    """With ``--docs PAGE`` given (``page`` not None): each of ``blocks`` (name: text) into
+    its place on the page, then say which page was written."""
+    if page is None:
+        return
+    for name, text in blocks.items():
+        replace_block(page, name, text)
+    print(f"{'tables' if len(blocks) > 1 else 'table'}: {page}")

@@ -29,7 +29,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
-from docs_block import check_block, replace_block  # noqa: E402
+from docs_block import check_block, write_blocks  # noqa: E402
 from mpc_flights import flight, judge  # noqa: E402
 
 from hexamodel import Platform  # noqa: E402
@@ -121,8 +121,7 @@ def main() -> None:
                      f"{row['total']:.4f} |")
     text = "\n".join(lines)
     print("\n" + text)
-    if args.docs is not None:
-        replace_block(args.docs, BLOCK, text)
+    write_blocks(args.docs, {BLOCK: text})
 
 
 if __name__ == "__main__":

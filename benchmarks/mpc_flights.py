@@ -30,6 +30,15 @@ HELD_OUT = (("variant 3, 110-170 s", 3, 110.0, 60.0), ("variant 4, 110-170 s", 4
 STEP = 0.01
 
 
+def add_window_options(parser) -> None:
+    """The options of a benchmark that compares with the tuned washout on these windows:
+    ``--tuned`` (the classical tuning's folder) and ``--cache`` (the flown windows)."""
+    parser.add_argument("--tuned", type=Path, required=True,
+                        help="the classical tuning's directory (tuned first if empty)")
+    parser.add_argument("--cache", type=Path, default=Path("mpc-flights"),
+                        help="the flown windows are kept here")
+
+
 def flight(variant: int, start: float, duration: float, cache: Path | None = None):
     """The AH-1S flight test's motion in ``[start, start + duration)`` at 100 Hz (flown once
     and kept in ``cache``): an AircraftMotion."""

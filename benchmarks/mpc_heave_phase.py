@@ -22,7 +22,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
-from docs_block import check_block, replace_block  # noqa: E402
+from docs_block import check_block, write_blocks  # noqa: E402
 
 from hexamodel import Platform, WashoutParameters  # noqa: E402
 from hexamodel.cueing import omct  # noqa: E402
@@ -68,9 +68,7 @@ def main() -> None:
         check_block(args.docs, BLOCK)
     text = table()
     print(text)
-    if args.docs is not None:
-        replace_block(args.docs, BLOCK, text)
-        print(f"table: {args.docs}")
+    write_blocks(args.docs, {BLOCK: text})
 
 
 if __name__ == "__main__":

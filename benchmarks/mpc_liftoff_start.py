@@ -41,8 +41,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 import numpy as np  # noqa: E402
-from docs_block import check_block, replace_block  # noqa: E402
-from mpc_flights import HELD_OUT, window  # noqa: E402
+from docs_block import check_block, write_blocks  # noqa: E402
+from mpc_flights import HELD_OUT, add_window_options, window  # noqa: E402
 from mpc_scores import CUEINGS, cued, tune  # noqa: E402
 
 from hexamodel import Platform  # noqa: E402
@@ -141,9 +141,7 @@ def pitch_table(platform, motion, results) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--tuned", type=Path, required=True,
-                        help="the classical tuning's directory (tuned first if empty)")
-    parser.add_argument("--cache", type=Path, help="flights are kept here")
+    add_window_options(parser)
     parser.add_argument("--docs", type=Path, help="write the table into this page")
     parser.add_argument("--variant", nargs="+", action="append", default=[],
                         metavar="LABEL [FIELD=VALUE]", help="one more MPC row, 'MPC, LABEL', "
@@ -160,9 +158,7 @@ def main() -> None:
         cued_ = cueings(tuned, args.cache or Path(scratch), variants)
     text, pitch = table(*cued_), pitch_table(*cued_)
     print(text + "\n\n" + pitch)
-    if args.docs is not None:
-        replace_block(args.docs, BLOCK, text)
-        replace_block(args.docs, PITCH_BLOCK, pitch)
+    write_blocks(args.docs, {BLOCK: text, PITCH_BLOCK: pitch})
 
 
 if __name__ == "__main__":

@@ -29,7 +29,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
-from docs_block import check_block, replace_block  # noqa: E402
+from docs_block import check_block, write_blocks  # noqa: E402
 from mpc_flights import HELD_OUT, TRAINING, window  # noqa: E402
 
 from hexamodel.cueing.mpc_parameters import MpcParameters  # noqa: E402
@@ -108,9 +108,7 @@ def main() -> None:
                    (item.split("=", 1) for item in args.extrapolate or [])}
     text = table(args.cache, extrapolate)
     print(text)
-    if args.docs is not None:
-        replace_block(args.docs, BLOCK, text)
-        print(f"table: {args.docs}")
+    write_blocks(args.docs, {BLOCK: text})
 
 
 if __name__ == "__main__":

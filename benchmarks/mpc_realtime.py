@@ -30,7 +30,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
-from docs_block import check_block, replace_block  # noqa: E402
+from docs_block import check_block, write_blocks  # noqa: E402
 from mpc_flights import flight  # noqa: E402
 
 from hexamodel import Platform  # noqa: E402
@@ -107,9 +107,7 @@ def main() -> None:
     print("\n" + text)
     if args.table is not None:
         args.table.write_text(text + "\n", encoding="utf-8")
-    if args.docs is not None:
-        replace_block(args.docs, BLOCK, text)
-        print(f"table: {args.docs}")
+    write_blocks(args.docs, {BLOCK: text})
 
 
 if __name__ == "__main__":

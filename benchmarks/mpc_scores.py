@@ -41,8 +41,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
-from docs_block import check_block, replace_block  # noqa: E402
-from mpc_flights import HELD_OUT, TRAINING, judge, window  # noqa: E402
+from docs_block import check_block, write_blocks  # noqa: E402
+from mpc_flights import HELD_OUT, TRAINING, add_window_options, judge, window  # noqa: E402
 
 from hexamodel.analysis.cluster import open_client  # noqa: E402
 from hexamodel.cueing.perception import AXES  # noqa: E402
@@ -191,10 +191,7 @@ def targets(rows: list[dict]) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--tuned", type=Path, required=True,
-                        help="the classical tuning's directory (tuned first if empty)")
-    parser.add_argument("--cache", type=Path, default=Path("mpc-flights"),
-                        help="the flown windows are kept here")
+    add_window_options(parser)
     parser.add_argument("--mpc", nargs="*", default=[], metavar="FIELD=VALUE",
                         help="MpcParameters fields (Python literals) instead of the defaults")
     parser.add_argument("--physical", nargs="*", default=[], metavar="FIELD=VALUE",
@@ -239,9 +236,7 @@ def main() -> None:
     print("\n" + text)
     if args.table is not None:
         args.table.write_text(text + "\n", encoding="utf-8")
-    if args.docs is not None:
-        replace_block(args.docs, BLOCK, text)
-        print(f"tables: {args.docs}")
+    write_blocks(args.docs, {BLOCK: text})
     if args.json is not None:
         args.json.write_text(json.dumps(rows, indent=1), encoding="utf-8")
     if args.png is not None:

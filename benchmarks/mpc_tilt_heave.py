@@ -30,8 +30,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
-from docs_block import check_block, replace_block  # noqa: E402
-from mpc_flights import HELD_OUT, TRAINING, window  # noqa: E402
+from docs_block import check_block, write_blocks  # noqa: E402
+from mpc_flights import HELD_OUT, TRAINING, add_window_options, window  # noqa: E402
 from mpc_scores import cued, tune  # noqa: E402
 
 from hexamodel import Platform  # noqa: E402
@@ -87,10 +87,7 @@ def rows_of(scored, tuned: str, cache: Path) -> list[str]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--tuned", type=Path, required=True,
-                        help="the classical tuning's directory (tuned first if empty)")
-    parser.add_argument("--cache", type=Path, default=Path("mpc-flights"),
-                        help="the flown windows are kept here")
+    add_window_options(parser)
     parser.add_argument("--docs", type=Path, help="write the table into this page's block")
     args = parser.parse_args()
     if args.docs is not None:
@@ -104,9 +101,7 @@ def main() -> None:
     text = "\n".join(lines) + ("\n\nPer-axis normalised errors (lower is better), perceived "
                                "from the run-in's start, scored over the window.")
     print("\n" + text)
-    if args.docs is not None:
-        replace_block(args.docs, BLOCK, text)
-        print(f"table: {args.docs}")
+    write_blocks(args.docs, {BLOCK: text})
 
 
 if __name__ == "__main__":

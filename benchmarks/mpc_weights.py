@@ -26,7 +26,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
-from docs_block import check_block, replace_block  # noqa: E402
+from docs_block import check_block, write_blocks  # noqa: E402
 from mpc_flights import judge, window  # noqa: E402
 
 from hexamodel.analysis.cluster import open_client  # noqa: E402
@@ -116,9 +116,7 @@ def main() -> None:
                   f"{row['rotational']:.2f}, chatter {row['chatter']:.3f} deg/s", flush=True)
     text = table(rows)
     print("\n" + text)
-    if args.docs is not None:
-        replace_block(args.docs, BLOCK, text)
-        print(f"table: {args.docs}")
+    write_blocks(args.docs, {BLOCK: text})
 
 
 if __name__ == "__main__":

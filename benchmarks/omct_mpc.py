@@ -35,7 +35,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
-from docs_block import check_block, replace_block  # noqa: E402
+from docs_block import check_block, write_blocks  # noqa: E402
 
 from hexamodel import Platform, WashoutParameters  # noqa: E402
 from hexamodel.cueing import omct  # noqa: E402
@@ -176,9 +176,7 @@ def main() -> None:
                               tests=None if args.tests is None else tuple(args.tests))
     text = tables(parts, classical, mpc, ran, runs, load)
     print(text)
-    if args.docs is not None:
-        replace_block(args.docs, BLOCK, text)
-        print(f"tables: {args.docs}")
+    write_blocks(args.docs, {BLOCK: text})
     if args.png is not None:
         from hexamodel.plotting.omct import omct_comparison_figure
 
