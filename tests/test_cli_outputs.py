@@ -226,6 +226,13 @@ REFUSED = [
     (["design", "--out", "run", "--scheduler", "tcp://127.0.0.1:1", "--dashboard"],
      "--dashboard: only for a local cluster"),
     (["gui", "--duration", "0", "--screenshot", "g.png"], "--duration must be positive"),
+    # a scheduler's address is checked before the search (Dask refused it at the first
+    # evaluation: tune had begun its run folder, design had printed its header)
+    (["design", "--out", "run", "--scheduler", "notanaddress"],
+     "--scheduler: expected an address tcp://HOST:PORT, got 'notanaddress'"),
+    (["tune", "--motion", "flight.csv", "--out", "run", "--scheduler", "tcp://host:99999"],
+     "--scheduler: expected an address tcp://HOST:PORT, got 'tcp://host:99999'"),
+    (["omct", "--scheduler", "tcp://host"], "--scheduler: expected an address"),
 ]
 
 

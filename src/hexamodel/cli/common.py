@@ -14,6 +14,7 @@ import contextlib
 import importlib
 import math
 import os
+import re
 import secrets
 import shutil
 import sys
@@ -396,11 +397,27 @@ def check_workers(args: argparse.Namespace) -> None:
     """``ValueError`` when ``--workers`` is less than 1 (or ``--dashboard`` is given with
     ``--scheduler``); :class:`MissingExtra` when ``--dashboard`` lacks bokeh."""
     check_at_least("--workers", args.workers, 1)
+    if args.scheduler is not None:
+        check_scheduler(args.scheduler)
     if getattr(args, "dashboard", None) is not None:
         if args.scheduler is not None:
             raise ValueError("--dashboard: only for a local cluster, not with --scheduler "
                              "(a running scheduler has its own)")
         require("dashboard", purpose="--dashboard")
+
+
+#: A Dask scheduler's address as the command line takes it: ``[PROTOCOL://]HOST:PORT``.
+SCHEDULER_ADDRESS = re.compile(r"(?:(?:tcp|tls|ucx|ws|wss)://)?(?:\[[0-9A-Fa-f:.]+\]|[^\s:/\[\]]+)"
+                               r":(?P<port>[0-9]{1,5})")
+
+
+def check_scheduler(address: str) -> None:
+    """``ValueError`` naming ``--scheduler`` unless ``address`` is a scheduler's address,
+    ``tcp://HOST:PORT`` (or ``HOST:PORT``, or another of Dask's protocols): checked before any
+    work, where Dask would refuse it only when the search first evaluates."""
+    match = SCHEDULER_ADDRESS.fullmatch(address)
+    if match is None or not 0 < int(match.group("port")) < 65536:
+        raise ValueError(f"--scheduler: expected an address tcp://HOST:PORT, got {address!r}")
 
 
 def cluster_description(args: argparse.Namespace) -> str:
