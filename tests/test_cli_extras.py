@@ -35,6 +35,9 @@ CASES = [
     (["omct", "--algorithm", "mpc", "--frequencies", "11", "--workers", "2"], "casadi", "mpc"),
     (["omct", "--chain", "commanded", "--frequencies", "0", "--out", "report"], "matplotlib",
      "fmu"),
+    (["omct", "--chain", "commanded", "--frequencies", "11"], "distributed", "dask"),
+    (["omct", "--chain", "commanded", "--frequencies", "11", "--dashboard"], "bokeh",
+     "dashboard"),
     (["workspace", "--points", "5", "--out", "w.png"], "matplotlib", "fmu"),
     (["design", "--out", "run"], "pymoo", "design"),
     (["design", "--out", "run"], "distributed", "design"),
@@ -93,6 +96,26 @@ def test_a_missing_extra_is_one_line_naming_it(case, refusals):
     assert line.startswith(f"hexamodel {args[0]}: error: ")
     assert f"needs {package}, which is not installed: pip install 'hexamodel[{extra}]'" in line
     assert set(folder.iterdir()) - before == {folder / "hide-site"}  # nothing written
+
+
+def test_omct_without_dask_says_that_one_worker_needs_none(refusals):
+    """The OMCT runs in this process with --workers 1: the line for the default's missing
+    Dask says so, and says what needs it (it read as if --workers 1 did too)."""
+    line = error_line(refusals["omct-distributed"][0])
+    assert line == ("hexamodel omct: error: a local cluster of 2 workers (--workers; "
+                    "--workers 1 runs the OMCT in this process, without Dask) needs "
+                    "distributed, which is not installed: pip install 'hexamodel[dask]'")
+
+
+def test_omct_refuses_a_dashboard_in_this_process_before_asking_for_bokeh(tmp_path):
+    """--dashboard with --workers 1 cannot run, bokeh or not: that is the line, not one
+    asking for bokeh (installing it would only lead to this one)."""
+    (run,) = hexamodel_forked([(["omct", "--workers", "1", "--dashboard"], tmp_path,
+                                ("bokeh",))])
+    assert error_line(run) == ("hexamodel omct: error: --dashboard: only with a local "
+                               "cluster of 2 or more workers (--workers 1 runs in this "
+                               "process)")
+    assert run.returncode == 2
 
 
 def test_every_case_hides_a_package_of_the_extra_it_names():

@@ -191,17 +191,19 @@ def run(args: argparse.Namespace) -> int:
     from hexamodel.cueing import omct
     from hexamodel.model.washout_parameters import WashoutParameters
 
-    common.check_workers(args)
     if args.dashboard is not None and args.scheduler is None and args.workers == 1:
         raise ValueError("--dashboard: only with a local cluster of 2 or more workers "
                          "(--workers 1 runs in this process)")
+    common.check_workers(args)
     if args.derive_amplitudes is not None:
         check_derive_alone(args)
     if args.algorithm == "mpc":  # here, not in each worker process
         common.require("mpc", purpose="--algorithm mpc")
     if args.scheduler is not None or args.workers > 1:
-        common.require("dask", purpose="--workers N > 1 or --scheduler (or --workers 1: in "
-                       "this process)")
+        where = (f"--scheduler {args.scheduler}" if args.scheduler is not None
+                 else f"a local cluster of {args.workers} workers (--workers; --workers 1 "
+                 "runs the OMCT in this process, without Dask)")
+        common.require("dask", purpose=where)
     platform = load_config(args)
     parameters = (WashoutParameters() if args.config is None
                   else WashoutParameters.from_file(args.config))
