@@ -214,7 +214,11 @@ REFUSED = [
     (["omct", "--tests", "0", "3"], "--tests: numbers 1 to 10, got [0, 3]"),
     (["omct", "--frequencies", "12"], "--frequencies: indices 0 to 11, got [12]"),
     (["tune", "--motion", "flight.csv", "--out", "run", "--trials", "0"],
-     "--trials must be at least 1"),
+     "--trials must be at least 2"),
+    (["tune", "--motion", "flight.csv", "--out", "run", "--trials", "1"],
+     "--trials must be at least 2, got 1"),  # it said 'trials must be an integer >= 2'
+    (["tune", "--motion", "flight.csv", "--out", "run", "--trials", "1", "--algorithm", "mpc"],
+     "--trials must be at least 2, got 1"),
     (["tune", "--motion", "flight.csv", "--out", "run", "--batch", "0"],
      "--batch must be at least 1"),
     (["tune", "--jsbsim", "ah1s_flight_test", "--out", "run", "--start", "-1"],

@@ -90,7 +90,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         "(the safety layer acts or the MPC falls back; default: the start's "
                         "on that flight)")
     parser.add_argument("--trials", type=int, default=40, metavar="N",
-                        help="parameter sets evaluated in all, the start first (default: 40)")
+                        help="parameter sets evaluated in all, the start first: at least 2 "
+                        "(default: 40)")
     parser.add_argument("--batch", type=int, default=4, metavar="N",
                         help="sets asked, then evaluated in parallel, per round; the run "
                         "depends on it, not on --workers (default: 4)")
@@ -178,7 +179,7 @@ def run(args: argparse.Namespace) -> int:
 
     check_flights(args)
     common.check_input_file("--variables", args.variables)
-    common.check_at_least("--trials", args.trials, 1)
+    common.check_at_least("--trials", args.trials, 2)  # the start and one more
     common.check_at_least("--batch", args.batch, 1)
     common.check_workers(args)
     _check_algorithm(args, tuning)
