@@ -229,7 +229,16 @@ REFUSED = [
      "positive"),
     (["design", "--out", "run", "--scheduler", "tcp://127.0.0.1:1", "--dashboard"],
      "--dashboard: only for a local cluster"),
-    (["gui", "--duration", "0", "--screenshot", "g.png"], "--duration must be positive"),
+    (["gui", "--aircraft", "jsbsim:ah1s_flight_test", "--duration", "0", "--screenshot",
+      "g.png"], "--duration must be positive"),
+    # a flight from a file is flown as it is: what would change a JSBSim flight is refused
+    # (--duration and --step were ignored, where --variant was refused)
+    (["cue", "--motion", "flight.csv", "--duration", "3"], "--duration: only with --jsbsim"),
+    (["cue", "--motion", "flight.csv", "--step", "0.02"], "--step: only with --jsbsim"),
+    (["gui", "--duration", "30", "--screenshot", "g.png"],
+     "--duration: only with --aircraft jsbsim:SCRIPT"),
+    (["gui", "--aircraft", "flight.csv", "--duration", "30", "--screenshot", "g.png"],
+     "--duration: only with --aircraft jsbsim:SCRIPT"),
     # a scheduler's address is checked before the search (Dask refused it at the first
     # evaluation: tune had begun its run folder, design had printed its header)
     (["design", "--out", "run", "--scheduler", "notanaddress"],

@@ -12,6 +12,9 @@ from hexamodel.cli import common
 from hexamodel.cli.common import add_config_argument, load_config
 from hexamodel.cli.progress import ProgressBar
 
+#: A JSBSim flight's defaults: its time [s] and sampling step [s].
+DURATION, STEP = 60.0, 0.01
+
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
@@ -33,10 +36,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--variant", type=int, metavar="N",
                         help="with --jsbsim: simulation/test-variant (AH-1S: 1 fast flight, "
                         "2 trimmed, 3 autorotation, 4 hover ceiling)")
-    parser.add_argument("--duration", type=float, default=60.0, metavar="S",
-                        help="JSBSim flight time (default: 60)")
-    parser.add_argument("--step", type=float, default=0.01, metavar="H",
-                        help="JSBSim sampling step (default: 0.01)")
+    parser.add_argument("--duration", type=float, metavar="S",
+                        help=f"with --jsbsim: flight time (default: {DURATION:g})")
+    parser.add_argument("--step", type=float, metavar="H",
+                        help=f"with --jsbsim: sampling step (default: {STEP:g})")
     parser.add_argument("--algorithm", choices=("classical", "mpc"), default="classical",
                         help="classical: the linear washout with tilt coordination (default); "
                         "mpc: model-predictive cueing (needs casadi: pip install "
@@ -89,10 +92,13 @@ def check_arguments(args: argparse.Namespace) -> None:
         raise ValueError("--json prints the score alone: give --out and --plot without it")
     if args.motion is not None:
         common.check_input_file("--motion", args.motion)
-        if args.variant is not None:
-            raise ValueError("--variant: only with --jsbsim")
+        for option in ("variant", "duration", "step"):  # a file's motion is as it is
+            if getattr(args, option) is not None:
+                raise ValueError(f"--{option}: only with --jsbsim")
     else:
-        for option in ("duration", "step"):
+        for option, default in (("duration", DURATION), ("step", STEP)):
+            if getattr(args, option) is None:
+                setattr(args, option, default)
             value = getattr(args, option)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"--{option} must be finite and positive, got {value:g}")

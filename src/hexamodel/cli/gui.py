@@ -28,8 +28,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "script, jsbsim:SCRIPT[:VARIANT] (e.g. jsbsim:ah1s_flight_test:3)",
     )
     parser.add_argument(
-        "--duration", type=float, default=60.0, metavar="S",
-        help="flight time of a JSBSim --aircraft (default: 60)",
+        "--duration", type=float, metavar="S",
+        help="with --aircraft jsbsim:SCRIPT: the flight time (default: 60)",
     )
     parser.add_argument(
         "--algorithm", choices=("classical", "mpc"), default="classical",
@@ -79,8 +79,11 @@ def check_arguments(args: argparse.Namespace) -> None:
     opens."""
     if args.trajectory is not None and args.aircraft is not None:
         raise ValueError("--trajectory and --aircraft: give one of them")
-    if not args.duration > 0:
-        raise ValueError(f"--duration must be positive, got {args.duration:g}")
+    if args.duration is not None:
+        if not (args.aircraft or "").startswith("jsbsim:"):  # a file's flight is as it is
+            raise ValueError("--duration: only with --aircraft jsbsim:SCRIPT")
+        if not args.duration > 0:
+            raise ValueError(f"--duration must be positive, got {args.duration:g}")
     common.require("gui")
     common.check_mpc_mode(args)
     if args.aircraft is not None and args.aircraft.startswith("jsbsim:"):
@@ -108,7 +111,7 @@ def window_options(args: argparse.Namespace) -> dict:
         "trajectory": args.trajectory,
         "aircraft": args.aircraft,
         "washout": None if args.config is None else WashoutParameters.from_file(args.config),
-        "duration": args.duration,
+        **({} if args.duration is None else {"duration": args.duration}),
         "tab": args.tab,
         "design": args.design,
         "algorithm": args.algorithm,
