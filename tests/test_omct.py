@@ -13,6 +13,7 @@ import json
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -272,6 +273,32 @@ def test_data_files(tmp_path):
     regions = omct.read_regions(path)
     assert regions.gain_min[0, 3] == 0.2 and np.isnan(regions.gain_max[0, 3])
     assert regions.source == "made up for a test"
+
+
+@pytest.mark.parametrize(("reader", "text", "message"), [
+    # a misspelt bound was read as an empty cell: the region silently not drawn
+    ("read_regions", "# mine\ntest,k,gain_mn,gain_max\n1,3,0.2,2\n",
+     "f.csv: header (line 2): unknown column 'gain_mn'; known: test, k, gain_min, gain_max, "
+     "phase_min_deg, phase_max_deg"),
+    # another file's header: it said 'row 1: 'test' and 'k' must be integers'
+    ("read_regions", "t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0\n",
+     "f.csv: header (line 1): unknown column 't'"),
+    ("read_amplitudes", "test,k,amplitde\n1,0,0.1\n",
+     "f.csv: header (line 1): unknown column 'amplitde'"),
+    ("read_amplitudes", "test,k,omega_rad_s\n1,0,0.1\n",
+     "f.csv: header (line 1): missing column 'amplitude' (the header needs test, k, "
+     "amplitude)"),
+    ("read_amplitudes", "test,k,k,amplitude\n1,0,0,0.1\n",
+     "f.csv: header (line 1): column 'k' appears twice"),
+    ("read_regions", "# only a comment\n", "f.csv: no header"),
+])
+def test_data_files_with_a_wrong_header_are_refused_naming_the_column(tmp_path, monkeypatch,
+                                                                      reader, text, message):
+    monkeypatch.chdir(tmp_path)
+    Path("f.csv").write_text(text)
+    with pytest.raises(ValueError) as error:
+        getattr(omct, reader)(Path("f.csv"))
+    assert str(error.value).startswith(message)
 
 
 def test_json_shape(commanded):

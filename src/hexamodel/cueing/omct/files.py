@@ -18,7 +18,12 @@ def _data(name: str):
     return resources.files("hexamodel.cueing").joinpath("data", name)
 
 
-def _rows(path) -> tuple[str, list[dict[str, str]]]:
+def _rows(path, known: tuple[str, ...],
+          required: tuple[str, ...]) -> tuple[str, list[dict[str, str]]]:
+    """The rows of ``path`` by column, its header checked as the trajectory and flight files'
+    are (``FILE: header (line L): ...``): columns from ``known``, each once, all of
+    ``required`` (a misspelt column was read as empty: a region or amplitude silently
+    dropped)."""
     if path is None:
         raise ValueError("no file")
     try:
@@ -26,8 +31,23 @@ def _rows(path) -> tuple[str, list[dict[str, str]]]:
             path, encoding="utf-8").read()
     except OSError as error:
         raise OSError(f"{path}: {error.strerror or error}") from None
-    lines = [line for line in text.splitlines() if line.strip() and not line.startswith("#")]
-    return str(path), list(csv.DictReader(lines))
+    numbered = [(number, line) for number, line in enumerate(text.splitlines(), start=1)
+                if line.strip() and not line.startswith("#")]
+    if not numbered:
+        raise ValueError(f"{path}: no header (the header needs {', '.join(required)})")
+    header_line, first = numbered[0]
+    columns = [column.strip() for column in next(csv.reader([first]))]
+    header = f"{path}: header (line {header_line})"
+    for column in columns:
+        if column not in known:
+            raise ValueError(f"{header}: unknown column {column!r}; known: {', '.join(known)}")
+        if columns.count(column) > 1:
+            raise ValueError(f"{header}: column {column!r} appears twice")
+    for column in required:
+        if column not in columns:
+            raise ValueError(f"{header}: missing column {column!r} (the header needs "
+                             f"{', '.join(required)})")
+    return str(path), list(csv.DictReader([line for _, line in numbered]))
 
 
 def _index(name: str, row: dict[str, str], number: int) -> tuple[int, int]:
@@ -52,7 +72,9 @@ def read_amplitudes(path: str | PathLike | None = None) -> np.ndarray:
     """Input amplitudes (10, 12) from a CSV ``test, k, omega_rad_s, amplitude[, unit]``
     (``#`` lines are comments; every test and frequency once; rad or m/s²). Default: the
     shipped table (``hexamodel/cueing/data/omct_amplitudes.csv``, see its header)."""
-    name, rows = _rows(_data("omct_amplitudes.csv") if path is None else path)
+    name, rows = _rows(_data("omct_amplitudes.csv") if path is None else path,
+                       known=("test", "k", "omega_rad_s", "amplitude", "unit"),
+                       required=("test", "k", "amplitude"))
     table = np.full((len(TESTS), len(FREQUENCIES)), np.nan)
     for number, row in enumerate(rows, start=1):
         i, k = _index(name, row, number)
@@ -93,13 +115,14 @@ def read_regions(path: str | PathLike | None = None) -> OmctRegions:
     """Fidelity regions from a CSV ``test, k, gain_min, gain_max, phase_min_deg,
     phase_max_deg`` (empty cells: no bound). Default: the shipped file, which holds none
     (no published numbers could be obtained; see its header)."""
-    name, rows = _rows(_data("omct_regions.csv") if path is None else path)
+    columns = ("gain_min", "gain_max", "phase_min_deg", "phase_max_deg")
+    name, rows = _rows(_data("omct_regions.csv") if path is None else path,
+                       known=("test", "k", *columns), required=("test", "k"))
     source_path = _data("omct_regions.csv") if path is None else path
     text = (source_path.read_text(encoding="utf-8") if hasattr(source_path, "read_text")
             else open(source_path, encoding="utf-8").read())
     source = " ".join(line.split(":", 1)[1].strip() for line in text.splitlines()
                       if line.lower().startswith("# source:"))
-    columns = ("gain_min", "gain_max", "phase_min_deg", "phase_max_deg")
     tables = {c: np.full((len(TESTS), len(FREQUENCIES)), np.nan) for c in columns}
     for number, row in enumerate(rows, start=1):
         i, k = _index(name, row, number)
