@@ -184,6 +184,17 @@ def _rehash(folder: Path) -> None:
     head_path.write_text(json.dumps(head))
 
 
+def test_the_reports_counts_agree_with_their_nouns():
+    """One generation is '1 generation' ('over 1 generations', it said)."""
+    p = dataclasses.replace(problem(), motions=design.load_motions(("pedal_turn",), 5.0))
+    result = design.optimise(p, cluster.SerialEvaluator(p), generations=1, population=4, seed=3)
+    count = int(np.sum(result.dominating))
+    designs = f"{len(result.pareto)} Pareto design" + ("" if len(result.pareto) == 1 else "s")
+    verb = "dominates" if count == 1 else "dominate"
+    assert result.to_text().splitlines()[-1] == (f"{designs} from 4 evaluations over 1 "
+                                                 f"generation; {count} {verb} the start")
+
+
 def test_a_crafted_checkpoint_runs_no_code_and_is_refused(tmp_path):
     p = dataclasses.replace(problem(), motions=design.load_motions(("pedal_turn",), 5.0))
     saved = tmp_path / "saved"

@@ -65,6 +65,24 @@ def test_first_violation_is_where_the_heave_leaves_the_stroke(platform):
     assert "NOT feasible" in summary.to_text()
 
 
+def test_one_sample_outside_the_limits_is_one_sample(platform):
+    """The count's noun agrees with it: '1 sample', as '2 samples'."""
+    from hexamodel import Trajectory
+
+    time = np.arange(5) * 0.01
+    pose = np.zeros((5, 6))
+    pose[2, 2] = 0.45  # one sample heaved out of the stroke
+    for beyond, words in ((1, "NOT feasible: 1 sample outside the limits, the first at "
+                               "0.020 s"),
+                          (2, "NOT feasible: 2 samples outside the limits")):
+        pose[3, 2] = 0.45 if beyond == 2 else 0.0
+        trajectory = Trajectory.from_relative(time, pose, np.zeros_like(pose),
+                                              np.zeros_like(pose), platform.neutral_pose)
+        summary = simulate(platform, trajectory).summary()
+        assert summary.violation_samples == beyond
+        assert words in summary.to_text()
+
+
 def test_yaw_sweep_through_ninety_degrees_is_flagged_singular(platform):
     end = np.zeros(6)
     end[5] = 2.0

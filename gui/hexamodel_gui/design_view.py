@@ -28,6 +28,8 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from hexamodel._validate import plural
+
 START_BRUSH = pg.mkBrush(220, 120, 0)
 FRONT_BRUSH = pg.mkBrush(31, 119, 180)
 DOMINATING_BRUSH = pg.mkBrush(40, 150, 60)
@@ -209,8 +211,9 @@ class DesignPanel(QWidget):
         self._show_axes(True)
         self._draw()
         self.plot.autoRange()
-        self.info.setText(f"{len(design.files)} Pareto designs, "
-                          f"{int(design.dominates_start.sum())} dominate the start.")
+        count = int(design.dominates_start.sum())
+        self.info.setText(f"{plural(len(design.files), 'Pareto design')}, {count} "
+                          f"{'dominates' if count == 1 else 'dominate'} the start.")
 
     def axes(self) -> tuple[int, int]:
         """The objectives' indices on x and y."""

@@ -1,4 +1,5 @@
-"""Small checks shared by the parameter dataclasses; each names the parameter it refuses."""
+"""Small checks shared by the parameter dataclasses; each names the parameter it refuses.
+And the reports' counts with their nouns (:func:`plural`)."""
 
 from __future__ import annotations
 
@@ -52,3 +53,9 @@ def store_floats(instance: Any, names: dict[str, str]) -> None:
     """
     for field, public in names.items():
         object.__setattr__(instance, field, finite(public, getattr(instance, field)))
+
+
+def plural(count: int, word: str, many: str | None = None) -> str:
+    """``1 flight``, ``2 flights`` (``many``: the plural where it is not ``word + 's'``): the
+    reports' counts (the command line's too)."""
+    return f"{count} {word if count == 1 else (many or word + 's')}"

@@ -43,7 +43,7 @@ def test_the_front_is_drawn_and_a_clicked_design_is_loaded(window, design_folder
     np.testing.assert_array_equal(x, [7100.0, 7300.0])
     np.testing.assert_array_equal(y, [0.30, 0.60])
     assert list(zip(*dialog.start.getData(), strict=True)) == [(7618.0, 0.254)]
-    assert "1 dominate the start" in dialog.info.text()
+    assert dialog.info.text() == "2 Pareto designs, 1 dominates the start."
     # the axes can be swapped
     dialog.x_axis.setCurrentIndex(1)
     dialog.y_axis.setCurrentIndex(0)

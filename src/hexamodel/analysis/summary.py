@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hexamodel._validate import plural
 from hexamodel.analysis.singularities import intervals, singularity_crossings
 from hexamodel.dynamics.drives import DriveSizing, drive_response, drive_sizing
 
@@ -133,7 +134,8 @@ class SimulationSummary:
             limits = "stroke, speed, force and joint-angle" if joints else "stroke, speed and force"
             lines.append(f"feasible: every leg inside {limits} limits throughout")
         else:
-            lines.append(f"NOT feasible: {self.violation_samples} samples outside the limits, "
+            lines.append(f"NOT feasible: {plural(self.violation_samples, 'sample')} outside "
+                         "the limits, "
                          f"the first at {self.first_violation_time:.3f} s")
         if self.drive is not None:
             lines.append(self.drive.to_text())

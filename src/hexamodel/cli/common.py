@@ -22,6 +22,8 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from hexamodel._validate import plural  # noqa: F401 (the commands' plural: common.plural)
+
 if TYPE_CHECKING:
     from hexamodel.model.platform import Platform
 
@@ -78,11 +80,6 @@ def extra_of(package: str, command: str | None = None) -> str | None:
     if command in extras:
         return command
     return extras[0] if extras else None
-
-
-def plural(count: int, word: str, many: str | None = None) -> str:
-    """``1 flight``, ``2 flights`` (``many``: the plural where it is not ``word + 's'``)."""
-    return f"{count} {word if count == 1 else (many or word + 's')}"
 
 
 def add_config_argument(parser: argparse.ArgumentParser) -> None:

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from hexamodel._validate import plural
 from hexamodel.analysis.cluster import write_report
 from hexamodel.analysis.design.objectives import OBJECTIVES
 from hexamodel.analysis.design.problem import MARGIN, DesignEvaluation, DesignProblem
@@ -133,8 +134,10 @@ class DesignResult:
                                                      strict=True), start=1):
             lines.append(row(design_file(k), evaluation, "yes" if better else "no"))
         count = int(np.sum(self.dominating))
-        lines.append(f"{len(self.pareto)} Pareto designs from {len(self.archive)} evaluations "
-                     f"over {self.generations} generations; {count} dominate the start")
+        lines.append(f"{plural(len(self.pareto), 'Pareto design')} from "
+                     f"{plural(len(self.archive), 'evaluation')} over "
+                     f"{plural(self.generations, 'generation')}; {count} "
+                     f"{'dominates' if count == 1 else 'dominate'} the start")
         return "\n".join(lines)
 
     def _violated(self, evaluation: DesignEvaluation) -> str:
