@@ -235,6 +235,15 @@ REFUSED = [
     # (--duration and --step were ignored, where --variant was refused)
     (["cue", "--motion", "flight.csv", "--duration", "3"], "--duration: only with --jsbsim"),
     (["cue", "--motion", "flight.csv", "--step", "0.02"], "--step: only with --jsbsim"),
+    (["tune", "--motion", "flight.csv", "--out", "run", "--start", "10"],
+     "--start: only with JSBSim flights (--jsbsim, --held-out); a --motion file is scored "
+     "whole"),
+    (["tune", "--motion", "flight.csv", "--out", "run", "--run-in", "5"],
+     "--run-in: only with JSBSim flights"),
+    (["tune", "--motion", "flight.csv", "--out", "run", "--duration", "5"],
+     "--duration: only with JSBSim flights"),
+    (["tune", "--motion", "flight.csv", "--out", "run", "--step", "0.02"],
+     "--step: only with JSBSim flights"),
     (["gui", "--duration", "30", "--screenshot", "g.png"],
      "--duration: only with --aircraft jsbsim:SCRIPT"),
     (["gui", "--aircraft", "flight.csv", "--duration", "30", "--screenshot", "g.png"],

@@ -73,12 +73,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--held-out-motion", action="extend", nargs="+", default=[],
                         type=Path, metavar="FILE.csv",
                         help="aircraft-motion CSV files not tuned on, compared afterwards")
-    parser.add_argument("--start", type=float, default=0.0, metavar="S",
+    parser.add_argument("--start", type=float, metavar="S",
                         help="JSBSim flights: score them from this time on, cued from "
                         "--run-in seconds before (default: 0)")
-    parser.add_argument("--duration", type=float, default=60.0, metavar="S",
+    parser.add_argument("--duration", type=float, metavar="S",
                         help="JSBSim flights: seconds scored from --start (default: 60)")
-    parser.add_argument("--step", type=float, default=0.01, metavar="H",
+    parser.add_argument("--step", type=float, metavar="H",
                         help="JSBSim flights: sampling step (default: 0.01)")
     parser.add_argument("--weight", action="append", metavar="FLIGHT=W",
                         help="weight of a flight in the objective (default 1 each); the "
@@ -108,12 +108,22 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(run=run)
 
 
+#: The JSBSim flights' window, as the options' defaults (--run-in's: tuning.RUN_IN, later).
+WINDOW = {"start": 0.0, "duration": 60.0, "step": 0.01, "run_in": None}
+
+
 def check_flights(args: argparse.Namespace) -> None:
     """Refuse a flight that cannot be had (a script JSBSim does not ship, a variant the AH-1S
     has not, a missing file) or a window that holds none, before anything is flown."""
     if not (args.jsbsim or args.motion):
         raise ValueError("give at least one training flight: --jsbsim NAME[:VARIANT] or "
                          "--motion FILE.csv")
+    for option, default in WINDOW.items():
+        if getattr(args, option) is None:
+            setattr(args, option, default)
+        elif not (args.jsbsim or args.held_out):  # a file's flight is scored whole
+            raise ValueError(f"--{option.replace('_', '-')}: only with JSBSim flights "
+                             "(--jsbsim, --held-out); a --motion file is scored whole")
     if not (math.isfinite(args.start) and args.start >= 0):
         raise ValueError(f"--start must be finite and at least 0, got {args.start:g}")
     for option in ("duration", "step"):
