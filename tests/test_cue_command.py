@@ -165,3 +165,24 @@ def test_cue_score_json(tmp_path, hexamodel):
     assert text.returncode == 0, text.stderr
     assert "perceived cueing score" in text.stdout and (tmp_path / "c.png").stat().st_size
     assert hexamodel("cue", "--motion", tmp_path / "m.csv", "--json").returncode == 2
+
+
+def test_a_variant_flown_only_where_the_variants_fly_alike_is_noted(tmp_path, hexamodel):
+    """--variant 3 for the default 60 s is variant 1's flight too: the command says so (on
+    stderr, the report unchanged); not without a variant, nor past the fly-off."""
+    from hexamodel.cli.common import variant_note
+
+    assert variant_note("v", "ah1s_flight_test", 3, 120.0) is not None
+    assert variant_note("v", "ah1s_flight_test", 3, 120.01) is None
+    assert variant_note("v", "ah1s_flight_test", None, 60.0) is None
+    pytest.importorskip("jsbsim")
+    short = hexamodel("cue", "--jsbsim", "ah1s_flight_test", "--variant", "3", "--duration",
+                      "2", "--step", "0.05")
+    assert short.returncode == 0, short.stderr
+    notes = [line for line in short.stderr.splitlines() if "note:" in line]
+    assert notes == ["hexamodel cue: note: --variant 3 (--duration 2) ends at 2 s: the AH-1S "
+                     "flight test's variants fly alike until 120 s (run-up, lift-off, hover), "
+                     "so this is every variant's flight; fly past 120 s for the variant's own"]
+    plain = hexamodel("cue", "--jsbsim", "ah1s_flight_test", "--duration", "2", "--step",
+                      "0.05")
+    assert "note:" not in plain.stderr

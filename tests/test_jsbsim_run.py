@@ -51,6 +51,20 @@ def test_the_sampling_is_even_and_the_script_choice_is_checked():
     assert session.fdm["simulation/test-variant"] == 3
 
 
+def test_the_ah1s_variants_fly_alike_until_they_part():
+    """What the command line's note on a short variant flight says: the variants' flights are
+    the same until AH1S_VARIANTS_PART, and not after it."""
+    from hexamodel.io.jsbsim import AH1S_VARIANTS_PART
+
+    end = AH1S_VARIANTS_PART + 2.0
+    first, third = (fly("ah1s_flight_test", end, 0.02, {"simulation/test-variant": v}).motion
+                    for v in (1, 3))
+    alike = first.time <= AH1S_VARIANTS_PART
+    np.testing.assert_array_equal(first.specific_force[alike], third.specific_force[alike])
+    np.testing.assert_array_equal(first.angular_rate[alike], third.angular_rate[alike])
+    assert np.abs(first.specific_force[~alike] - third.specific_force[~alike]).max() > 0.1
+
+
 def test_import_hexamodel_does_not_import_jsbsim():
     code = ("import sys, hexamodel, hexamodel.io.jsbsim\n"
             "assert 'jsbsim' not in sys.modules, 'jsbsim imported'\n")

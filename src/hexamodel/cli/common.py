@@ -133,6 +133,19 @@ def check_jsbsim(option: str, script: str, variant: int | None,
                          f"{max(AH1S_VARIANTS)} ({listed})")
 
 
+def variant_note(spec: str, script: str, variant: int | None, end: float) -> str | None:
+    """A note for a flight of an AH-1S variant ``spec`` that ends (at ``end`` [s]) before the
+    variants part (:data:`hexamodel.io.jsbsim.AH1S_VARIANTS_PART`): it is every variant's
+    flight, none of the variant's own; else None."""
+    from hexamodel.io.jsbsim import AH1S_SCRIPT, AH1S_VARIANTS_PART
+
+    if variant is None or Path(script).stem != AH1S_SCRIPT or end > AH1S_VARIANTS_PART:
+        return None
+    return (f"note: {spec} ends at {end:g} s: the AH-1S flight test's variants fly alike "
+            f"until {AH1S_VARIANTS_PART:g} s (run-up, lift-off, hover), so this is every "
+            f"variant's flight; fly past {AH1S_VARIANTS_PART:g} s for the variant's own")
+
+
 def add_mpc_mode_arguments(parser: argparse.ArgumentParser) -> None:
     """``--prediction`` and ``--tracking``, the MPC's mode (choices and defaults: the core's
     :class:`~hexamodel.cueing.mpc.MpcParameters`); :func:`check_mpc_mode` checks them."""

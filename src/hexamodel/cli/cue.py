@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -35,7 +36,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         help="fly a JSBSim script (e.g. ah1s_flight_test) instead")
     parser.add_argument("--variant", type=int, metavar="N",
                         help="with --jsbsim: simulation/test-variant (AH-1S: 1 fast flight, "
-                        "2 trimmed, 3 autorotation, 4 hover ceiling)")
+                        "2 trimmed, 3 autorotation, 4 hover ceiling; they fly alike for "
+                        "their first 120 s: give a --duration beyond)")
     parser.add_argument("--duration", type=float, metavar="S",
                         help=f"with --jsbsim: flight time (default: {DURATION:g})")
     parser.add_argument("--step", type=float, metavar="H",
@@ -75,6 +77,11 @@ def run(args: argparse.Namespace) -> int:
     outputs = common.Outputs()
     out = outputs.file(args.out, "--out")
     plot = outputs.plot(args.plot, "--plot")
+    if args.jsbsim is not None:  # everything checked: the work begins
+        note = common.variant_note(f"--variant {args.variant} (--duration {args.duration:g})",
+                                   args.jsbsim, args.variant, args.duration)
+        if note is not None:
+            print(f"hexamodel cue: {note}", file=sys.stderr)
     with outputs:
         code = cue(args, platform, parameters, out, plot)
     for kind, path in (("results", args.out), ("plot", args.plot)):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from pathlib import Path
 
 from hexamodel.cli import common
@@ -208,6 +209,7 @@ def run(args: argparse.Namespace) -> int:
     weights = _pairs(args.weight, "--weight")
     axis_weights = _pairs(args.axis_weight, "--axis-weight")
     check_problem(args, platform, start, variables, weights, axis_weights, mpc)
+    _note_variants(args)  # everything checked: the work begins
     with outputs:
         cache = stage / "flights"
         window = {"start": args.start, "duration": args.duration, "step": args.step,
@@ -246,6 +248,20 @@ def run(args: argparse.Namespace) -> int:
     for kind, path in {**paths, "flights": cache, "study": stage / tuning.STUDY_FILE}.items():
         print(f"{kind}: {args.out / path.relative_to(stage)}")
     return 0
+
+
+def _note_variants(args: argparse.Namespace) -> None:
+    """On stderr, a note for each AH-1S variant flown only where the variants fly alike."""
+    from hexamodel.analysis.tuning import parse_jsbsim
+
+    for option, given in (("--jsbsim", args.jsbsim), ("--held-out", args.held_out)):
+        for spec in given:
+            script, variant = parse_jsbsim(spec)
+            note = common.variant_note(f"{option} {spec} (--start {args.start:g} --duration "
+                                       f"{args.duration:g})", script, variant,
+                                       args.start + args.duration)
+            if note is not None:
+                print(f"hexamodel tune: {note}", file=sys.stderr)
 
 
 def _check_algorithm(args: argparse.Namespace, tuning) -> None:

@@ -39,6 +39,9 @@ ALTITUDE = "position/h-agl-ft"
 AH1S_SCRIPT = "ah1s_flight_test"
 AH1S_VARIANTS = {1: "fast forward flight at 5000 ft", 2: "trimmed flight", 3: "autorotation",
                  4: "hover ceiling"}
+#: [s] The variants fly alike until then (rotor run-up, lift-off, hover) and part at the
+#: fly-off: a flight of a variant that ends by then is the same as every other's.
+AH1S_VARIANTS_PART = 120.0
 #: Samples between two progress reports of :func:`fly`.
 PROGRESS_EVERY = 100
 
