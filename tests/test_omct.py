@@ -275,6 +275,17 @@ def test_data_files(tmp_path):
     assert regions.source == "made up for a test"
 
 
+def test_the_shipped_amplitudes_are_the_rule_on_the_default_platform():
+    """The shipped table says it is derive_amplitudes' rule (8 halvings) for Platform.default()
+    and WashoutParameters(): so is what --derive-amplitudes writes there (it bisected 10
+    times, and four amplitudes at 15.8 rad/s came out one digit higher than the file's)."""
+    from hexamodel.cueing.omct.files import AMPLITUDE_RULE
+
+    assert "8 halvings of the ratio" in AMPLITUDE_RULE
+    derived = omct.derive_amplitudes(PLATFORM, PARAMETERS)
+    np.testing.assert_allclose(derived, omct.read_amplitudes(), rtol=1e-12, atol=0)
+
+
 @pytest.mark.parametrize(("reader", "text", "message"), [
     # a misspelt bound was read as an empty cell: the region silently not drawn
     ("read_regions", "# mine\ntest,k,gain_mn,gain_max\n1,3,0.2,2\n",

@@ -19,6 +19,9 @@ if TYPE_CHECKING:
 
 #: Largest amplitudes :func:`derive_amplitudes` considers: 10° for angles, 2 m/s² for forces.
 AMPLITUDE_CAPS = {"rad": float(np.radians(10.0)), "m/s2": 2.0}
+#: Halvings of the log bisection's ratio: the rule as the amplitude files' header states it
+#: (:data:`hexamodel.cueing.omct.files.AMPLITUDE_RULE`), by which the shipped table was made.
+ITERATIONS = 8
 
 
 def _largest_safe(platform, parameters, options, k, test, cap, iterations):
@@ -45,7 +48,7 @@ def _largest_safe_job(job: tuple) -> float:
 
 
 def derive_amplitudes(platform: Platform, parameters: WashoutParameters | None = None,
-                      fraction: float = 0.5, *, iterations: int = 10,
+                      fraction: float = 0.5, *, iterations: int = ITERATIONS,
                       progress: Callable[[float], None] | None = None,
                       mapper: Mapper | None = None) -> np.ndarray:
     """Amplitudes (10, 12) by this project's rule (the ICAO table being unavailable).
