@@ -233,6 +233,8 @@ REFUSED = [
       "g.png"], "--duration must be positive"),
     # a flight from a file is flown as it is: what would change a JSBSim flight is refused
     # (--duration and --step were ignored, where --variant was refused)
+    (["demo", "--fmu", "nothere.fmu"], "--fmu: no such file: nothere.fmu"),  # 'no such FMU'
+    (["demo", "--fmu", "a-file"], "--fmu: not an FMU (not a zip archive): a-file"),
     (["cue", "--motion", "flight.csv", "--duration", "3"], "--duration: only with --jsbsim"),
     (["cue", "--motion", "flight.csv", "--step", "0.02"], "--step: only with --jsbsim"),
     (["tune", "--motion", "flight.csv", "--out", "run", "--start", "10"],

@@ -92,6 +92,12 @@ def run(args: argparse.Namespace) -> int:
     common.require("fmu", "fmpy", purpose="the demo")
     if not args.no_plot:
         common.require("fmu", "matplotlib", purpose="the demo's plot (or give --no-plot)")
+    if args.fmu is not None:  # before any work, in the option's name
+        import zipfile
+
+        common.check_input_file("--fmu", args.fmu)
+        if not zipfile.is_zipfile(args.fmu):
+            raise ValueError(f"--fmu: not an FMU (not a zip archive): {args.fmu}")
     outputs = common.Outputs()
     results = outputs.folder(args.output, "--output", merge=True)
     platform = load_config(args)
