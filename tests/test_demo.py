@@ -7,6 +7,7 @@ import os
 import shutil
 import subprocess
 import sys
+import zipfile
 
 import pytest
 from cli_support import main_in_process
@@ -113,7 +114,7 @@ def test_demo_reports_a_refused_step_in_one_line(tmp_path, monkeypatch, capsys):
         raise FmuStepError(0.25, 3, [(3, "logStatusError", message)], [message])
 
     fmu = tmp_path / "HexaPlatform.fmu"
-    fmu.write_bytes(b"")
+    zipfile.ZipFile(fmu, "w").close()  # an archive (the command checks --fmu is one)
     monkeypatch.setattr(hexamodel.fmi.host, "co_simulate", refuse)
     monkeypatch.setattr(hexamodel.fmi.build, "ensure_fmu", lambda given, default: (given, False))
     assert main(["demo", "--fmu", str(fmu), "--output", str(tmp_path / "out")]) == 2
