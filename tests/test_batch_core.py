@@ -89,6 +89,9 @@ def assert_agrees(got, want, absolute=0.0, condition=None):
     assert np.all(error <= 1e-12 * scale + absolute), float(np.max(error - 1e-12 * scale))
 
 
+# The states' last rows are NaN or infinite on purpose: numpy's reference says so as it
+# computes them (RuntimeWarning: invalid value), which is not news for this test.
+@pytest.mark.filterwarnings("ignore:invalid value encountered:RuntimeWarning")
 @pytest.mark.parametrize("name", list(platforms()))
 def test_kinematics_and_dynamics_agree_with_numpy(name):
     platform = platforms()[name]
