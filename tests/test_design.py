@@ -338,7 +338,10 @@ def test_resume_through_the_command(dask_client, tmp_path, capsys):
     assert "over 2 generations" in stdout
     status, _, err = in_process(capsys, *options, "--generations", "2", "--resume", "--seed",
                                 "9")
-    assert status == 2 and "another problem" in err
+    assert status == 2
+    assert err.strip().splitlines()[-1] == (
+        f"hexamodel design: error: --resume: {out} holds a run of another problem, population "
+        "or seed: resume it with the options it was run with")  # it said 'resume: RUN.partial/'
 
 
 def test_import_hexamodel_stays_light():

@@ -200,6 +200,15 @@ def test_the_command_line(flights, client, tmp_path, capsys):
     assert (out / "study.db").is_file()
     WashoutParameters.from_file(out / "tuned.toml")
 
+    # resumed with another seed: refused in the options' words, the run left as it was
+    assert main(["tune", "--motion", str(csv), "--trials", "4", "--batch", "3", "--scheduler",
+                 scheduler_address(client), "--seed", "3", "--axis-weight", "r=2", "--out",
+                 str(out), "--no-plot", "--resume"]) == 2
+    assert capsys.readouterr().err.strip().splitlines()[-1] == (
+        f"hexamodel tune: error: --resume: {out} holds a run of another problem, seed or "
+        "batch: resume it with the options it was run with")
+    assert json.loads((out / "comparison.json").read_text())["trials"] == 3
+
     assert main(["tune", "--out", str(out)]) == 2
     assert "give at least one training flight" in capsys.readouterr().err
 

@@ -389,6 +389,22 @@ def add_output_arguments(parser: argparse.ArgumentParser, resume: str | None = N
 # --- Dask clusters ---------------------------------------------------------------------------
 
 
+@contextlib.contextmanager
+def resume_in_options_words(out: Path) -> Iterator[None]:
+    """A search's refusal to resume a checkpoint of another run (``resume: PATH is of another
+    problem, ...``: the library's parameter and its staging path) in the command's words:
+    ``--resume: DIR holds a run of another problem, ...``."""
+    try:
+        yield
+    except ValueError as error:
+        text = str(error)
+        if not (text.startswith("resume: ") and " is of another " in text):
+            raise
+        what = text.split(" is of another ", 1)[1]
+        raise ValueError(f"--resume: {out} holds a run of another {what}: resume it with the "
+                         f"options it was run with") from None
+
+
 def add_cluster_arguments(parser: argparse.ArgumentParser) -> None:
     """The ``--workers N`` / ``--scheduler tcp://HOST:PORT`` options of the commands that
     evaluate on Dask (one or the other), and ``--dashboard``."""

@@ -90,7 +90,8 @@ def run(args: argparse.Namespace) -> int:
     # The cluster starts with the first evaluation: a checkpoint that does not fit is refused
     # before it, and a finished run resumed with nothing left to do starts none.
     evaluator = common.LazyEvaluator(args, lambda client: cluster.DaskEvaluator(client, problem))
-    with outputs, evaluator, ProgressBar(f"design {args.population} x {args.generations}") as bar:
+    with outputs, evaluator, ProgressBar(f"design {args.population} x {args.generations}") as bar, \
+            common.resume_in_options_words(args.out):
         result = design.optimise(problem, evaluator, generations=args.generations,
                                  population=args.population, seed=args.seed,
                                  checkpoint=stage, resume=args.resume, progress=bar)

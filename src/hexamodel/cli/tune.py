@@ -240,8 +240,9 @@ def run(args: argparse.Namespace) -> int:
                 known = f"best {best:.4f}" if math.isfinite(best) else "none feasible yet"
                 bar(done / total if total else 1.0, f"{done}/{total} sets, {known}")
 
-            result = tuning.optimise(problem, evaluator, options, storage=stage,
-                                     resume=args.resume, progress=progress)
+            with common.resume_in_options_words(args.out):
+                result = tuning.optimise(problem, evaluator, options, storage=stage,
+                                         resume=args.resume, progress=progress)
         validation = tuning.held_out(result, held) if held else None
         paths = result.save(stage, validation, plot=not args.no_plot)
     print(result.to_text(validation))
