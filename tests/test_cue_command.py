@@ -186,3 +186,10 @@ def test_a_variant_flown_only_where_the_variants_fly_alike_is_noted(tmp_path, he
     plain = hexamodel("cue", "--jsbsim", "ah1s_flight_test", "--duration", "2", "--step",
                       "0.05")
     assert "note:" not in plain.stderr
+    # NAME:VARIANT, as tune --jsbsim takes it, is NAME --variant VARIANT (it was 'no JSBSim
+    # script ah1s_flight_test:3')
+    colon = hexamodel("cue", "--jsbsim", "ah1s_flight_test:3", "--duration", "2", "--step",
+                      "0.05")
+    assert colon.returncode == 0, colon.stderr
+    assert colon.stdout == short.stdout
+    assert colon.stdout.startswith("ah1s_flight_test variant 3: 41 samples over 2 s")

@@ -32,8 +32,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     add_config_argument(parser)
     source = parser.add_mutually_exclusive_group(required=True)
     source.add_argument("--motion", type=Path, metavar="FILE.csv", help="aircraft motion CSV")
-    source.add_argument("--jsbsim", metavar="SCRIPT",
-                        help="fly a JSBSim script (e.g. ah1s_flight_test) instead")
+    source.add_argument("--jsbsim", metavar="SCRIPT[:VARIANT]",
+                        help="fly a JSBSim script (e.g. ah1s_flight_test) instead; "
+                        "SCRIPT:VARIANT as tune and gui take it is SCRIPT --variant VARIANT")
     parser.add_argument("--variant", type=int, metavar="N",
                         help="with --jsbsim: simulation/test-variant (AH-1S: 1 fast flight, "
                         "2 trimmed, 3 autorotation, 4 hover ceiling; they fly alike for "
@@ -103,6 +104,16 @@ def check_arguments(args: argparse.Namespace) -> None:
             if getattr(args, option) is not None:
                 raise ValueError(f"--{option}: only with --jsbsim")
     else:
+        script, colon, variant = args.jsbsim.partition(":")
+        if colon:  # NAME:VARIANT, as tune --jsbsim and gui --aircraft jsbsim: take it
+            if args.variant is not None:
+                raise ValueError(f"--jsbsim {args.jsbsim} and --variant {args.variant}: give "
+                                 "the variant once")
+            try:
+                args.jsbsim, args.variant = script, int(variant)
+            except ValueError:
+                raise ValueError(f"--jsbsim {args.jsbsim!r}: the variant must be an "
+                                 "integer") from None
         for option, default in (("duration", DURATION), ("step", STEP)):
             if getattr(args, option) is None:
                 setattr(args, option, default)
