@@ -504,3 +504,15 @@ def test_a_missing_casadi_is_one_line(tmp_path, capsys, monkeypatch):
     assert not out.exists()
     assert main(["tune", "--budget", "0.01", "--motion", str(motion), "--out", str(out)]) == 2
     assert "--budget: only with --algorithm mpc" in capsys.readouterr().err
+
+
+def test_the_run_ins_help_states_its_default(capsys):
+    """--help gives the run-in's default as a number, the one flights are cut with (it said
+    'tuning.RUN_IN, 30', a name the command line's reader does not know)."""
+    from hexamodel.cli import main
+
+    with pytest.raises(SystemExit):
+        main(["tune", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert f"(default: {tuning.RUN_IN:g}; from 0 s at the earliest)" in text
+    assert "tuning.RUN_IN" not in text

@@ -58,7 +58,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--run-in", type=float, metavar="S",
                         help="JSBSim flights: seconds before --start cued but not scored, so "
                         "each window starts from the state the cueing has at that time in "
-                        "the flight (default: tuning.RUN_IN, 30; at most from 0 s)")
+                        "the flight (default: 30; from 0 s at the earliest)")
     parser.add_argument("--jsbsim", action="extend", nargs="+", default=[],
                         metavar="NAME[:VARIANT]",
                         help="training flights: JSBSim scripts, e.g. ah1s_flight_test:2 "
