@@ -429,7 +429,11 @@ def test_an_interrupted_design_is_kept_and_resumed(tmp_path, dask_client, monkey
     run.send_signal(signal.SIGINT)
     _, err = run.communicate(timeout=300)
     assert run.returncode == 130, err
-    assert "kept in run.partial: give --resume" in err and "Traceback" not in err
+    assert "Traceback" not in err
+    # the command's own lines, named as its error lines are ('hexamodel: the run so far ...')
+    assert err.strip().splitlines()[-2:] == [
+        "hexamodel design: the run so far is kept in run.partial: give --resume to continue it",
+        "hexamodel design: interrupted"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.partial"]
     refused = main_in_process(args[3:], tmp_path, monkeypatch, capfd)
     assert refused.returncode == 2 and "an interrupted run is in run.partial" in refused.stderr

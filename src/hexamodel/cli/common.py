@@ -220,9 +220,10 @@ class Outputs:
     resumable folder's checkpoint, which a run given ``resume`` continues.
     """
 
-    def __init__(self) -> None:
+    def __init__(self, command: str | None = None) -> None:
         self._targets: list[_Target] = []
         self._discarded = False
+        self._prefix = "hexamodel" if command is None else f"hexamodel {command}"  # its lines
 
     def discard(self) -> None:
         """Leave every output out at the end, as after an error (the command failed without
@@ -339,8 +340,8 @@ class Outputs:
             return
         for target in self._targets:
             if target.worth_keeping():
-                print(f"hexamodel: the run so far is kept in {target.stage}: give --resume to "
-                      f"continue it", file=sys.stderr)
+                print(f"{self._prefix}: the run so far is kept in {target.stage}: give "
+                      f"--resume to continue it", file=sys.stderr)
             else:
                 _remove(target.stage)
 

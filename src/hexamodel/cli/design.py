@@ -71,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
     common.check_workers(args)
     if not args.no_plot:
         common.require("fmu", "matplotlib", purpose="pareto.png (or give --no-plot)")
-    outputs = common.Outputs()
+    outputs = common.Outputs("design")
     stage = outputs.folder(args.out, "--out", overwrite=args.overwrite, resume=args.resume,
                            checkpoint=design.CHECKPOINT)
     platform = load_config(args)

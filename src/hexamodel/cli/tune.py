@@ -197,7 +197,7 @@ def run(args: argparse.Namespace) -> int:
     if not args.no_plot:
         common.require("fmu", "matplotlib", purpose="convergence.png (or give --no-plot)")
     options = tuning.SearchOptions(trials=args.trials, seed=args.seed, batch=args.batch)
-    outputs = common.Outputs()
+    outputs = common.Outputs("tune")
     stage = outputs.folder(args.out, "--out", overwrite=args.overwrite, resume=args.resume,
                            checkpoint=tuning.STUDY_FILE)
     platform = load_config(args)
