@@ -164,7 +164,7 @@ def test_forward_kinematics_iterates_as_numpy(name):
         assert np.all(~(got.residual[~ok] <= options.get("tolerance", 1e-11)))
 
 
-def test_simulate_agrees_and_a_non_finite_pose_fails_as_in_numpy(monkeypatch):
+def test_simulate_agrees_and_a_non_finite_pose_has_no_condition_number(monkeypatch):
     platform = platforms()["products of inertia, joint limits"]
     trajectory = manoeuvre("hover_sequence", platform, sample_rate=50.0)
     got, want = simulate(platform, trajectory), simulate(platform, trajectory, compiled=False)
@@ -183,10 +183,12 @@ def test_simulate_agrees_and_a_non_finite_pose_fails_as_in_numpy(monkeypatch):
     for field in ("within_stroke", "within_speed", "within_force", "within_joint", "singular"):
         np.testing.assert_array_equal(getattr(got, field), getattr(want, field))
     pose = trajectory.pose[:20].copy()
-    pose[7, 4] = np.nan              # a trajectory refuses it; the condition number raises
-    for compiled in (None, False):
-        with pytest.raises(np.linalg.LinAlgError):
-            kinematics.condition_number(platform, pose, compiled=compiled)
+    pose[7, 4] = np.nan              # a trajectory refuses it; the condition number is NaN
+    for compiled in (None, False):   # there (numpy's SVD raised LinAlgError for the batch)
+        condition = kinematics.condition_number(platform, pose, compiled=compiled)
+        assert np.isnan(condition[7]) and np.isfinite(np.delete(condition, 7)).all()
+        np.testing.assert_allclose(np.delete(condition, 7), kinematics.condition_number(
+            platform, np.delete(pose, 7, axis=0), compiled=compiled), rtol=1e-12)
 
 
 def test_the_c_pass_checks_the_limit_rule_as_within_limits():

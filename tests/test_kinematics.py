@@ -228,6 +228,26 @@ def test_batch_equals_per_sample(offset_platform):
     assert p.jacobian(q.reshape(4, 5, 6)).shape == (4, 5, 6, 6)
 
 
+@pytest.mark.parametrize("compiled", [None, False])
+def test_a_failed_forward_kinematics_sample_has_no_condition_number(platform, compiled):
+    """Forward kinematics gives NaN for a sample it cannot solve; the condition number of
+    its poses is NaN there and the others' as alone (numpy's SVD refused the whole batch:
+    LinAlgError, SVD did not converge)."""
+    from hexamodel.kinematics import condition_number
+
+    lengths = np.array([platform.inverse_kinematics(platform.neutral_pose), np.full(6, 0.1),
+                        platform.inverse_kinematics(platform.neutral_pose + [0.1, 0, 0, 0, 0,
+                                                                             0.2])])
+    poses = platform.solve_forward_kinematics(lengths).pose
+    assert np.isnan(poses[1]).all() and np.isfinite(poses[[0, 2]]).all()
+    kappa = condition_number(platform, poses, compiled=compiled)
+    assert np.isnan(kappa[1])
+    for k in (0, 2):
+        assert kappa[k] == pytest.approx(condition_number(platform, poses[k],
+                                                          compiled=compiled), rel=1e-12)
+    assert np.isnan(condition_number(platform, poses[1], compiled=compiled))
+
+
 def test_condition_number_is_scale_free_and_flags_a_singular_layout(platform):
     kappa = platform.condition_number(platform.neutral_pose)
     assert 1.0 <= kappa < 10.0

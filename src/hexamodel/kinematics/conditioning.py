@@ -56,9 +56,15 @@ def condition_number(
             pass
     J = twist_jacobian(platform, pose, compiled=False)
     J[..., 3:] /= scale
-    singular_values = np.linalg.svd(J, compute_uv=False)
+    # A pose that is not finite (a failed forward kinematics' NaN sample) has no condition
+    # number: NaN there, as the poses' other functions give; numpy's SVD would refuse the
+    # whole batch for it (LinAlgError: SVD did not converge).
+    finite = np.all(np.isfinite(J), axis=(-2, -1))
+    condition = np.full(finite.shape, np.nan)
+    singular_values = np.linalg.svd(J[finite], compute_uv=False)
     with np.errstate(divide="ignore"):
-        return singular_values[..., 0] / singular_values[..., -1]
+        condition[finite] = singular_values[..., 0] / singular_values[..., -1]
+    return condition if condition.ndim else condition[()]
 
 
 #: Condition number above which a pose is flagged as near-singular.
