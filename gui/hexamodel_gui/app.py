@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from PySide6.QtCore import QElapsedTimer, QThread
+from PySide6.QtCore import QElapsedTimer, QThread, qInstallMessageHandler
 from PySide6.QtWidgets import QApplication
 
 from hexamodel import Platform, WashoutParameters
@@ -31,6 +31,21 @@ def headless_reason() -> str | None:
 
 #: Qt platforms that draw nowhere a user could see.
 INVISIBLE_PLATFORMS = ("offscreen", "minimal")
+
+
+#: What Qt's invisible platforms say of every window they cannot size by hints: noise on a
+#: screenshot's stderr, which is made as asked all the same.
+INVISIBLE_PLATFORM_NOISE = frozenset({"This plugin does not support propagateSizeHints()"})
+
+
+def _without_invisible_platform_noise(mode, context, message: str) -> None:
+    """A Qt message handler: Qt's messages on stderr as its own handler writes them (category
+    first, if any), but for :data:`INVISIBLE_PLATFORM_NOISE`."""
+    if message in INVISIBLE_PLATFORM_NOISE:
+        return
+    category = getattr(context, "category", None)
+    prefix = f"{category}: " if category and category != "default" else ""
+    print(f"{prefix}{message}", file=sys.stderr)
 
 
 def invisible_platform_reason() -> str | None:
@@ -168,12 +183,19 @@ def run(platform: Platform | None = None, trajectory: str | None = None,
     app = application()
     window = build_window(platform, trajectory, aircraft, washout, duration, tab, design,
                           algorithm, prediction, tracking)
-    window.show()
-    if screenshot is not None:
+    if screenshot is None:
+        window.show()
+        return app.exec()
+    quiet = invisible_platform_reason() is not None  # offscreen: set above, or by the user
+    previous = qInstallMessageHandler(_without_invisible_platform_noise) if quiet else None
+    try:
+        window.show()
         _settle(app, 200)
         ok = play_once_and_save(window, screenshot)
         if not ok:
             print(f"hexamodel gui: error: {window.last_error}", file=sys.stderr)
         window.close()
-        return 0 if ok else 2
-    return app.exec()
+    finally:
+        if quiet:
+            qInstallMessageHandler(previous)  # None: Qt's own again
+    return 0 if ok else 2

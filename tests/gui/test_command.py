@@ -53,6 +53,9 @@ def test_without_a_display_a_screenshot_is_made_offscreen(hexamodel, refused, tm
     run = hexamodel("gui", "--screenshot", str(path), QT_QPA_PLATFORM="", DISPLAY="",
                     WAYLAND_DISPLAY="")
     assert run.returncode == 0, run.stderr
+    # nothing on stderr: not the offscreen platform's 'This plugin does not support
+    # propagateSizeHints()' for the window it was asked to draw
+    assert run.stderr == ""
     assert not QImage(str(path)).isNull()
     line = refused("gui", QT_QPA_PLATFORM="", DISPLAY="", WAYLAND_DISPLAY="")
     assert "no display" in line
@@ -90,3 +93,18 @@ def test_tab_brings_a_tab_to_the_front_and_a_bad_name_lists_them(window, hexamod
                     QT_QPA_PLATFORM="offscreen")
     assert run.returncode == 2 and run.stderr.count("\n") == 1
     assert "--tab: no tab 'nope'; tabs: Legs and pose" in run.stderr
+
+
+def test_the_screenshots_message_handler_drops_only_the_offscreen_noise(capfd):
+    """Qt's other messages still reach stderr while a screenshot is made offscreen."""
+    from PySide6.QtCore import qInstallMessageHandler, qWarning
+
+    from hexamodel_gui.app import _without_invisible_platform_noise
+
+    previous = qInstallMessageHandler(_without_invisible_platform_noise)
+    try:
+        qWarning("a real warning")
+        qWarning("This plugin does not support propagateSizeHints()")
+    finally:
+        qInstallMessageHandler(previous)
+    assert capfd.readouterr().err == "a real warning\n"
