@@ -239,6 +239,19 @@ REFUSED = [
       "g.png"], "--duration must be positive"),
     # a flight from a file is flown as it is: what would change a JSBSim flight is refused
     # (--duration and --step were ignored, where --variant was refused)
+    # the option a name or file was not found for is named ('nosuch' is neither ...)
+    (["simulate", "--trajectory", "nosuch"], "--trajectory: 'nosuch' is neither a built-in "
+     "manoeuvre (hover_turbulence, "),
+    (["simulate", "--trajectory", "absent.csv"],
+     "--trajectory: no such trajectory file: absent.csv"),
+    (["design", "--out", "run", "--manoeuvres", "pedal_turn,nosuch"],
+     "--manoeuvres: 'nosuch' is neither a built-in manoeuvre"),
+    (["design", "--out", "run", "--manoeuvres", "absent.csv"],
+     "--manoeuvres: no such trajectory file: absent.csv"),
+    (["design", "--out", "run", "--objectives", "peak_force,mass"],
+     "--objectives: unknown objective 'mass'; known: peak_force, rms_torque"),
+    (["design", "--out", "run", "--objectives", "rms_torque,peak_force"],
+     "--objectives: objective 'rms_torque' needs a [drive] table in the platform"),
     (["demo", "--fmu", "nothere.fmu"], "--fmu: no such file: nothere.fmu"),  # 'no such FMU'
     (["demo", "--fmu", "a-file"], "--fmu: not an FMU (not a zip archive): a-file"),
     (["cue", "--motion", "flight.csv", "--duration", "3"], "--duration: only with --jsbsim"),

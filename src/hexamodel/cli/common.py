@@ -107,6 +107,24 @@ def check_at_least(option: str, value: float, low: float) -> None:
         raise ValueError(f"{option} must be at least {low:g}, got {value:g}")
 
 
+@contextlib.contextmanager
+def naming(option: str, *marks: str) -> Iterator[None]:
+    """A ``ValueError`` whose message holds one of ``marks`` (the library's words for a name
+    it does not know: ``is neither a built-in manoeuvre``) re-raised naming ``option`` first
+    (``--trajectory: 'x' is neither ...``); others as they are (a file's own errors name the
+    file)."""
+    try:
+        yield
+    except ValueError as error:
+        if not any(mark in str(error) for mark in marks):
+            raise
+        raise ValueError(f"{option}: {error}") from None
+
+
+#: What the trajectory and manoeuvre lookups say of a name or file they do not find.
+UNKNOWN_TRAJECTORY = ("is neither a built-in manoeuvre", "no such trajectory file")
+
+
 def check_input_file(option: str, path: Path | None) -> None:
     """``ValueError`` naming ``option`` when ``path`` is given and is not a file."""
     if path is not None and not Path(path).is_file():

@@ -80,8 +80,10 @@ def run(args: argparse.Namespace) -> int:
     objectives = tuple(name.strip() for name in args.objectives.split(",") if name.strip())
     specs = (list_manoeuvres() if args.manoeuvres is None
              else [spec.strip() for spec in args.manoeuvres.split(",") if spec.strip()])
-    problem = design.DesignProblem(platform, variables, objectives,
-                                   design.load_motions(specs, args.sample_rate))
+    with common.naming("--manoeuvres", *common.UNKNOWN_TRAJECTORY):
+        motions = design.load_motions(specs, args.sample_rate)
+    with common.naming("--objectives", "unknown objective", "needs a [drive] table"):
+        problem = design.DesignProblem(platform, variables, objectives, motions)
     print(f"design: {common.plural(len(variables), 'variable')} ({', '.join(problem.names)}), "
           f"objectives {', '.join(objectives)}, {common.plural(len(specs), 'manoeuvre')}, "
           f"{common.plural(args.population, 'design')} x "

@@ -46,7 +46,8 @@ def run(args: argparse.Namespace) -> int:
     out = outputs.file(args.out, "--out")
     plot = outputs.plot(args.plot, "--plot")
     platform = load_config(args)
-    trajectory = load_trajectory(args.trajectory, platform, sample_rate=args.sample_rate)
+    with common.naming("--trajectory", *common.UNKNOWN_TRAJECTORY):
+        trajectory = load_trajectory(args.trajectory, platform, sample_rate=args.sample_rate)
     with outputs:
         with ProgressBar(f"simulate {len(trajectory)} samples") as bar:
             result = simulate(platform, trajectory, progress=bar)
