@@ -199,6 +199,12 @@ REFUSED = [
     (["cue", "--jsbsim", "ah1s_flight_test", "--variant", "0"], "--variant 0: the AH-1S"),
     (["cue", "--jsbsim", "ah1s_flight_test", "--variant", "-1"], "--variant -1: the AH-1S"),
     (["cue", "--motion", "flight.csv", "--variant", "2"], "--variant: only with --jsbsim"),
+    (["cue", "--jsbsim", "ah1s_flight_test:3", "--variant", "2"],
+     "--jsbsim ah1s_flight_test:3 and --variant 2: give the variant once"),
+    (["cue", "--jsbsim", "ah1s_flight_test:x"],
+     "--jsbsim 'ah1s_flight_test:x': the variant must be an integer"),
+    (["cue", "--jsbsim", "ah1s_flight_test:9"],
+     "--variant 9: the AH-1S flight test has variants 1 to 4"),
     (["simulate", "--trajectory", "hover_sequence", "--out", "a-file/r.csv"],
      "--out: no such directory: a-file"),
     (["simulate", "--trajectory", "hover_sequence", "--out", "r.csv", "--plot", "r.csv"],
@@ -214,7 +220,11 @@ REFUSED = [
     (["omct", "--tests", "0", "3"], "--tests: numbers 1 to 10, got [0, 3]"),
     (["omct", "--frequencies", "12"], "--frequencies: indices 0 to 11, got [12]"),
     (["tune", "--motion", "flight.csv", "--out", "run", "--trials", "0"],
-     "--trials must be at least 1"),
+     "--trials must be at least 2"),
+    (["tune", "--motion", "flight.csv", "--out", "run", "--trials", "1"],
+     "--trials must be at least 2, got 1"),  # it said 'trials must be an integer >= 2'
+    (["tune", "--motion", "flight.csv", "--out", "run", "--trials", "1", "--algorithm", "mpc"],
+     "--trials must be at least 2, got 1"),
     (["tune", "--motion", "flight.csv", "--out", "run", "--batch", "0"],
      "--batch must be at least 1"),
     (["tune", "--jsbsim", "ah1s_flight_test", "--out", "run", "--start", "-1"],
@@ -225,7 +235,47 @@ REFUSED = [
      "positive"),
     (["design", "--out", "run", "--scheduler", "tcp://127.0.0.1:1", "--dashboard"],
      "--dashboard: only for a local cluster"),
-    (["gui", "--duration", "0", "--screenshot", "g.png"], "--duration must be positive"),
+    (["gui", "--aircraft", "jsbsim:ah1s_flight_test", "--duration", "0", "--screenshot",
+      "g.png"], "--duration must be positive"),
+    # a flight from a file is flown as it is: what would change a JSBSim flight is refused
+    # (--duration and --step were ignored, where --variant was refused)
+    # the option a name or file was not found for is named ('nosuch' is neither ...)
+    (["simulate", "--trajectory", "nosuch"], "--trajectory: 'nosuch' is neither a built-in "
+     "manoeuvre (hover_turbulence, "),
+    (["simulate", "--trajectory", "absent.csv"],
+     "--trajectory: no such trajectory file: absent.csv"),
+    (["design", "--out", "run", "--manoeuvres", "pedal_turn,nosuch"],
+     "--manoeuvres: 'nosuch' is neither a built-in manoeuvre"),
+    (["design", "--out", "run", "--manoeuvres", "absent.csv"],
+     "--manoeuvres: no such trajectory file: absent.csv"),
+    (["design", "--out", "run", "--objectives", "peak_force,mass"],
+     "--objectives: unknown objective 'mass'; known: peak_force, rms_torque"),
+    (["design", "--out", "run", "--objectives", "rms_torque,peak_force"],
+     "--objectives: objective 'rms_torque' needs a [drive] table in the platform"),
+    (["demo", "--fmu", "nothere.fmu"], "--fmu: no such file: nothere.fmu"),  # 'no such FMU'
+    (["demo", "--fmu", "a-file"], "--fmu: not an FMU (not a zip archive): a-file"),
+    (["cue", "--motion", "flight.csv", "--duration", "3"], "--duration: only with --jsbsim"),
+    (["cue", "--motion", "flight.csv", "--step", "0.02"], "--step: only with --jsbsim"),
+    (["tune", "--motion", "flight.csv", "--out", "run", "--start", "10"],
+     "--start: only with JSBSim flights (--jsbsim, --held-out); a --motion file is scored "
+     "whole"),
+    (["tune", "--motion", "flight.csv", "--out", "run", "--run-in", "5"],
+     "--run-in: only with JSBSim flights"),
+    (["tune", "--motion", "flight.csv", "--out", "run", "--duration", "5"],
+     "--duration: only with JSBSim flights"),
+    (["tune", "--motion", "flight.csv", "--out", "run", "--step", "0.02"],
+     "--step: only with JSBSim flights"),
+    (["gui", "--duration", "30", "--screenshot", "g.png"],
+     "--duration: only with --aircraft jsbsim:SCRIPT"),
+    (["gui", "--aircraft", "flight.csv", "--duration", "30", "--screenshot", "g.png"],
+     "--duration: only with --aircraft jsbsim:SCRIPT"),
+    # a scheduler's address is checked before the search (Dask refused it at the first
+    # evaluation: tune had begun its run folder, design had printed its header)
+    (["design", "--out", "run", "--scheduler", "notanaddress"],
+     "--scheduler: expected an address tcp://HOST:PORT, got 'notanaddress'"),
+    (["tune", "--motion", "flight.csv", "--out", "run", "--scheduler", "tcp://host:99999"],
+     "--scheduler: expected an address tcp://HOST:PORT, got 'tcp://host:99999'"),
+    (["omct", "--scheduler", "tcp://host"], "--scheduler: expected an address"),
 ]
 
 
@@ -392,7 +442,11 @@ def test_an_interrupted_design_is_kept_and_resumed(tmp_path, dask_client, monkey
     run.send_signal(signal.SIGINT)
     _, err = run.communicate(timeout=300)
     assert run.returncode == 130, err
-    assert "kept in run.partial: give --resume" in err and "Traceback" not in err
+    assert "Traceback" not in err
+    # the command's own lines, named as its error lines are ('hexamodel: the run so far ...')
+    assert err.strip().splitlines()[-2:] == [
+        "hexamodel design: the run so far is kept in run.partial: give --resume to continue it",
+        "hexamodel design: interrupted"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.partial"]
     refused = main_in_process(args[3:], tmp_path, monkeypatch, capfd)
     assert refused.returncode == 2 and "an interrupted run is in run.partial" in refused.stderr

@@ -200,6 +200,15 @@ def test_the_command_line(flights, client, tmp_path, capsys):
     assert (out / "study.db").is_file()
     WashoutParameters.from_file(out / "tuned.toml")
 
+    # resumed with another seed: refused in the options' words, the run left as it was
+    assert main(["tune", "--motion", str(csv), "--trials", "4", "--batch", "3", "--scheduler",
+                 scheduler_address(client), "--seed", "3", "--axis-weight", "r=2", "--out",
+                 str(out), "--no-plot", "--resume"]) == 2
+    assert capsys.readouterr().err.strip().splitlines()[-1] == (
+        f"hexamodel tune: error: --resume: {out} holds a run of another problem, seed or "
+        "batch: resume it with the options it was run with")
+    assert json.loads((out / "comparison.json").read_text())["trials"] == 3
+
     assert main(["tune", "--out", str(out)]) == 2
     assert "give at least one training flight" in capsys.readouterr().err
 
@@ -495,3 +504,15 @@ def test_a_missing_casadi_is_one_line(tmp_path, capsys, monkeypatch):
     assert not out.exists()
     assert main(["tune", "--budget", "0.01", "--motion", str(motion), "--out", str(out)]) == 2
     assert "--budget: only with --algorithm mpc" in capsys.readouterr().err
+
+
+def test_the_run_ins_help_states_its_default(capsys):
+    """--help gives the run-in's default as a number, the one flights are cut with (it said
+    'tuning.RUN_IN, 30', a name the command line's reader does not know)."""
+    from hexamodel.cli import main
+
+    with pytest.raises(SystemExit):
+        main(["tune", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert f"(default: {tuning.RUN_IN:g}; from 0 s at the earliest)" in text
+    assert "tuning.RUN_IN" not in text

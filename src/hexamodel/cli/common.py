@@ -14,12 +14,15 @@ import contextlib
 import importlib
 import math
 import os
+import re
 import secrets
 import shutil
 import sys
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
+
+from hexamodel._validate import plural  # noqa: F401 (the commands' plural: common.plural)
 
 if TYPE_CHECKING:
     from hexamodel.model.platform import Platform
@@ -79,11 +82,6 @@ def extra_of(package: str, command: str | None = None) -> str | None:
     return extras[0] if extras else None
 
 
-def plural(count: int, word: str, many: str | None = None) -> str:
-    """``1 flight``, ``2 flights`` (``many``: the plural where it is not ``word + 's'``)."""
-    return f"{count} {word if count == 1 else (many or word + 's')}"
-
-
 def add_config_argument(parser: argparse.ArgumentParser) -> None:
     """The ``--config FILE`` option every command reads."""
     parser.add_argument(
@@ -107,6 +105,24 @@ def check_at_least(option: str, value: float, low: float) -> None:
     """``ValueError`` naming ``option`` (``--generations``) unless ``value >= low``."""
     if not value >= low:
         raise ValueError(f"{option} must be at least {low:g}, got {value:g}")
+
+
+@contextlib.contextmanager
+def naming(option: str, *marks: str) -> Iterator[None]:
+    """A ``ValueError`` whose message holds one of ``marks`` (the library's words for a name
+    it does not know: ``is neither a built-in manoeuvre``) re-raised naming ``option`` first
+    (``--trajectory: 'x' is neither ...``); others as they are (a file's own errors name the
+    file)."""
+    try:
+        yield
+    except ValueError as error:
+        if not any(mark in str(error) for mark in marks):
+            raise
+        raise ValueError(f"{option}: {error}") from None
+
+
+#: What the trajectory and manoeuvre lookups say of a name or file they do not find.
+UNKNOWN_TRAJECTORY = ("is neither a built-in manoeuvre", "no such trajectory file")
 
 
 def check_input_file(option: str, path: Path | None) -> None:
@@ -133,6 +149,19 @@ def check_jsbsim(option: str, script: str, variant: int | None,
         where = f"{variant_option} {variant}" if variant_option else f"{option} {spec}"
         raise ValueError(f"{where}: the AH-1S flight test has variants {min(AH1S_VARIANTS)} to "
                          f"{max(AH1S_VARIANTS)} ({listed})")
+
+
+def variant_note(spec: str, script: str, variant: int | None, end: float) -> str | None:
+    """A note for a flight of an AH-1S variant ``spec`` that ends (at ``end`` [s]) before the
+    variants part (:data:`hexamodel.io.jsbsim.AH1S_VARIANTS_PART`): it is every variant's
+    flight, none of the variant's own; else None."""
+    from hexamodel.io.jsbsim import AH1S_SCRIPT, AH1S_VARIANTS_PART
+
+    if variant is None or Path(script).stem != AH1S_SCRIPT or end > AH1S_VARIANTS_PART:
+        return None
+    return (f"note: {spec} ends at {end:g} s: the AH-1S flight test's variants fly alike "
+            f"until {AH1S_VARIANTS_PART:g} s (run-up, lift-off, hover), so this is every "
+            f"variant's flight; fly past {AH1S_VARIANTS_PART:g} s for the variant's own")
 
 
 def add_mpc_mode_arguments(parser: argparse.ArgumentParser) -> None:
@@ -210,9 +239,10 @@ class Outputs:
     resumable folder's checkpoint, which a run given ``resume`` continues.
     """
 
-    def __init__(self) -> None:
+    def __init__(self, command: str | None = None) -> None:
         self._targets: list[_Target] = []
         self._discarded = False
+        self._prefix = "hexamodel" if command is None else f"hexamodel {command}"  # its lines
 
     def discard(self) -> None:
         """Leave every output out at the end, as after an error (the command failed without
@@ -329,8 +359,8 @@ class Outputs:
             return
         for target in self._targets:
             if target.worth_keeping():
-                print(f"hexamodel: the run so far is kept in {target.stage}: give --resume to "
-                      f"continue it", file=sys.stderr)
+                print(f"{self._prefix}: the run so far is kept in {target.stage}: give "
+                      f"--resume to continue it", file=sys.stderr)
             else:
                 _remove(target.stage)
 
@@ -379,6 +409,22 @@ def add_output_arguments(parser: argparse.ArgumentParser, resume: str | None = N
 # --- Dask clusters ---------------------------------------------------------------------------
 
 
+@contextlib.contextmanager
+def resume_in_options_words(out: Path) -> Iterator[None]:
+    """A search's refusal to resume a checkpoint of another run (``resume: PATH is of another
+    problem, ...``: the library's parameter and its staging path) in the command's words:
+    ``--resume: DIR holds a run of another problem, ...``."""
+    try:
+        yield
+    except ValueError as error:
+        text = str(error)
+        if not (text.startswith("resume: ") and " is of another " in text):
+            raise
+        what = text.split(" is of another ", 1)[1]
+        raise ValueError(f"--resume: {out} holds a run of another {what}: resume it with the "
+                         f"options it was run with") from None
+
+
 def add_cluster_arguments(parser: argparse.ArgumentParser) -> None:
     """The ``--workers N`` / ``--scheduler tcp://HOST:PORT`` options of the commands that
     evaluate on Dask (one or the other), and ``--dashboard``."""
@@ -397,11 +443,27 @@ def check_workers(args: argparse.Namespace) -> None:
     """``ValueError`` when ``--workers`` is less than 1 (or ``--dashboard`` is given with
     ``--scheduler``); :class:`MissingExtra` when ``--dashboard`` lacks bokeh."""
     check_at_least("--workers", args.workers, 1)
+    if args.scheduler is not None:
+        check_scheduler(args.scheduler)
     if getattr(args, "dashboard", None) is not None:
         if args.scheduler is not None:
             raise ValueError("--dashboard: only for a local cluster, not with --scheduler "
                              "(a running scheduler has its own)")
         require("dashboard", purpose="--dashboard")
+
+
+#: A Dask scheduler's address as the command line takes it: ``[PROTOCOL://]HOST:PORT``.
+SCHEDULER_ADDRESS = re.compile(r"(?:(?:tcp|tls|ucx|ws|wss)://)?(?:\[[0-9A-Fa-f:.]+\]|[^\s:/\[\]]+)"
+                               r":(?P<port>[0-9]{1,5})")
+
+
+def check_scheduler(address: str) -> None:
+    """``ValueError`` naming ``--scheduler`` unless ``address`` is a scheduler's address,
+    ``tcp://HOST:PORT`` (or ``HOST:PORT``, or another of Dask's protocols): checked before any
+    work, where Dask would refuse it only when the search first evaluates."""
+    match = SCHEDULER_ADDRESS.fullmatch(address)
+    if match is None or not 0 < int(match.group("port")) < 65536:
+        raise ValueError(f"--scheduler: expected an address tcp://HOST:PORT, got {address!r}")
 
 
 def cluster_description(args: argparse.Namespace) -> str:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +12,9 @@ import numpy as np
 from hexamodel.cli import common
 from hexamodel.cli.common import add_config_argument, load_config
 from hexamodel.cli.progress import ProgressBar
+
+#: A JSBSim flight's defaults: its time [s] and sampling step [s].
+DURATION, STEP = 60.0, 0.01
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -28,15 +32,17 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     add_config_argument(parser)
     source = parser.add_mutually_exclusive_group(required=True)
     source.add_argument("--motion", type=Path, metavar="FILE.csv", help="aircraft motion CSV")
-    source.add_argument("--jsbsim", metavar="SCRIPT",
-                        help="fly a JSBSim script (e.g. ah1s_flight_test) instead")
+    source.add_argument("--jsbsim", metavar="SCRIPT[:VARIANT]",
+                        help="fly a JSBSim script (e.g. ah1s_flight_test) instead; "
+                        "SCRIPT:VARIANT as tune and gui take it is SCRIPT --variant VARIANT")
     parser.add_argument("--variant", type=int, metavar="N",
                         help="with --jsbsim: simulation/test-variant (AH-1S: 1 fast flight, "
-                        "2 trimmed, 3 autorotation, 4 hover ceiling)")
-    parser.add_argument("--duration", type=float, default=60.0, metavar="S",
-                        help="JSBSim flight time (default: 60)")
-    parser.add_argument("--step", type=float, default=0.01, metavar="H",
-                        help="JSBSim sampling step (default: 0.01)")
+                        "2 trimmed, 3 autorotation, 4 hover ceiling; they fly alike for "
+                        "their first 120 s: give a --duration beyond)")
+    parser.add_argument("--duration", type=float, metavar="S",
+                        help=f"with --jsbsim: flight time (default: {DURATION:g})")
+    parser.add_argument("--step", type=float, metavar="H",
+                        help=f"with --jsbsim: sampling step (default: {STEP:g})")
     parser.add_argument("--algorithm", choices=("classical", "mpc"), default="classical",
                         help="classical: the linear washout with tilt coordination (default); "
                         "mpc: model-predictive cueing (needs casadi: pip install "
@@ -72,6 +78,11 @@ def run(args: argparse.Namespace) -> int:
     outputs = common.Outputs()
     out = outputs.file(args.out, "--out")
     plot = outputs.plot(args.plot, "--plot")
+    if args.jsbsim is not None:  # everything checked: the work begins
+        note = common.variant_note(f"--variant {args.variant} (--duration {args.duration:g})",
+                                   args.jsbsim, args.variant, args.duration)
+        if note is not None:
+            print(f"hexamodel cue: {note}", file=sys.stderr)
     with outputs:
         code = cue(args, platform, parameters, out, plot)
     for kind, path in (("results", args.out), ("plot", args.plot)):
@@ -89,10 +100,23 @@ def check_arguments(args: argparse.Namespace) -> None:
         raise ValueError("--json prints the score alone: give --out and --plot without it")
     if args.motion is not None:
         common.check_input_file("--motion", args.motion)
-        if args.variant is not None:
-            raise ValueError("--variant: only with --jsbsim")
+        for option in ("variant", "duration", "step"):  # a file's motion is as it is
+            if getattr(args, option) is not None:
+                raise ValueError(f"--{option}: only with --jsbsim")
     else:
-        for option in ("duration", "step"):
+        script, colon, variant = args.jsbsim.partition(":")
+        if colon:  # NAME:VARIANT, as tune --jsbsim and gui --aircraft jsbsim: take it
+            if args.variant is not None:
+                raise ValueError(f"--jsbsim {args.jsbsim} and --variant {args.variant}: give "
+                                 "the variant once")
+            try:
+                args.jsbsim, args.variant = script, int(variant)
+            except ValueError:
+                raise ValueError(f"--jsbsim {args.jsbsim!r}: the variant must be an "
+                                 "integer") from None
+        for option, default in (("duration", DURATION), ("step", STEP)):
+            if getattr(args, option) is None:
+                setattr(args, option, default)
             value = getattr(args, option)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"--{option} must be finite and positive, got {value:g}")

@@ -71,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
     common.check_workers(args)
     if not args.no_plot:
         common.require("fmu", "matplotlib", purpose="pareto.png (or give --no-plot)")
-    outputs = common.Outputs()
+    outputs = common.Outputs("design")
     stage = outputs.folder(args.out, "--out", overwrite=args.overwrite, resume=args.resume,
                            checkpoint=design.CHECKPOINT)
     platform = load_config(args)
@@ -80,8 +80,10 @@ def run(args: argparse.Namespace) -> int:
     objectives = tuple(name.strip() for name in args.objectives.split(",") if name.strip())
     specs = (list_manoeuvres() if args.manoeuvres is None
              else [spec.strip() for spec in args.manoeuvres.split(",") if spec.strip()])
-    problem = design.DesignProblem(platform, variables, objectives,
-                                   design.load_motions(specs, args.sample_rate))
+    with common.naming("--manoeuvres", *common.UNKNOWN_TRAJECTORY):
+        motions = design.load_motions(specs, args.sample_rate)
+    with common.naming("--objectives", "unknown objective", "needs a [drive] table"):
+        problem = design.DesignProblem(platform, variables, objectives, motions)
     print(f"design: {common.plural(len(variables), 'variable')} ({', '.join(problem.names)}), "
           f"objectives {', '.join(objectives)}, {common.plural(len(specs), 'manoeuvre')}, "
           f"{common.plural(args.population, 'design')} x "
@@ -90,7 +92,8 @@ def run(args: argparse.Namespace) -> int:
     # The cluster starts with the first evaluation: a checkpoint that does not fit is refused
     # before it, and a finished run resumed with nothing left to do starts none.
     evaluator = common.LazyEvaluator(args, lambda client: cluster.DaskEvaluator(client, problem))
-    with outputs, evaluator, ProgressBar(f"design {args.population} x {args.generations}") as bar:
+    with outputs, evaluator, ProgressBar(f"design {args.population} x {args.generations}") as bar, \
+            common.resume_in_options_words(args.out):
         result = design.optimise(problem, evaluator, generations=args.generations,
                                  population=args.population, seed=args.seed,
                                  checkpoint=stage, resume=args.resume, progress=bar)

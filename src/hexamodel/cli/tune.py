@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from pathlib import Path
 
 from hexamodel.cli import common
@@ -57,7 +58,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--run-in", type=float, metavar="S",
                         help="JSBSim flights: seconds before --start cued but not scored, so "
                         "each window starts from the state the cueing has at that time in "
-                        "the flight (default: tuning.RUN_IN, 30; at most from 0 s)")
+                        "the flight (default: 30; from 0 s at the earliest)")
     parser.add_argument("--jsbsim", action="extend", nargs="+", default=[],
                         metavar="NAME[:VARIANT]",
                         help="training flights: JSBSim scripts, e.g. ah1s_flight_test:2 "
@@ -73,12 +74,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--held-out-motion", action="extend", nargs="+", default=[],
                         type=Path, metavar="FILE.csv",
                         help="aircraft-motion CSV files not tuned on, compared afterwards")
-    parser.add_argument("--start", type=float, default=0.0, metavar="S",
+    parser.add_argument("--start", type=float, metavar="S",
                         help="JSBSim flights: score them from this time on, cued from "
                         "--run-in seconds before (default: 0)")
-    parser.add_argument("--duration", type=float, default=60.0, metavar="S",
+    parser.add_argument("--duration", type=float, metavar="S",
                         help="JSBSim flights: seconds scored from --start (default: 60)")
-    parser.add_argument("--step", type=float, default=0.01, metavar="H",
+    parser.add_argument("--step", type=float, metavar="H",
                         help="JSBSim flights: sampling step (default: 0.01)")
     parser.add_argument("--weight", action="append", metavar="FLIGHT=W",
                         help="weight of a flight in the objective (default 1 each); the "
@@ -90,7 +91,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         "(the safety layer acts or the MPC falls back; default: the start's "
                         "on that flight)")
     parser.add_argument("--trials", type=int, default=40, metavar="N",
-                        help="parameter sets evaluated in all, the start first (default: 40)")
+                        help="parameter sets evaluated in all, the start first: at least 2 "
+                        "(default: 40)")
     parser.add_argument("--batch", type=int, default=4, metavar="N",
                         help="sets asked, then evaluated in parallel, per round; the run "
                         "depends on it, not on --workers (default: 4)")
@@ -107,12 +109,22 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(run=run)
 
 
+#: The JSBSim flights' window, as the options' defaults (--run-in's: tuning.RUN_IN, later).
+WINDOW = {"start": 0.0, "duration": 60.0, "step": 0.01, "run_in": None}
+
+
 def check_flights(args: argparse.Namespace) -> None:
     """Refuse a flight that cannot be had (a script JSBSim does not ship, a variant the AH-1S
     has not, a missing file) or a window that holds none, before anything is flown."""
     if not (args.jsbsim or args.motion):
         raise ValueError("give at least one training flight: --jsbsim NAME[:VARIANT] or "
                          "--motion FILE.csv")
+    for option, default in WINDOW.items():
+        if getattr(args, option) is None:
+            setattr(args, option, default)
+        elif not (args.jsbsim or args.held_out):  # a file's flight is scored whole
+            raise ValueError(f"--{option.replace('_', '-')}: only with JSBSim flights "
+                             "(--jsbsim, --held-out); a --motion file is scored whole")
     if not (math.isfinite(args.start) and args.start >= 0):
         raise ValueError(f"--start must be finite and at least 0, got {args.start:g}")
     for option in ("duration", "step"):
@@ -178,14 +190,14 @@ def run(args: argparse.Namespace) -> int:
 
     check_flights(args)
     common.check_input_file("--variables", args.variables)
-    common.check_at_least("--trials", args.trials, 1)
+    common.check_at_least("--trials", args.trials, 2)  # the start and one more
     common.check_at_least("--batch", args.batch, 1)
     common.check_workers(args)
     _check_algorithm(args, tuning)
     if not args.no_plot:
         common.require("fmu", "matplotlib", purpose="convergence.png (or give --no-plot)")
     options = tuning.SearchOptions(trials=args.trials, seed=args.seed, batch=args.batch)
-    outputs = common.Outputs()
+    outputs = common.Outputs("tune")
     stage = outputs.folder(args.out, "--out", overwrite=args.overwrite, resume=args.resume,
                            checkpoint=tuning.STUDY_FILE)
     platform = load_config(args)
@@ -197,6 +209,7 @@ def run(args: argparse.Namespace) -> int:
     weights = _pairs(args.weight, "--weight")
     axis_weights = _pairs(args.axis_weight, "--axis-weight")
     check_problem(args, platform, start, variables, weights, axis_weights, mpc)
+    _note_variants(args)  # everything checked: the work begins
     with outputs:
         cache = stage / "flights"
         window = {"start": args.start, "duration": args.duration, "step": args.step,
@@ -227,14 +240,29 @@ def run(args: argparse.Namespace) -> int:
                 known = f"best {best:.4f}" if math.isfinite(best) else "none feasible yet"
                 bar(done / total if total else 1.0, f"{done}/{total} sets, {known}")
 
-            result = tuning.optimise(problem, evaluator, options, storage=stage,
-                                     resume=args.resume, progress=progress)
+            with common.resume_in_options_words(args.out):
+                result = tuning.optimise(problem, evaluator, options, storage=stage,
+                                         resume=args.resume, progress=progress)
         validation = tuning.held_out(result, held) if held else None
         paths = result.save(stage, validation, plot=not args.no_plot)
     print(result.to_text(validation))
     for kind, path in {**paths, "flights": cache, "study": stage / tuning.STUDY_FILE}.items():
         print(f"{kind}: {args.out / path.relative_to(stage)}")
     return 0
+
+
+def _note_variants(args: argparse.Namespace) -> None:
+    """On stderr, a note for each AH-1S variant flown only where the variants fly alike."""
+    from hexamodel.analysis.tuning import parse_jsbsim
+
+    for option, given in (("--jsbsim", args.jsbsim), ("--held-out", args.held_out)):
+        for spec in given:
+            script, variant = parse_jsbsim(spec)
+            note = common.variant_note(f"{option} {spec} (--start {args.start:g} --duration "
+                                       f"{args.duration:g})", script, variant,
+                                       args.start + args.duration)
+            if note is not None:
+                print(f"hexamodel tune: {note}", file=sys.stderr)
 
 
 def _check_algorithm(args: argparse.Namespace, tuning) -> None:
