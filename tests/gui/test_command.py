@@ -42,9 +42,12 @@ def refused(monkeypatch, capfd):
 
 
 def test_bad_input_gives_a_one_line_error(refused, tmp_path):
-    assert "unknown trajectory" in refused("gui", "--trajectory", "no such manoeuvre",
-                                           "--screenshot", tmp_path / "x.png")
+    # the trajectory is checked before any window, in the option's name, as simulate does
+    assert "--trajectory: 'no such manoeuvre' is neither a built-in manoeuvre" in refused(
+        "gui", "--trajectory", "no such manoeuvre", "--screenshot", tmp_path / "x.png")
     assert not (tmp_path / "x.png").exists()
+    assert "--trajectory: no such trajectory file" in refused(
+        "gui", "--trajectory", tmp_path / "missing.csv", "--screenshot", tmp_path / "x.png")
     assert "no such file" in refused("gui", "--config", tmp_path / "missing.toml")
 
 

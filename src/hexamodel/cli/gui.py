@@ -79,6 +79,11 @@ def check_arguments(args: argparse.Namespace) -> None:
     opens."""
     if args.trajectory is not None and args.aircraft is not None:
         raise ValueError("--trajectory and --aircraft: give one of them")
+    if args.trajectory is not None:
+        from hexamodel.io.trajectory_files import check_trajectory_spec
+
+        with common.naming("--trajectory", *common.UNKNOWN_TRAJECTORY):
+            check_trajectory_spec(args.trajectory)
     if args.duration is not None:
         if not (args.aircraft or "").startswith("jsbsim:"):  # a file's flight is as it is
             raise ValueError("--duration: only with --aircraft jsbsim:SCRIPT")

@@ -117,12 +117,24 @@ def load_trajectory(spec: str, platform: Platform, sample_rate: float = 100.0) -
     """
     from hexamodel.trajectories.manoeuvres import MANOEUVRES, manoeuvre
 
+    check_trajectory_spec(spec)
     if spec in MANOEUVRES:
         return manoeuvre(spec, platform, sample_rate=sample_rate)
+    return read_trajectory(Path(spec), platform.neutral_pose)
+
+
+def check_trajectory_spec(spec: str) -> None:
+    """``ValueError`` unless ``spec`` names a built-in manoeuvre or an existing file, as
+    :func:`load_trajectory` takes it (the file is not read: a command checks its arguments
+    with this before any work)."""
+    from hexamodel.trajectories.manoeuvres import MANOEUVRES
+
+    if spec in MANOEUVRES:
+        return
     path = Path(spec)
     if path.suffix.lower() == ".csv" or path.exists():
         if not path.is_file():
             raise ValueError(f"no such trajectory file: {path}")
-        return read_trajectory(path, platform.neutral_pose)
+        return
     raise ValueError(f"{spec!r} is neither a built-in manoeuvre ({', '.join(MANOEUVRES)}) "
                      f"nor a .csv file")
