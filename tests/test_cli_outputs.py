@@ -460,3 +460,26 @@ def test_an_interrupted_design_is_kept_and_resumed(tmp_path, dask_client, monkey
     assert resumed.returncode == 0, resumed.stderr
     assert f"over {kept + 1} generations" in resumed.stdout
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
+
+
+def test_a_scheduler_that_does_not_answer_is_named(tmp_path, monkeypatch, capfd):
+    """A well-formed --scheduler address where nothing listens: after the wait, one line
+    naming the option and the address (distributed's own words were 'Timed out trying to
+    connect to ... after 30 s'), exit 2, nothing written."""
+    import socket
+
+    from hexamodel.analysis import cluster
+
+    pytest.importorskip("distributed")
+    with socket.socket() as probe:  # a port that was free a moment ago: nothing listens
+        probe.bind(("127.0.0.1", 0))
+        address = f"tcp://127.0.0.1:{probe.getsockname()[1]}"
+    monkeypatch.setattr(cluster, "SCHEDULER_TIMEOUT", 1.0)
+    run = main_in_process(["omct", "--chain", "commanded", "--frequencies", "11", "--tests",
+                           "1", "--scheduler", address, "--out", "report"], tmp_path,
+                          monkeypatch, capfd)
+    assert run.returncode == 2
+    assert error_line(run) == (f"hexamodel omct: error: --scheduler: no Dask scheduler "
+                               f"answered at {address} within 1 s (is it running, and "
+                               f"reachable from here?)")
+    assert not any(tmp_path.iterdir())

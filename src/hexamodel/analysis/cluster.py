@@ -129,16 +129,26 @@ def local_cluster(workers: int, dashboard: str | None = None) -> Any:
     return Client(cluster)
 
 
+#: How long [s] :func:`open_client` waits for a running scheduler to answer.
+SCHEDULER_TIMEOUT = 30.0
+
+
 @contextlib.contextmanager
 def open_client(scheduler: str | None = None, workers: int = 2,
                 dashboard: str | None = None) -> Iterator[Any]:
     """A client on the running scheduler ``scheduler`` (``tcp://HOST:PORT``), or else on a
     new local cluster of ``workers`` processes (with a dashboard at ``dashboard``, if
-    given); closed (the local cluster too) on exit."""
+    given); closed (the local cluster too) on exit. ``ConnectionError`` if no scheduler
+    answers at ``scheduler`` within :data:`SCHEDULER_TIMEOUT`."""
     if scheduler is not None:
         from distributed import Client
 
-        client = Client(scheduler, timeout="30s")
+        try:
+            client = Client(scheduler, timeout=SCHEDULER_TIMEOUT)
+        except OSError as error:  # distributed's own words name neither the cause nor a cure
+            raise ConnectionError(f"no Dask scheduler answered at {scheduler} within "
+                                  f"{SCHEDULER_TIMEOUT:g} s (is it running, and reachable "
+                                  f"from here?)") from error
     else:
         client = local_cluster(workers, dashboard)
     try:

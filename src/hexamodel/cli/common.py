@@ -481,7 +481,12 @@ def open_cluster(args: argparse.Namespace) -> Iterator[Any]:
     from hexamodel.analysis.cluster import open_client
 
     dashboard = getattr(args, "dashboard", None)
-    with open_client(args.scheduler, args.workers, dashboard=dashboard) as client:
+    with contextlib.ExitStack() as stack:
+        try:
+            client = stack.enter_context(open_client(args.scheduler, args.workers,
+                                                     dashboard=dashboard))
+        except ConnectionError as error:
+            raise ConnectionError(f"--scheduler: {error}") from None
         if dashboard is not None:
             print(f"dashboard: {client.dashboard_link}")
         yield client
