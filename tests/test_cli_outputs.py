@@ -276,6 +276,13 @@ REFUSED = [
     (["tune", "--motion", "flight.csv", "--out", "run", "--scheduler", "tcp://host:99999"],
      "--scheduler: expected an address tcp://HOST:PORT, got 'tcp://host:99999'"),
     (["omct", "--scheduler", "tcp://host"], "--scheduler: expected an address"),
+    # a CSV writer's file is a .csv (a .txt got CSV without a word)
+    (["simulate", "--trajectory", "pedal_turn", "--out", "r.txt"],
+     "--out: give a .csv file, got r.txt"),
+    (["cue", "--motion", "flight.csv", "--out", "cue.txt"],
+     "--out: give a .csv file, got cue.txt"),
+    (["omct", "--derive-amplitudes", "amplitudes.txt"],
+     "--derive-amplitudes: give a .csv file, got amplitudes.txt"),
 ]
 
 

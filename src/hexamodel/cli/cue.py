@@ -76,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
     parameters = (WashoutParameters() if args.config is None
                   else WashoutParameters.from_file(args.config))
     outputs = common.Outputs()
-    out = outputs.file(args.out, "--out")
+    out = outputs.file(args.out, "--out", suffixes=(".csv",))
     plot = outputs.plot(args.plot, "--plot")
     if args.jsbsim is not None:  # everything checked: the work begins
         note = common.variant_note(f"--variant {args.variant} (--duration {args.duration:g})",

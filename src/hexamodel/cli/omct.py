@@ -209,7 +209,7 @@ def run(args: argparse.Namespace) -> int:
                   else WashoutParameters.from_file(args.config))
     outputs = common.Outputs()
     if args.derive_amplitudes is not None:
-        derived = outputs.file(args.derive_amplitudes, "--derive-amplitudes")
+        derived = outputs.file(args.derive_amplitudes, "--derive-amplitudes", suffixes=(".csv",))
         with outputs, runs_where(args) as (mapper, _), ProgressBar("amplitudes") as bar:
             table = omct.derive_amplitudes(platform, parameters, progress=bar, mapper=mapper)
             omct.write_amplitudes(derived, table,

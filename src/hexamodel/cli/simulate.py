@@ -43,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
     if args.plot is not None:
         common.require("fmu", "matplotlib", purpose="--plot")
     outputs = common.Outputs()
-    out = outputs.file(args.out, "--out")
+    out = outputs.file(args.out, "--out", suffixes=(".csv",))
     plot = outputs.plot(args.plot, "--plot")
     platform = load_config(args)
     with common.naming("--trajectory", *common.UNKNOWN_TRAJECTORY):
