@@ -1,5 +1,6 @@
 """Small checks shared by the parameter dataclasses; each names the parameter it refuses.
-And the reports' counts with their nouns (:func:`plural`)."""
+A data file's header checked against the columns it may have (:func:`header_columns`), for
+every CSV reader of the core. And the reports' counts with their nouns (:func:`plural`)."""
 
 from __future__ import annotations
 
@@ -59,3 +60,20 @@ def plural(count: int, word: str, many: str | None = None) -> str:
     """``1 flight``, ``2 flights`` (``many``: the plural where it is not ``word + 's'``): the
     reports' counts (the command line's too)."""
     return f"{count} {word if count == 1 else (many or word + 's')}"
+
+
+def header_columns(where: str, columns: list[str], known, required,
+                   known_text: str | None = None) -> None:
+    """``ValueError`` starting with ``where`` (``FILE: header (line L)``) unless every one
+    of ``columns`` is one of ``known``, none appears twice, and all of ``required`` are
+    there; ``known_text`` is how the message lists the known columns (default: all)."""
+    listed = known_text or ", ".join(known)
+    for column in columns:
+        if column not in known:
+            raise ValueError(f"{where}: unknown column {column!r}; known: {listed}")
+        if columns.count(column) > 1:
+            raise ValueError(f"{where}: column {column!r} appears twice")
+    for column in required:
+        if column not in columns:
+            raise ValueError(f"{where}: missing column {column!r} (the header needs "
+                             f"{', '.join(required)})")

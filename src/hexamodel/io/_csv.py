@@ -17,6 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
+from hexamodel import _validate
+
 
 @dataclass(frozen=True)
 class Table:
@@ -44,17 +46,8 @@ def read_table(path: Path, known: Sequence[str], required: Sequence[str],
     ``known_text`` is how a message lists the known columns (default: all of them).
     """
     header_line, columns, rows, lines = _read_cells(path, required)
-    listed = known_text or ", ".join(known)
     header = f"{path}: header (line {header_line})"
-    for column in columns:
-        if column not in known:
-            raise ValueError(f"{header}: unknown column {column!r}; known: {listed}")
-        if columns.count(column) > 1:
-            raise ValueError(f"{header}: column {column!r} appears twice")
-    for column in required:
-        if column not in columns:
-            raise ValueError(f"{header}: missing column {column!r} (the header needs "
-                             f"{', '.join(required)})")
+    _validate.header_columns(header, columns, known, required, known_text)
     for group in groups:
         present = [column for column in group if column in columns]
         if present and len(present) < len(group):

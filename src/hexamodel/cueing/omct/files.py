@@ -37,16 +37,7 @@ def _rows(path, known: tuple[str, ...],
         raise ValueError(f"{path}: no header (the header needs {', '.join(required)})")
     header_line, first = numbered[0]
     columns = [column.strip() for column in next(csv.reader([first]))]
-    header = f"{path}: header (line {header_line})"
-    for column in columns:
-        if column not in known:
-            raise ValueError(f"{header}: unknown column {column!r}; known: {', '.join(known)}")
-        if columns.count(column) > 1:
-            raise ValueError(f"{header}: column {column!r} appears twice")
-    for column in required:
-        if column not in columns:
-            raise ValueError(f"{header}: missing column {column!r} (the header needs "
-                             f"{', '.join(required)})")
+    _validate.header_columns(f"{path}: header (line {header_line})", columns, known, required)
     return str(path), list(csv.DictReader([line for _, line in numbered]))
 
 
