@@ -27,6 +27,10 @@ def _pairs(items: list[str] | None, option: str) -> dict[str, float]:
     return pairs
 
 
+#: The JSBSim flights' window, as the options' defaults (--run-in's: tuning.RUN_IN, later).
+WINDOW = {"start": 0.0, "duration": 60.0, "step": 0.01, "run_in": None}
+
+
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         "tune", help="tune the washout or the MPC over a set of flights (perception score; "
@@ -76,11 +80,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         help="aircraft-motion CSV files not tuned on, compared afterwards")
     parser.add_argument("--start", type=float, metavar="S",
                         help="JSBSim flights: score them from this time on, cued from "
-                        "--run-in seconds before (default: 0)")
+                        f"--run-in seconds before (default: {WINDOW['start']:g})")
     parser.add_argument("--duration", type=float, metavar="S",
-                        help="JSBSim flights: seconds scored from --start (default: 60)")
+                        help="JSBSim flights: seconds scored from --start (default: "
+                        f"{WINDOW['duration']:g})")
     parser.add_argument("--step", type=float, metavar="H",
-                        help="JSBSim flights: sampling step (default: 0.01)")
+                        help=f"JSBSim flights: sampling step (default: {WINDOW['step']:g})")
     parser.add_argument("--weight", action="append", metavar="FLIGHT=W",
                         help="weight of a flight in the objective (default 1 each); the "
                         "flight as named: NAME[:VARIANT] or the CSV file's stem")
@@ -107,10 +112,6 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--no-plot", action="store_true",
                         help="do not draw DIR/convergence.png")
     parser.set_defaults(run=run)
-
-
-#: The JSBSim flights' window, as the options' defaults (--run-in's: tuning.RUN_IN, later).
-WINDOW = {"start": 0.0, "duration": 60.0, "step": 0.01, "run_in": None}
 
 
 def check_flights(args: argparse.Namespace) -> None:
