@@ -382,6 +382,8 @@ class CuePanel(QWidget):
         item.setMinimumWidth(60)
         if row == 2:
             item.setLabel("bottom", "time", units="s")
+        else:  # linked to the bottom row's, which says the time (with its unit's prefix)
+            item.getAxis("bottom").setStyle(showValues=False)
         cursor = pg.InfiniteLine(angle=90, pen=CURSOR_PEN, movable=True,
                                  hoverPen=pg.mkPen((0, 90, 200), width=3))
         cursor.sigDragged.connect(lambda line: self.timeRequested.emit(float(line.value())))

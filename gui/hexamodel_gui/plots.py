@@ -115,6 +115,8 @@ class PlotPanel(QWidget):
         item.setClipToView(True)
         if row == 3:
             item.setLabel("bottom", "time", units="s")
+        else:  # linked to the bottom row's, which says the time (with its unit's prefix)
+            item.getAxis("bottom").setStyle(showValues=False)
         # ~1 sample per pixel (peak-preserving): a 60 s, 100 Hz trajectory repaints quickly
         curves = [item.plot(pen=pg.mkPen(colour, width=1.0), name=name,
                             autoDownsampleFactor=1.0, antialias=False)

@@ -11,6 +11,7 @@ import pytest
 from PySide6.QtCore import QPoint, QPointF, QRectF, QSize
 from PySide6.QtGui import QFontMetrics, QImage, QPainter
 
+from hexamodel import AircraftMotion
 from hexamodel.cueing.omct import TESTS, OmctOptions, run_omct
 from hexamodel.plotting.omct import unwrapped_steps
 
@@ -136,10 +137,21 @@ def test_the_omct_tab_labels_its_log_axes_without_piles_and_shows_all_ten_tests(
     assert "(−180°, 180°]" in omct.key.text()
 
 
-def test_the_cues_tab_shows_its_four_columns_and_a_row_per_measure(window, tmp_path, qtbot):
+def ten_millisecond_flight() -> AircraftMotion:
+    """Six samples 2 ms apart: time ticks of 0.002 s, whose labels crowd a narrow axis."""
+    time = np.arange(6) * 0.002
+    force = np.zeros((6, 3))
+    force[:, 0] = [0.0, 0.1, 0.2, 0.2, 0.1, 0.0]
+    force[:, 2] = -9.81
+    return AircraftMotion(time, force, np.zeros((6, 3)))
+
+
+@pytest.mark.parametrize("flight", [gentle_flight, ten_millisecond_flight])
+def test_the_cues_tab_shows_its_four_columns_and_a_row_per_measure(window, tmp_path, qtbot,
+                                                                    flight):
     from hexamodel.io.aircraft_files import write_aircraft_motion
 
-    write_aircraft_motion(tmp_path / "flight.csv", gentle_flight())
+    write_aircraft_motion(tmp_path / "flight.csv", flight())
     assert window.load_aircraft_csv(tmp_path / "flight.csv")
     cues = window.cues
     assert window.right.currentWidget() is cues
