@@ -22,6 +22,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hexamodel.errors import CheckpointMismatch
+
 pytest.importorskip("pymoo")
 pytest.importorskip("distributed")
 
@@ -161,9 +163,11 @@ def test_resumed_run_ends_where_an_uninterrupted_one_does(tmp_path):
     assert resumed.generations == whole.generations == 3
     np.testing.assert_array_equal([e.x for e in resumed.archive], [e.x for e in whole.archive])
     np.testing.assert_array_equal([e.x for e in resumed.pareto], [e.x for e in whole.pareto])
-    with pytest.raises(ValueError, match="another problem, population or seed"):
+    with pytest.raises(CheckpointMismatch, match="another problem, population or seed") \
+            as refused:
         design.optimise(p, cluster.SerialEvaluator(p), generations=4, population=6, seed=6,
                         checkpoint=tmp_path / "b", resume=True)
+    assert refused.value.differs == "problem, population or seed"
 
 
 class _Payload:

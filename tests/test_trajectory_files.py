@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from hexamodel import Platform
+from hexamodel.errors import UnknownTrajectory
 from hexamodel.io.trajectory_files import load_trajectory, read_trajectory, write_trajectory
 from hexamodel.trajectories.manoeuvres import manoeuvre
 
@@ -99,7 +100,9 @@ def test_load_trajectory_resolves_names_and_files(tmp_path):
     path = tmp_path / "mine.csv"
     write_trajectory(manoeuvre("pedal_turn", platform), path)
     assert load_trajectory(str(path), platform).name == "mine"
-    with pytest.raises(ValueError, match="no such trajectory file"):
+    with pytest.raises(UnknownTrajectory, match="no such trajectory file") as refused:
         load_trajectory(str(tmp_path / "absent.csv"), platform)
-    with pytest.raises(ValueError, match="neither a built-in manoeuvre"):
+    assert refused.value.spec == str(tmp_path / "absent.csv")
+    with pytest.raises(UnknownTrajectory, match="neither a built-in manoeuvre") as refused:
         load_trajectory("barrel_roll", platform)
+    assert refused.value.spec == "barrel_roll"

@@ -14,6 +14,8 @@ import sys
 import numpy as np
 import pytest
 
+from hexamodel.errors import CheckpointMismatch
+
 pytest.importorskip("optuna")
 pytest.importorskip("distributed")
 pytest.importorskip("jsbsim")
@@ -174,10 +176,12 @@ def test_a_resumed_run_ends_where_the_uninterrupted_one_does(flights, client, tm
         assert a.objective == b.objective
     np.testing.assert_array_equal(whole.best.x, resumed.best.x)
 
-    with pytest.raises(ValueError, match="another problem"):
+    with pytest.raises(CheckpointMismatch, match="another problem") as refused:
         tuning.optimise(problem, cluster.SerialEvaluator(problem),
                         tuning.SearchOptions(trials=10, seed=8, batch=4, startup=4),
                         storage=tmp_path / "cut", resume=True)
+    assert refused.value.path.parent == tmp_path / "cut"
+    assert refused.value.differs == "problem, seed or batch"
 
 
 def test_the_command_line(flights, client, tmp_path, capsys):

@@ -23,6 +23,39 @@ class ConvergenceError(RuntimeError):
         self.result = result
 
 
+class UnknownTrajectory(ValueError):
+    """A trajectory named neither a built-in manoeuvre nor an existing CSV file.
+
+    Attributes
+    ----------
+    spec : str
+        The name or path as given.
+    """
+
+    def __init__(self, spec: str, message: str):
+        super().__init__(message)
+        self.spec = spec
+
+
+class CheckpointMismatch(ValueError):
+    """A search asked to resume a checkpoint that another run wrote.
+
+    Attributes
+    ----------
+    path : pathlib.Path
+        The checkpoint (a tuning's study, a design's checkpoint file).
+    differs : str
+        What may differ, in the search's words (``"problem, seed or batch"``).
+    """
+
+    def __init__(self, path, differs: str):
+        from pathlib import Path
+
+        self.path = Path(path)
+        self.differs = differs
+        super().__init__(f"resume: {self.path} is of another {differs}")
+
+
 class FmuStepError(RuntimeError):
     """An FMU refused a communication step (``doStep`` returned discard, error or fatal).
 

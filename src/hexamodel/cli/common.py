@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from hexamodel._validate import plural  # noqa: F401 (the commands' plural: common.plural)
+from hexamodel.errors import CheckpointMismatch, UnknownTrajectory
 
 if TYPE_CHECKING:
     from hexamodel.model.platform import Platform
@@ -108,21 +109,22 @@ def check_at_least(option: str, value: float, low: float) -> None:
 
 
 @contextlib.contextmanager
-def naming(option: str, *marks: str) -> Iterator[None]:
-    """A ``ValueError`` whose message holds one of ``marks`` (the library's words for a name
-    it does not know: ``is neither a built-in manoeuvre``) re-raised naming ``option`` first
-    (``--trajectory: 'x' is neither ...``); others as they are (a file's own errors name the
-    file)."""
+def naming(option: str, *kinds: type[ValueError] | str) -> Iterator[None]:
+    """A ``ValueError`` of one of ``kinds`` (an exception class, such as
+    :class:`~hexamodel.errors.UnknownTrajectory`, or words its message holds: ``unknown
+    objective``) re-raised naming ``option`` first (``--trajectory: 'x' is neither ...``);
+    others as they are (a file's own errors name the file)."""
     try:
         yield
     except ValueError as error:
-        if not any(mark in str(error) for mark in marks):
+        if not any(isinstance(error, kind) if isinstance(kind, type) else kind in str(error)
+                   for kind in kinds):
             raise
         raise ValueError(f"{option}: {error}") from None
 
 
-#: What the trajectory and manoeuvre lookups say of a name or file they do not find.
-UNKNOWN_TRAJECTORY = ("is neither a built-in manoeuvre", "no such trajectory file")
+#: What the trajectory and manoeuvre lookups raise for a name or file they do not find.
+UNKNOWN_TRAJECTORY = (UnknownTrajectory,)
 
 
 def check_input_file(option: str, path: Path | None) -> None:
@@ -411,18 +413,15 @@ def add_output_arguments(parser: argparse.ArgumentParser, resume: str | None = N
 
 @contextlib.contextmanager
 def resume_in_options_words(out: Path) -> Iterator[None]:
-    """A search's refusal to resume a checkpoint of another run (``resume: PATH is of another
-    problem, ...``: the library's parameter and its staging path) in the command's words:
+    """A search's refusal to resume a checkpoint of another run
+    (:class:`~hexamodel.errors.CheckpointMismatch`: the library's parameter and its staging
+    path) in the command's words:
     ``--resume: DIR holds a run of another problem, ...``."""
     try:
         yield
-    except ValueError as error:
-        text = str(error)
-        if not (text.startswith("resume: ") and " is of another " in text):
-            raise
-        what = text.split(" is of another ", 1)[1]
-        raise ValueError(f"--resume: {out} holds a run of another {what}: resume it with the "
-                         f"options it was run with") from None
+    except CheckpointMismatch as error:
+        raise ValueError(f"--resume: {out} holds a run of another {error.differs}: resume it "
+                         f"with the options it was run with") from None
 
 
 def add_cluster_arguments(parser: argparse.ArgumentParser) -> None:

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from hexamodel.constants import AXES
+from hexamodel.errors import UnknownTrajectory
 from hexamodel.io._csv import check_time, read_table
 from hexamodel.trajectories.smoothing import (
     DEFAULT_DEGREE,
@@ -124,7 +125,8 @@ def load_trajectory(spec: str, platform: Platform, sample_rate: float = 100.0) -
 
 
 def check_trajectory_spec(spec: str) -> None:
-    """``ValueError`` unless ``spec`` names a built-in manoeuvre or an existing file, as
+    """:class:`~hexamodel.errors.UnknownTrajectory` (a ``ValueError``) unless ``spec`` names
+    a built-in manoeuvre or an existing file, as
     :func:`load_trajectory` takes it (the file is not read: a command checks its arguments
     with this before any work)."""
     from hexamodel.trajectories.manoeuvres import MANOEUVRES
@@ -134,7 +136,7 @@ def check_trajectory_spec(spec: str) -> None:
     path = Path(spec)
     if path.suffix.lower() == ".csv" or path.exists():
         if not path.is_file():
-            raise ValueError(f"no such trajectory file: {path}")
+            raise UnknownTrajectory(spec, f"no such trajectory file: {path}")
         return
-    raise ValueError(f"{spec!r} is neither a built-in manoeuvre ({', '.join(MANOEUVRES)}) "
-                     f"nor a .csv file")
+    raise UnknownTrajectory(spec, f"{spec!r} is neither a built-in manoeuvre "
+                            f"({', '.join(MANOEUVRES)}) nor a .csv file")

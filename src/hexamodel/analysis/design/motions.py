@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -44,7 +43,7 @@ class Motion:
 def load_motions(specs: Sequence[str], sample_rate: float = 100.0) -> tuple[Motion, ...]:
     """The manoeuvre set: built-in manoeuvre names or trajectory CSV files (as
     ``hexamodel simulate --trajectory`` takes them), sampled at ``sample_rate`` [Hz]."""
-    from hexamodel.io.trajectory_files import read_trajectory
+    from hexamodel.io.trajectory_files import check_trajectory_spec, read_trajectory
     from hexamodel.trajectories.manoeuvres import MANOEUVRES
 
     motions = []
@@ -55,15 +54,11 @@ def load_motions(specs: Sequence[str], sample_rate: float = 100.0) -> tuple[Moti
             pose, velocity, acceleration = manoeuvre.motion(t)
             # As hexamodel.trajectories.manoeuvre does (scale 1), so the poses agree exactly.
             motions.append(Motion(spec, t, 1.0 * pose, 1.0 * velocity, 1.0 * acceleration))
-        elif spec.lower().endswith(".csv") or Path(spec).exists():
-            if not Path(spec).is_file():
-                raise ValueError(f"no such trajectory file: {spec}")
+        else:
+            check_trajectory_spec(spec)  # a built-in's name or an existing CSV
             trajectory = read_trajectory(spec, np.zeros(6))
             motions.append(Motion(spec, trajectory.time, trajectory.pose, trajectory.velocity,
                                   trajectory.acceleration))
-        else:
-            raise ValueError(f"{spec!r} is neither a built-in manoeuvre "
-                             f"({', '.join(MANOEUVRES)}) nor a .csv file")
     if not motions:
         raise ValueError("give at least one manoeuvre")
     return tuple(motions)

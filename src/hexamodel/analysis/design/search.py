@@ -13,6 +13,7 @@ import numpy as np
 from hexamodel.analysis.design.checkpoint import CHECKPOINT, read_checkpoint, write_checkpoint
 from hexamodel.analysis.design.problem import DesignEvaluation, DesignProblem
 from hexamodel.analysis.design.results import DesignResult, pareto_front
+from hexamodel.errors import CheckpointMismatch
 
 Progress = Callable[[float], None]
 
@@ -100,7 +101,7 @@ def optimise(problem: DesignProblem, evaluator: Callable[..., list[DesignEvaluat
             raise ValueError(f"resume: no checkpoint {path} to resume from")
         saved, saved_sizes, start, saved_archive = read_checkpoint(path, problem)
         if saved != fingerprint:
-            raise ValueError(f"resume: {path} is of another problem, population or seed")
+            raise CheckpointMismatch(path, "problem, population or seed")
         # The algorithm's state is not saved: the seeded algorithm is told the saved
         # evaluations again, generation by generation, and must ask for the same designs.
         for generation, size in enumerate(saved_sizes):

@@ -18,6 +18,7 @@ from hexamodel.analysis.tuning.evaluation import TuningEvaluation
 from hexamodel.analysis.tuning.options import SearchOptions
 from hexamodel.analysis.tuning.problem import CONSTRAINTS, TuningProblem
 from hexamodel.analysis.tuning.results import TuningResult
+from hexamodel.errors import CheckpointMismatch
 
 #: ``progress(done, total, best)``: evaluations done and to do in this call, and the best
 #: feasible objective known (the start's from the beginning; ``nan`` while none is).
@@ -113,7 +114,7 @@ def optimise(problem: TuningProblem, evaluator: Callable[..., list[TuningEvaluat
     if resume:
         study = optuna.load_study(study_name=STUDY, storage=store)
         if study.user_attrs.get("fingerprint") != json.loads(json.dumps(fingerprint)):
-            raise ValueError(f"resume: {path} is of another problem, seed or batch")
+            raise CheckpointMismatch(path, "problem, seed or batch")
     else:
         study = optuna.create_study(study_name=STUDY, storage=store, direction="minimize")
         study.set_user_attr("fingerprint", fingerprint)
