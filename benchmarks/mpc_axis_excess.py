@@ -30,27 +30,20 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from docs_block import check_block, write_blocks  # noqa: E402
-from mpc_flights import HELD_OUT, TRAINING, window  # noqa: E402
+from mpc_flights import HELD_OUT, TRAINING, perception_score, window  # noqa: E402
 from mpc_scores import cued  # noqa: E402
 
 from hexamodel import Platform  # noqa: E402
-from hexamodel.cueing.perception import AXES, PerceptionParameters, perceive, score_cues  # noqa: E402
+from hexamodel.cueing.perception import AXES, PerceptionParameters  # noqa: E402
 
 REFERENCE = "classical, default"
 MPCS = ("MPC, defaults (decay, perceived)", "MPC, preview")
 BLOCK = "mpc_axis_excess"
 
 
-def scores(platform: Platform, flight, result):
-    """The perception score of ``result`` over ``flight``'s window (as ``mpc_flights.judge``
-    scores it: perceived from the run-in's start)."""
-    motion, k = flight.motion, flight.first
-    perception = PerceptionParameters()
-    aircraft = perceive(motion.specific_force, motion.angular_rate, motion.step,
-                        platform.gravity, perception).window(k)
-    cue = perceive(result.cue_specific_force, result.cue_angular_rate, motion.step,
-                   platform.gravity, perception).window(k)
-    return score_cues(aircraft, cue, motion.step, perception)
+def score_of(platform: Platform, flight, result):
+    """The perception score of a cueing ``result`` over ``flight``'s window."""
+    return perception_score(platform, flight, result.cue_specific_force, result.cue_angular_rate)
 
 
 def unit_of(axis: str) -> tuple[float, str]:
@@ -71,10 +64,10 @@ def rows_of(scored, cache: Path) -> list[str]:
     flight = window(variant, start, duration, cache)
     label = f"{name}{' (held out)' if scored in HELD_OUT else ''}"
     thresholds = dict(zip(AXES, PerceptionParameters().thresholds, strict=True))
-    reference = scores(platform, flight, cued(REFERENCE, platform, flight.motion, ""))
+    reference = score_of(platform, flight, cued(REFERENCE, platform, flight.motion, ""))
     rows = []
     for cueing in MPCS:
-        score = scores(platform, flight, cued(cueing, platform, flight.motion, ""))
+        score = score_of(platform, flight, cued(cueing, platform, flight.motion, ""))
         for axis in AXES:
             if score.normalised[axis] <= reference.normalised[axis] + 1e-9:
                 continue

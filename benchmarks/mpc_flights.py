@@ -70,6 +70,19 @@ def window(variant: int, start: float, duration: float, cache: Path | None = Non
     return Flight(f"variant {variant}, {start:g}-{start + duration:g} s", motion, start=start)
 
 
+def perception_score(platform: Platform, flight: Flight, force: np.ndarray,
+                     rate: np.ndarray):
+    """The perception score (a ``CueScore``) of the cue ``force``, ``rate`` ((T, 3) each, the
+    whole ``flight.motion``'s samples) over the window: perceived from the run-in's start,
+    scored from the window's (``flight.first``)."""
+    motion, k = flight.motion, flight.first
+    perception = PerceptionParameters()
+    aircraft = perceive(motion.specific_force, motion.angular_rate, motion.step,
+                        platform.gravity, perception).window(k)
+    cue = perceive(force, rate, motion.step, platform.gravity, perception).window(k)
+    return score_cues(aircraft, cue, motion.step, perception)
+
+
 def judge(platform: Platform, flight: Flight, result, legs: bool = True) -> dict:
     """Perception score (total, per-axis normalised errors, correlations), safety-layer
     activity, fallbacks and the legs' largest stroke, speed and force usage (1 = limit) of
@@ -77,12 +90,7 @@ def judge(platform: Platform, flight: Flight, result, legs: bool = True) -> dict
     ``flight.first``): perceived from the run-in's start, scored from the window's, as
     ``hexamodel tune`` scores a flight."""
     motion, k = flight.motion, flight.first
-    perception = PerceptionParameters()
-    aircraft = perceive(motion.specific_force, motion.angular_rate, motion.step,
-                        platform.gravity, perception).window(k)
-    cue = perceive(result.cue_specific_force, result.cue_angular_rate, motion.step,
-                   platform.gravity, perception).window(k)
-    score = score_cues(aircraft, cue, motion.step, perception)
+    score = perception_score(platform, flight, result.cue_specific_force, result.cue_angular_rate)
     row = {"total": score.total,
            "axes": dict(score.normalised),
            "correlation": {axis: score.axes[axis].correlation for axis in AXES},

@@ -31,12 +31,17 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from docs_block import check_block, write_blocks  # noqa: E402
-from mpc_flights import HELD_OUT, TRAINING, add_window_options, window  # noqa: E402
+from mpc_flights import (  # noqa: E402
+    HELD_OUT,
+    TRAINING,
+    add_window_options,
+    perception_score,
+    window,
+)
 from mpc_scores import cued, tune  # noqa: E402
 
 from hexamodel import Platform  # noqa: E402
 from hexamodel.cueing.cues import pilot_cues  # noqa: E402
-from hexamodel.cueing.perception import PerceptionParameters, perceive, score_cues  # noqa: E402
 
 CUEINGS = ("classical, default", "classical, tuned", "MPC, defaults (decay, perceived)",
            "MPC, preview")
@@ -46,12 +51,7 @@ BLOCK = "mpc_tilt_heave"
 def errors(platform: Platform, flight, force: np.ndarray, rate: np.ndarray) -> dict:
     """Normalised errors (``f_x``, ``f_y``, ``f_z``) of a cue over ``flight``'s window,
     perceived from the run-in's start, as ``mpc_flights.judge`` scores it."""
-    motion, k = flight.motion, flight.first
-    perception = PerceptionParameters()
-    aircraft = perceive(motion.specific_force, motion.angular_rate, motion.step,
-                        platform.gravity, perception).window(k)
-    cue = perceive(force, rate, motion.step, platform.gravity, perception).window(k)
-    return dict(score_cues(aircraft, cue, motion.step, perception).normalised)
+    return dict(perception_score(platform, flight, force, rate).normalised)
 
 
 def attitude_alone(platform: Platform, result) -> tuple[np.ndarray, np.ndarray]:
