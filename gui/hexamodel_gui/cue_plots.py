@@ -113,7 +113,7 @@ KEY = ("&nbsp;&nbsp;<span style='color:#6e6e6e'>- - - flight model</span> &nbsp;
        "<span style='color:#1f77b4'>&#9473;&#9473; cue felt on the platform</span> &nbsp; "
        "<span style='color:#c81e1e'>&#9660; / red: safety layer acting</span> &nbsp; "
        "<span style='color:#d97800'>orange: the MPC fell back</span> &nbsp; "
-       "<i>perceived</i>: by otoliths and canals (from rest) &nbsp; axes: x forward, y "
+       "<i>perceived</i>: by otoliths and canals (deviation from rest) &nbsp; axes: x forward, y "
        "right, z down")
 
 
