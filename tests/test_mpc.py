@@ -471,6 +471,8 @@ def test_reference_hook_chooses_what_is_tracked(platform, cache):
     ("checked_middles", 13, "mpc.checked_middles must be at most mpc.horizon"),
     ("budget", -0.001, "mpc.budget"),
     ("fallback_blend", -1.0, "mpc.fallback_blend"),
+    ("weight_tilt_rate", -1.0, "mpc.weight_tilt_rate"),
+    ("tilt_rate_limit", 0.0, "mpc.tilt_rate_limit"),
     ("compiled", 1, "mpc.compiled"),
 ])
 def test_parameters_are_validated_by_name(field, value, message):

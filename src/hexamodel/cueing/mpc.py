@@ -201,6 +201,8 @@ class MpcCueing:
             self._perception_model = (state._A, state._B, state._C, state._D)
         self._condensings: dict[tuple[int, float], Any] = {}
         self._problem = problem
+        self._tilt_rate_limit = (p.tilt_rate_limit if m.tilt_rate_limit is None
+                                 else m.tilt_rate_limit)
 
     def _grid(self) -> int:
         """Samples per interval of the horizon."""
@@ -366,6 +368,8 @@ class MpcCueing:
         QJ = c.Q @ J
         H = c.H_fixed + J.T @ QJ
         g = J.T @ (c.P_z @ z0 + c.Q @ error - QJ @ flat) + c.K_x @ x0 + c.K_u @ self._u_prev
+        if self.mpc.weight_tilt_rate > 0.0:
+            H, g = self._tilt_rate_terms(c, J, error, flat, H, g)
         A = np.empty((self._rows, 6 * N))
         nodes_rows = c.G_c.shape[0] * self._node_rows
         A[:nodes_rows] = (Cx @ c.G_c).reshape(nodes_rows, 6 * N)
@@ -376,6 +380,23 @@ class MpcCueing:
         lba = np.concatenate([c.low + shift, -self._end_speed - free])
         uba = np.concatenate([c.high + shift, self._end_speed - free])
         return H, g, A, lba, uba
+
+    def _tilt_rate_terms(self, c, J: np.ndarray, error: np.ndarray, flat: np.ndarray,
+                         H: np.ndarray, g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``H``, ``g`` with the Gauss-Newton terms of the roll- and pitch-rate errors' excess
+        over the tilt-rate limit (``mpc.weight_tilt_rate``): the residual ``e - L sign(e)``
+        where the linearisation's error ``|e|`` is above ``L``, none elsewhere."""
+        limit = self._tilt_rate_limit
+        rates = error.reshape(-1, 6)[:, 3:5]
+        stage, axis = np.nonzero(np.abs(rates) > limit)
+        if stage.size == 0:
+            return H, g
+        rows = 6 * stage + 3 + axis
+        weight = self.mpc.weight_tilt_rate * c.steps[stage]
+        Jr = J[rows]
+        residual = error[rows] - limit * np.sign(error[rows])
+        return (H + Jr.T @ (weight[:, None] * Jr),
+                g + Jr.T @ (weight * (residual - Jr @ flat)))
 
     def _solve(self, condensing, reference: np.ndarray):
         """``(U (N, 6) or None, seconds, iterations)``: Gauss-Newton SQP steps from the

@@ -123,6 +123,14 @@ class MpcParameters:
     tilt_limit : float, optional
         Largest combined tilt ``acos(cos roll cos pitch)`` [rad], in (0, pi/2); default
         ``washout.tilt_limit``.
+    weight_tilt_rate : float
+        Weight [1], >= 0, of the roll- and pitch-rate errors' excess over
+        ``tilt_rate_limit``: a cue rate that differs from the aircraft's by ``e`` costs
+        ``weight_tilt_rate * max(|e| - limit, 0)^2`` per unit time on top of ``weight_rate``
+        (the classical washout's tilt-rate limit as a soft one: tilting faster than the
+        pilot's rotation threshold is felt as a rotation). 0 (the default): none.
+    tilt_rate_limit : float, optional
+        That limit [rad/s], > 0; default ``washout.tilt_rate_limit``.
     backoff : float
         Extra distance [m], >= 0, kept from the stroke ends beyond ``washout.stroke_margin``,
         so that the linearisation's error never reaches the safety layer's margin.
@@ -192,6 +200,8 @@ class MpcParameters:
     max_angular_acceleration: float | tuple[float, float, float] = 30.0
     braking_time: float = 0.8
     tilt_limit: float | None = None
+    weight_tilt_rate: float = 0.0
+    tilt_rate_limit: float | None = None
     backoff: float = 3e-3
     speed_backoff: float = 0.01
     solver: str = "daqp"
@@ -227,7 +237,7 @@ class MpcParameters:
             object.__setattr__(self, name, _three(name, getattr(self, name),
                                                   _validate.positive))
         for name in ("weight_jerk", "weight_terminal", "backoff", "fallback_hold",
-                     "fallback_blend"):
+                     "fallback_blend", "weight_tilt_rate"):
             object.__setattr__(self, name,
                                _validate.non_negative(f"mpc.{name}", getattr(self, name)))
         _choice("prediction", self.prediction, PREDICTIONS)
@@ -238,6 +248,9 @@ class MpcParameters:
             if limit >= math.pi / 2:
                 raise ValueError(f"mpc.tilt_limit must be below pi/2 rad, got {limit}")
             object.__setattr__(self, "tilt_limit", limit)
+        if self.tilt_rate_limit is not None:
+            object.__setattr__(self, "tilt_rate_limit",
+                               _validate.positive("mpc.tilt_rate_limit", self.tilt_rate_limit))
         share = _validate.non_negative("mpc.physical_share", self.physical_share)
         if share > 1.0:
             raise ValueError(f"mpc.physical_share must be at most 1, got {share}")
