@@ -27,6 +27,14 @@ from hexamodel.trajectories.trajectory import Trajectory  # noqa: E402
 TRAINING = (("variant 1, 110-170 s", 1, 110.0, 60.0), ("variant 2, 110-170 s", 2, 110.0, 60.0))
 HELD_OUT = (("variant 3, 110-170 s", 3, 110.0, 60.0), ("variant 4, 110-170 s", 4, 110.0, 60.0),
             ("lift-off, 0-60 s", 3, 0.0, 60.0))
+#: Held out too: other aircraft, four of JSBSim's own scripts (chosen by their names before
+#: any was cued: three manoeuvres in trimmed flight and a takeoff run from standstill), each
+#: from its start for its whole run, at most 60 s, perceived from the steady state of its
+#: first sample as ``hexamodel cue --score`` perceives a flight.
+OTHER_AIRCRAFT = (("737, rudder kick, 0-20 s", "rudder_kick", 0.0, 20.0),
+                  ("737, steady turn, 0-60 s", "737_cruise_steady_turn", 0.0, 60.0),
+                  ("C172, elevator doublet, 0-40 s", "c172_elevator_doublet", 0.0, 40.0),
+                  ("C172, takeoff run, 0-60 s", "c1723", 0.0, 60.0))
 STEP = 0.01
 
 
@@ -61,13 +69,17 @@ def flight(variant: int, start: float, duration: float, cache: Path | None = Non
     return motion
 
 
-def window(variant: int, start: float, duration: float, cache: Path | None = None) -> Flight:
-    """The window ``[start, start + duration)`` of the AH-1S flight test's variant with its
-    run-in (:data:`RUN_IN` before it, at most from 0 s), as ``hexamodel tune`` cuts it
+def window(variant: int | str, start: float, duration: float,
+           cache: Path | None = None) -> Flight:
+    """The window ``[start, start + duration)`` of the AH-1S flight test's variant (or, for a
+    string, of that JSBSim script: :data:`OTHER_AIRCRAFT`) with its run-in (:data:`RUN_IN`
+    before it, at most from 0 s), as ``hexamodel tune`` cuts it
     (``hexamodel.analysis.tuning.fly_window``; the whole flight flown once and kept in
     ``cache``)."""
-    motion = fly_window(f"ah1s_flight_test:{variant}", start, duration, STEP, cache, RUN_IN)
-    return Flight(f"variant {variant}, {start:g}-{start + duration:g} s", motion, start=start)
+    spec = variant if isinstance(variant, str) else f"ah1s_flight_test:{variant}"
+    label = variant if isinstance(variant, str) else f"variant {variant}"
+    motion = fly_window(spec, start, duration, STEP, cache, RUN_IN)
+    return Flight(f"{label}, {start:g}-{start + duration:g} s", motion, start=start)
 
 
 def perception_score(platform: Platform, flight: Flight, force: np.ndarray,

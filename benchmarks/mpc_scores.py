@@ -126,6 +126,8 @@ def table(rows: list[dict]) -> str:
     the largest), then every window."""
     lines = ["| windows | cueing " + HEADER, "|---|---" + RULE]
     for held in (False, True):
+        if not any(r["held_out"] == held for r in rows):
+            continue  # (mpc_other_aircraft.py: held-out windows only)
         tuned = sum(r["total"] for r in rows
                     if r["cueing"] == "classical, tuned" and r["held_out"] == held)
         for cueing in _names(rows):
