@@ -559,3 +559,54 @@ def test_cue_score_json_of_the_mpc_has_the_classical_shape(tmp_path, monkeypatch
     assert shapes[0] == shapes[1]
     assert main(["cue", "--motion", str(tmp_path / "m.csv"), "--prediction", "hold"]) == 2
     assert "--prediction: only with --algorithm mpc" in capsys.readouterr().err
+
+
+def test_cue_and_omct_take_the_mpcs_parameters_from_a_file(tmp_path, monkeypatch, capsys,
+                                                           cache):
+    import json
+
+    from hexamodel import AircraftMotion
+    from hexamodel.cli import main
+    from hexamodel.io.aircraft_files import write_aircraft_motion
+
+    monkeypatch.setenv("HEXAMODEL_CACHE", str(cache.parent))
+    t = np.arange(120) * DT
+    force = REST + np.column_stack([2 * np.sin(3 * t), np.sin(2 * t), np.sin(5 * t)])
+    rate = np.column_stack([0.2 * np.sin(2 * t), 0.1 * np.cos(3 * t), 0.3 * np.sin(t)])
+    flight = tmp_path / "m.csv"
+    write_aircraft_motion(flight, AircraftMotion(t, force, rate))
+    (tmp_path / "never.toml").write_text("[mpc]\nbudget = 0.0\n")  # fall back every sample
+
+    def total(*options):
+        assert main(["cue", "--motion", str(flight), "--score", "--json", *options]) == 0
+        return json.loads(capsys.readouterr().out)["score"]["total"]
+
+    classical = total()
+    # the file's budget of 0 is used: every sample is the classical washout's, exactly
+    assert total("--algorithm", "mpc", "--mpc", str(tmp_path / "never.toml")) == classical
+    # and an option given on the command line goes over the file
+    assert total("--algorithm", "mpc", "--mpc", str(tmp_path / "never.toml"),
+                 "--budget", "10") != classical
+    (tmp_path / "typo.toml").write_text("[mpc]\nweight_jerks = 1.0\n")
+    for options, message in (
+            (["--mpc", str(tmp_path / "never.toml")], "--mpc: only with --algorithm mpc"),
+            (["--algorithm", "mpc", "--mpc", str(tmp_path / "absent.toml")],
+             "--mpc: no such file"),
+            (["--algorithm", "mpc", "--mpc", str(tmp_path / "typo.toml")],
+             "--mpc: " + str(tmp_path / "typo.toml") + ": unknown key(s) weight_jerks")):
+        assert main(["cue", "--motion", str(flight), *options]) == 2
+        assert message in capsys.readouterr().err
+    assert main(["omct", "--workers", "1", "--mpc", str(tmp_path / "never.toml")]) == 2
+    assert "--mpc: only with --algorithm mpc" in capsys.readouterr().err
+
+    def heave_gain(*options):  # test 6 at 3.98 rad/s, as the OMCT's table prints it
+        assert main(["omct", "--workers", "1", "--chain", "commanded", "--tests", "6",
+                     "--frequencies", "8", *options]) == 0
+        row = [line for line in capsys.readouterr().out.splitlines()
+               if line.split()[:2] == ["6", "f_z->f_z"]]
+        return float(row[0].split()[2])
+
+    # the OMCT takes every solve whatever the file's budget: the MPC's response, not the
+    # classical washout's
+    assert heave_gain("--algorithm", "mpc", "--mpc", str(tmp_path / "never.toml")) \
+        != pytest.approx(heave_gain(), abs=0.01)

@@ -183,6 +183,28 @@ def add_mpc_mode_arguments(parser: argparse.ArgumentParser) -> None:
                         f"perceive them (default: {default.tracking})")
 
 
+def add_mpc_file_argument(parser: argparse.ArgumentParser) -> None:
+    """``--mpc FILE.toml``: the MPC's parameters from a file (:func:`read_mpc_file`)."""
+    parser.add_argument("--mpc", type=Path, metavar="FILE.toml",
+                        help="mpc: MpcParameters from the [mpc] table of FILE.toml (the "
+                        "mpc.toml of a 'hexamodel tune --algorithm mpc' run, or your own: "
+                        "fields left out keep their defaults)")
+
+
+def read_mpc_file(args: argparse.Namespace, base):
+    """``base`` (an ``MpcParameters``) with ``--mpc``'s ``[mpc]`` table over it, or ``base``
+    without ``--mpc``; ``ValueError`` naming ``--mpc`` for a missing or bad file."""
+    if getattr(args, "mpc", None) is None:
+        return base
+    check_input_file("--mpc", args.mpc)
+    from hexamodel.analysis.tuning.parameters import read_mpc_parameters
+
+    try:
+        return read_mpc_parameters(args.mpc, base)
+    except ValueError as error:
+        raise ValueError(f"--mpc: {error}") from None
+
+
 def check_budget(args: argparse.Namespace) -> None:
     """``ValueError`` when ``--budget`` is given but not a finite number of seconds >= 0."""
     if args.budget is not None and not (math.isfinite(args.budget) and args.budget >= 0):

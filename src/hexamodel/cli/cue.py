@@ -53,6 +53,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         help="mpc: wall time a solve may take before its sample falls back "
                         "(default: 0.009; 0 = always fall back)")
     common.add_mpc_mode_arguments(parser)
+    common.add_mpc_file_argument(parser)
     parser.add_argument("--out", type=Path, metavar="FILE.csv",
                         help="results CSV: t, aircraft.*, command.*, cue.*, cueing.limited, "
                         "leg.length[i], leg.force[i]")
@@ -122,8 +123,12 @@ def check_arguments(args: argparse.Namespace) -> None:
                 raise ValueError(f"--{option} must be finite and positive, got {value:g}")
         common.require("cosim", "jsbsim", purpose="--jsbsim")
         common.check_jsbsim("--jsbsim", args.jsbsim, args.variant, "--variant")
-    common.check_mpc_mode(args, ("budget",))
+    common.check_mpc_mode(args, ("budget", "mpc"))
     common.check_budget(args)
+    if args.algorithm == "mpc":
+        from hexamodel.cueing.mpc_parameters import MpcParameters
+
+        args.mpc_parameters = common.read_mpc_file(args, MpcParameters(compiled=True))
     if args.plot is not None:
         common.require("fmu", "matplotlib", purpose="--plot")
 
@@ -150,11 +155,11 @@ def cue(args: argparse.Namespace, platform, parameters, out: Path | None,
     if args.algorithm == "mpc":
         import dataclasses
 
-        from hexamodel.cueing.mpc import MpcCueing, MpcParameters
+        from hexamodel.cueing.mpc import MpcCueing
 
         chosen = {name: getattr(args, name) for name in ("budget", "prediction", "tracking")
                   if getattr(args, name) is not None}
-        mpc = dataclasses.replace(MpcParameters(compiled=True), **chosen)
+        mpc = dataclasses.replace(args.mpc_parameters, **chosen)
         cueing = MpcCueing(platform, parameters, dt=motion.step, mpc=mpc)
     else:
         cueing = MotionCueing(platform, parameters, dt=motion.step)

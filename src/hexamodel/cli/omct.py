@@ -34,6 +34,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         help="the cueing driven: classical washout (default) or model-"
                         "predictive cueing (needs casadi; compiled, no time budget; over "
                         "100 times slower: see --frequencies)")
+    common.add_mpc_file_argument(parser)
     parser.add_argument("--frequencies", type=int, nargs="+", metavar="K",
                         help="run only these frequency indices 0 .. 11 (omega = "
                         "10**(0.2 K - 1) rad/s); the others are left empty")
@@ -197,8 +198,18 @@ def run(args: argparse.Namespace) -> int:
     common.check_workers(args)
     if args.derive_amplitudes is not None:
         check_derive_alone(args)
+    mpc = None
     if args.algorithm == "mpc":  # here, not in each worker process
         common.require("mpc", purpose="--algorithm mpc")
+        import dataclasses
+
+        from hexamodel.cueing.mpc_parameters import MpcParameters
+
+        # every solve used (no budget), so the responses do not depend on the machine's load
+        mpc = dataclasses.replace(common.read_mpc_file(args, MpcParameters(compiled=True)),
+                                  budget=None)
+    elif args.mpc is not None:
+        raise ValueError("--mpc: only with --algorithm mpc")
     if args.scheduler is not None or args.workers > 1:
         where = (f"--scheduler {args.scheduler}" if args.scheduler is not None
                  else f"a local cluster of {args.workers} workers (--workers; --workers 1 "
@@ -224,7 +235,7 @@ def run(args: argparse.Namespace) -> int:
             raise ValueError(f"{option}: no such file: {path}")
     amplitudes = omct.read_amplitudes(args.amplitudes) * args.scale
     regions = omct.read_regions(args.regions)
-    options = omct.OmctOptions(chain=args.chain, algorithm=args.algorithm)
+    options = omct.OmctOptions(chain=args.chain, algorithm=args.algorithm, mpc=mpc)
     frequencies = None if args.frequencies is None else tuple(args.frequencies)
     if frequencies is not None and not all(0 <= k < len(omct.FREQUENCIES)
                                            for k in frequencies):
