@@ -47,6 +47,23 @@ def add_window_options(parser) -> None:
                         help="the flown windows are kept here")
 
 
+def add_variant_option(parser) -> None:
+    """``--variant LABEL [FIELD=VALUE ...]`` (repeatable): one more MPC row each
+    (:func:`variants_of` reads them)."""
+    parser.add_argument("--variant", nargs="+", action="append", default=[],
+                        metavar="LABEL [FIELD=VALUE]", help="one more MPC row, 'MPC, LABEL', "
+                        "with these MpcParameters fields (repeatable)")
+
+
+def variants_of(items: list[list[str]]) -> dict[str, dict]:
+    """``--variant``'s rows: ``{"MPC, LABEL": {field: value}}``, values as Python literals."""
+    import ast
+
+    return {f"MPC, {label}": {key: ast.literal_eval(value) for key, value in
+                              (item.split("=", 1) for item in fields)}
+            for label, *fields in items}
+
+
 def flight(variant: int, start: float, duration: float, cache: Path | None = None):
     """The AH-1S flight test's motion in ``[start, start + duration)`` at 100 Hz (flown once
     and kept in ``cache``): an AircraftMotion."""

@@ -32,7 +32,6 @@ The numbers do not depend on the machine's load. ``--variant LABEL FIELD=VALUE .
 from __future__ import annotations
 
 import argparse
-import ast
 import sys
 import tempfile
 from pathlib import Path
@@ -42,7 +41,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 import numpy as np  # noqa: E402
 from docs_block import check_block, write_blocks  # noqa: E402
-from mpc_flights import HELD_OUT, add_window_options, window  # noqa: E402
+from mpc_flights import (  # noqa: E402
+    HELD_OUT,
+    add_variant_option,
+    add_window_options,
+    variants_of,
+    window,
+)
 from mpc_scores import CUEINGS, cued, tune  # noqa: E402
 
 from hexamodel import Platform  # noqa: E402
@@ -143,13 +148,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     add_window_options(parser)
     parser.add_argument("--docs", type=Path, help="write the table into this page")
-    parser.add_argument("--variant", nargs="+", action="append", default=[],
-                        metavar="LABEL [FIELD=VALUE]", help="one more MPC row, 'MPC, LABEL', "
-                        "with these MpcParameters fields (repeatable)")
+    add_variant_option(parser)
     args = parser.parse_args()
-    variants = {f"MPC, {label}": {key: ast.literal_eval(value) for key, value in
-                                  (item.split("=", 1) for item in fields)}
-                for label, *fields in args.variant}
+    variants = variants_of(args.variant)
     if args.docs is not None:
         check_block(args.docs, BLOCK)
         check_block(args.docs, PITCH_BLOCK)

@@ -18,7 +18,6 @@ Needs what ``mpc_scores.py`` needs.
 from __future__ import annotations
 
 import argparse
-import ast
 import sys
 from pathlib import Path
 
@@ -26,7 +25,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from docs_block import check_block, write_blocks  # noqa: E402
-from mpc_flights import OTHER_AIRCRAFT, add_window_options, window  # noqa: E402
+from mpc_flights import (  # noqa: E402
+    OTHER_AIRCRAFT,
+    add_variant_option,
+    add_window_options,
+    variants_of,
+    window,
+)
 from mpc_scores import CUEINGS, cue_window, table, targets, tune  # noqa: E402
 
 from hexamodel.analysis.cluster import open_client  # noqa: E402
@@ -37,14 +42,10 @@ BLOCK = "mpc_other_aircraft"
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     add_window_options(parser)
-    parser.add_argument("--variant", nargs="+", action="append", default=[],
-                        metavar="LABEL [FIELD=VALUE]", help="one more MPC row, 'MPC, LABEL', "
-                        "with these MpcParameters fields (repeatable)")
+    add_variant_option(parser)
     parser.add_argument("--docs", type=Path, help="write the tables into this page's block")
     args = parser.parse_args()
-    variants = {f"MPC, {label}": {key: ast.literal_eval(value) for key, value in
-                                  (item.split("=", 1) for item in fields)}
-                for label, *fields in args.variant}
+    variants = variants_of(args.variant)
     if args.docs is not None:
         check_block(args.docs, BLOCK)
     tuned = tune(args.tuned)

@@ -42,7 +42,15 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from docs_block import check_block, write_blocks  # noqa: E402
-from mpc_flights import HELD_OUT, TRAINING, add_window_options, judge, window  # noqa: E402
+from mpc_flights import (  # noqa: E402
+    HELD_OUT,
+    TRAINING,
+    add_variant_option,
+    add_window_options,
+    judge,
+    variants_of,
+    window,
+)
 
 from hexamodel.analysis.cluster import open_client  # noqa: E402
 from hexamodel.cueing.perception import AXES  # noqa: E402
@@ -198,9 +206,7 @@ def main() -> None:
                         help="MpcParameters fields (Python literals) instead of the defaults")
     parser.add_argument("--physical", nargs="*", default=[], metavar="FIELD=VALUE",
                         help="more MpcParameters fields for the physical-tracking rows")
-    parser.add_argument("--variant", nargs="+", action="append", default=[],
-                        metavar="LABEL [FIELD=VALUE]", help="one more MPC row, 'MPC, LABEL', "
-                        "with these MpcParameters fields (repeatable)")
+    add_variant_option(parser)
     parser.add_argument("--cueings", nargs="+", choices=MPCS, metavar="NAME",
                         help=f"only these of the MPC rows {MPCS} (default: all)")
     parser.add_argument("--table", type=Path)
@@ -222,9 +228,7 @@ def main() -> None:
     physical = {key: ast.literal_eval(value) for key, value in
                 (item.split("=", 1) for item in args.physical)}
     names = CUEINGS[:2] + tuple(c for c in MPCS if args.cueings is None or c in args.cueings)
-    variants = {f"MPC, {label}": {key: ast.literal_eval(value) for key, value in
-                                  (item.split("=", 1) for item in fields)}
-                for label, *fields in args.variant}
+    variants = variants_of(args.variant)
     names += tuple(variants)
     with open_client(workers=2) as pool:  # a local Dask cluster
         futures = [pool.submit(cue_window, w, str(tuned), str(args.cache), overrides,

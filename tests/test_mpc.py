@@ -530,19 +530,26 @@ def test_omct_drives_the_mpc_and_its_defaults_give_a_heave_onset_cue(platform, c
         omct.OmctOptions(algorithm="optimal")
 
 
+def motion_file(path):
+    """A 1.2 s aircraft-motion CSV of sines on every axis, for the command line: ``path``."""
+    from hexamodel import AircraftMotion
+    from hexamodel.io.aircraft_files import write_aircraft_motion
+
+    t = np.arange(120) * DT
+    force = REST + np.column_stack([2 * np.sin(3 * t), np.sin(2 * t), np.sin(5 * t)])
+    rate = np.column_stack([0.2 * np.sin(2 * t), 0.1 * np.cos(3 * t), 0.3 * np.sin(t)])
+    write_aircraft_motion(path, AircraftMotion(t, force, rate))
+    return path
+
+
 def test_cue_score_json_of_the_mpc_has_the_classical_shape(tmp_path, monkeypatch, capsys,
                                                            cache):
     import json
 
-    from hexamodel import AircraftMotion
     from hexamodel.cli import main
-    from hexamodel.io.aircraft_files import write_aircraft_motion
 
     monkeypatch.setenv("HEXAMODEL_CACHE", str(cache.parent))
-    t = np.arange(120) * DT
-    force = REST + np.column_stack([2 * np.sin(3 * t), np.sin(2 * t), np.sin(5 * t)])
-    rate = np.column_stack([0.2 * np.sin(2 * t), 0.1 * np.cos(3 * t), 0.3 * np.sin(t)])
-    write_aircraft_motion(tmp_path / "m.csv", AircraftMotion(t, force, rate))
+    motion_file(tmp_path / "m.csv")
 
     def shape(value):
         return ({key: shape(item) for key, item in value.items()} if isinstance(value, dict)
@@ -565,16 +572,10 @@ def test_cue_and_omct_take_the_mpcs_parameters_from_a_file(tmp_path, monkeypatch
                                                            cache):
     import json
 
-    from hexamodel import AircraftMotion
     from hexamodel.cli import main
-    from hexamodel.io.aircraft_files import write_aircraft_motion
 
     monkeypatch.setenv("HEXAMODEL_CACHE", str(cache.parent))
-    t = np.arange(120) * DT
-    force = REST + np.column_stack([2 * np.sin(3 * t), np.sin(2 * t), np.sin(5 * t)])
-    rate = np.column_stack([0.2 * np.sin(2 * t), 0.1 * np.cos(3 * t), 0.3 * np.sin(t)])
-    flight = tmp_path / "m.csv"
-    write_aircraft_motion(flight, AircraftMotion(t, force, rate))
+    flight = motion_file(tmp_path / "m.csv")
     (tmp_path / "never.toml").write_text("[mpc]\nbudget = 0.0\n")  # fall back every sample
 
     def total(*options):
