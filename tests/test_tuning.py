@@ -109,6 +109,20 @@ def test_cached_flights_are_the_flights(flights, cache):
     assert not np.allclose(flights[0].motion.specific_force, flights[1].motion.specific_force)
 
 
+def test_the_progress_best_at_the_end_is_the_runs_best(flights):
+    # One batch of four: the start and three random sets, told together at the end. The
+    # progress's last best is the result's, not the start's (it lagged a batch behind).
+    problem = problem_for(flights)
+    calls = []
+    result = tuning.optimise(problem, cluster.SerialEvaluator(problem),
+                             tuning.SearchOptions(trials=4, batch=4, seed=1),
+                             progress=lambda done, total, best: calls.append((done, total,
+                                                                              best)))
+    assert result.best.objective < result.start.objective   # a set beat the start
+    assert calls[-1] == (4, 4, result.best.objective)
+    assert [c[2] for c in calls[:4]] == [result.start.objective] * 4  # before the tell
+
+
 def test_a_short_run_beats_the_default_by_25_percent_within_the_limits(flights, held, client,
                                                                         tmp_path):
     problem = problem_for(flights)

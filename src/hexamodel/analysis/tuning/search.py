@@ -80,7 +80,8 @@ def optimise(problem: TuningProblem, evaluator: Callable[..., list[TuningEvaluat
         so the run ends where an uninterrupted one would. Without it, a study there is
         replaced.
     progress : callable, optional
-        ``progress(done, total, best)`` after each evaluation of this call.
+        ``progress(done, total, best)`` after each evaluation of this call, and again when
+        a batch has been told (``best`` counts a batch's sets from then on).
 
     Notes
     -----
@@ -177,6 +178,8 @@ def optimise(problem: TuningProblem, evaluator: Callable[..., list[TuningEvaluat
                 study.tell(trial, state=states.FAIL)
             records[frozen.number] = evaluation
             known.append(evaluation)
+        if progress is not None:  # the batch told: its sets count in the best known
+            progress(done[0], total, best())
     history = tuple(records[k] for k in sorted(records))
     if not history:
         raise ValueError("no trial was evaluated")
