@@ -196,6 +196,12 @@ def test_a_resumed_run_ends_where_the_uninterrupted_one_does(flights, client, tm
                         storage=tmp_path / "cut", resume=True)
     assert refused.value.path.parent == tmp_path / "cut"
     assert refused.value.differs == "problem, seed or batch"
+    # The same check alone, before any evaluation: the study of these options, or refused.
+    assert tuning.check_resume(problem, options, tmp_path / "cut").user_attrs["fingerprint"]
+    with pytest.raises(CheckpointMismatch, match="another problem"):
+        tuning.check_resume(problem, dataclasses.replace(options, batch=3), tmp_path / "cut")
+    with pytest.raises(ValueError, match="no study"):
+        tuning.check_resume(problem, options, tmp_path / "none")
 
 
 def test_the_command_line(flights, client, tmp_path, capsys):
@@ -222,9 +228,11 @@ def test_the_command_line(flights, client, tmp_path, capsys):
     assert main(["tune", "--motion", str(csv), "--trials", "4", "--batch", "3", "--scheduler",
                  scheduler_address(client), "--seed", "3", "--axis-weight", "r=2", "--out",
                  str(out), "--no-plot", "--resume"]) == 2
-    assert capsys.readouterr().err.strip().splitlines()[-1] == (
+    refused = capsys.readouterr()
+    assert refused.err.strip().splitlines()[-1] == (
         f"hexamodel tune: error: --resume: {out} holds a run of another problem, seed or "
         "batch: resume it with the options it was run with")
+    assert refused.out == ""  # before the run's header and the start's evaluation
     assert json.loads((out / "comparison.json").read_text())["trials"] == 3
 
     assert main(["tune", "--out", str(out)]) == 2

@@ -222,6 +222,9 @@ def run(args: argparse.Namespace) -> int:
         problem = tuning.TuningProblem(platform, start, variables, flights,
                                        axis_weights=axis_weights, max_limited=args.max_limited,
                                        algorithm=args.algorithm, mpc=mpc)
+        if args.resume:  # a study of another run is refused before the start's evaluation
+            with common.resume_in_options_words(args.out):
+                tuning.check_resume(problem, options, stage)
         where = common.cluster_description(args)
         print(f"tune: {common.plural(len(variables), 'parameter')} "
               f"({', '.join(problem.names)}), {common.plural(len(flights), 'flight')} "

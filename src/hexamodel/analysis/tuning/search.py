@@ -59,6 +59,29 @@ def _record(trial: Any, evaluation: TuningEvaluation, named: bool) -> None:
     trial.set_user_attr("evaluation", evaluation.to_dict())
 
 
+def _fingerprint(problem: TuningProblem, options: SearchOptions) -> list[Any]:
+    return [problem.fingerprint(), dataclasses.astuple(options)[1:]]
+
+
+def check_resume(problem: TuningProblem, options: SearchOptions,
+                 storage: str | PathLike) -> Any:
+    """The optuna study in ``storage`` (``DIR/study.db``) if it is a run of ``problem`` with
+    ``options`` (all but ``trials``), so that :func:`optimise` can resume it; else a
+    :class:`~hexamodel.errors.CheckpointMismatch` (or a ``ValueError`` without a study).
+    Reads the problem's flights, evaluates nothing."""
+    import optuna
+
+    path = Path(storage) / STUDY_FILE
+    if not path.is_file():
+        raise ValueError(f"resume: no study {path} to resume")
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    study = optuna.load_study(study_name=STUDY, storage=f"sqlite:///{path.resolve()}")
+    expected = json.loads(json.dumps(_fingerprint(problem, options)))
+    if study.user_attrs.get("fingerprint") != expected:
+        raise CheckpointMismatch(path, "problem, seed or batch")
+    return study
+
+
 def optimise(problem: TuningProblem, evaluator: Callable[..., list[TuningEvaluation]],
              options: SearchOptions | None = None, storage: str | PathLike | None = None,
              resume: bool = False, progress: Progress | None = None) -> TuningResult:
@@ -97,26 +120,23 @@ def optimise(problem: TuningProblem, evaluator: Callable[..., list[TuningEvaluat
     # that, the sampler's constraints_func reads them from the trial's user attributes.
     named = hasattr(optuna.trial.Trial, "set_constraint")
     options = SearchOptions() if options is None else options
-    problem.prepare()
-    fingerprint = [problem.fingerprint(), dataclasses.astuple(options)[1:]]
     if storage is None:
         if resume:
             raise ValueError("resume: give the directory of the study to resume")
         store: Any = optuna.storages.InMemoryStorage()
     else:
         path = Path(storage) / STUDY_FILE
-        if resume and not path.is_file():
-            raise ValueError(f"resume: no study {path} to resume")
-        if not resume and path.exists():
-            path.unlink()
-        path.parent.mkdir(parents=True, exist_ok=True)
+        if not resume:
+            if path.exists():
+                path.unlink()
+            path.parent.mkdir(parents=True, exist_ok=True)
         store = f"sqlite:///{path.resolve()}"
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    if resume:
-        study = optuna.load_study(study_name=STUDY, storage=store)
-        if study.user_attrs.get("fingerprint") != json.loads(json.dumps(fingerprint)):
-            raise CheckpointMismatch(path, "problem, seed or batch")
-    else:
+    if resume:  # before the start is evaluated: a study that does not fit costs nothing
+        study = check_resume(problem, options, storage)
+    problem.prepare()
+    fingerprint = _fingerprint(problem, options)
+    if not resume:
         study = optuna.create_study(study_name=STUDY, storage=store, direction="minimize")
         study.set_user_attr("fingerprint", fingerprint)
         bounds = problem.bounds
