@@ -179,7 +179,11 @@ REFUSED = [
     (["omct", "--out", "a-file"], "--out: a-file is a file; give a directory"),
     (["omct", "--out", "full"], "--out: full exists and is not empty: give --overwrite"),
     (["tune", "--jsbsim", "ah1s_flight_test:1", "--held-out", "ah1s_flight_tst:3", "--out",
-      "run"], "--held-out ah1s_flight_tst:3: script: no JSBSim script 'ah1s_flight_tst'"),
+      "run"], "--held-out ah1s_flight_tst:3: no JSBSim script 'ah1s_flight_tst' (looked for "),
+    # the option's value as written, the option in the place of the library's parameter name
+    (["cue", "--jsbsim", "nosuch"], "--jsbsim nosuch: no JSBSim script 'nosuch' (looked for "),
+    (["gui", "--aircraft", "jsbsim:nosuch:2", "--screenshot", "g.png"],
+     "--aircraft jsbsim:nosuch:2: no JSBSim script 'nosuch' (looked for "),
     (["tune", "--jsbsim", "ah1s_flight_test:9", "--out", "run"],
      "--jsbsim ah1s_flight_test:9: the AH-1S flight test has variants 1 to 4"),
     (["tune", "--motion", "flight.csv", "--weight", "other=2", "--out", "run"],

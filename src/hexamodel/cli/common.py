@@ -134,18 +134,20 @@ def check_input_file(option: str, path: Path | None) -> None:
 
 
 def check_jsbsim(option: str, script: str, variant: int | None,
-                 variant_option: str | None = None) -> None:
+                 variant_option: str | None = None, prefix: str = "") -> None:
     """``ValueError`` naming ``option`` unless JSBSim has ``script`` and, for the AH-1S flight
     test, ``variant`` is one of its variants (:data:`hexamodel.io.jsbsim.AH1S_VARIANTS`);
-    ``variant_option`` names the variant's own option, if it has one (``--variant``).
-    Needs the ``cosim`` extra (:func:`require` it first)."""
+    ``variant_option`` names the variant's own option, if it has one (``--variant``);
+    ``prefix`` is what the option's value has before the script's name (``jsbsim:``), so that
+    the message quotes the value as it was written. Needs the ``cosim`` extra (:func:`require`
+    it first)."""
     from hexamodel.io.jsbsim import AH1S_SCRIPT, AH1S_VARIANTS, script_path
 
-    spec = script if variant is None or variant_option else f"{script}:{variant}"
+    spec = prefix + (script if variant is None or variant_option else f"{script}:{variant}")
     try:
         script_path(script)
-    except ValueError as error:
-        raise ValueError(f"{option} {spec}: {error}") from None
+    except ValueError as error:  # the option in the place of the library's parameter name
+        raise ValueError(f"{option} {spec}: {str(error).removeprefix('script: ')}") from None
     if variant is not None and Path(script).stem == AH1S_SCRIPT and variant not in AH1S_VARIANTS:
         listed = ", ".join(f"{k} {name}" for k, name in AH1S_VARIANTS.items())
         where = f"{variant_option} {variant}" if variant_option else f"{option} {spec}"

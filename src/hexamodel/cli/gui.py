@@ -99,7 +99,7 @@ def check_arguments(args: argparse.Namespace) -> None:
             script, variant = parse_jsbsim(args.aircraft.removeprefix("jsbsim:"))
         except ValueError as error:
             raise ValueError(str(error).replace("--jsbsim", "--aircraft", 1)) from None
-        common.check_jsbsim("--aircraft", script, variant)
+        common.check_jsbsim("--aircraft", script, variant, prefix="jsbsim:")
     elif args.aircraft is not None:
         common.check_input_file("--aircraft", Path(args.aircraft))
     if args.design is not None and not args.design.is_dir():
