@@ -108,6 +108,10 @@ LIMITED_PEN = pg.mkPen((200, 30, 30), width=1.5)
 FALLBACK_BRUSH = pg.mkBrush(255, 150, 20, 70)
 #: Width of the value axes [px].
 AXIS_WIDTH = 42
+#: The smallest span a value axis shows, in its unit (m/s² or deg/s): a near-still flight's
+#: milli-units of difference got ticks too long for the axis (-9.8095: none was drawn), and
+#: are far below the perception thresholds (0.17 m/s² and more, 0.71 deg/s and more).
+MIN_VALUE_SPAN = 0.2
 #: The key above the plots (rich text: dashed grey, solid blue, red, orange).
 KEY = ("&nbsp;&nbsp;<span style='color:#6e6e6e'>- - - flight model</span> &nbsp; "
        "<span style='color:#1f77b4'>&#9473;&#9473; cue felt on the platform</span> &nbsp; "
@@ -163,6 +167,19 @@ def _choices(items, tooltip: str) -> QComboBox:
         box.setItemData(index, tip, Qt.ItemDataRole.ToolTipRole)
     box.setToolTip(tooltip + ":\n" + "\n".join(f"• {text}: {tip}" for text, _, tip in items))
     return box
+
+
+def fit_values(item: pg.PlotItem, *values: np.ndarray) -> None:
+    """The value axis of ``item`` automatic, or, where ``values`` span less than
+    :data:`MIN_VALUE_SPAN`, that span about their middle (pyqtgraph's range limit alone
+    widens it upward, the curves on the bottom edge)."""
+    finite = np.concatenate([np.asarray(v, dtype=float).ravel() for v in values])
+    finite = finite[np.isfinite(finite)]
+    if finite.size and np.ptp(finite) < MIN_VALUE_SPAN:
+        middle = 0.5 * (float(finite.min()) + float(finite.max()))
+        item.setYRange(middle - MIN_VALUE_SPAN / 2, middle + MIN_VALUE_SPAN / 2, padding=0)
+    else:
+        item.enableAutoRange(axis="y")
 
 
 def limited_spans(time: np.ndarray, limited: np.ndarray) -> list[tuple[float, float]]:
@@ -379,6 +396,7 @@ class CuePanel(QWidget):
         item.setDownsampling(auto=True, mode="peak")
         item.setClipToView(True)
         item.getAxis("left").setWidth(AXIS_WIDTH)  # the linked time axes line up
+        item.setLimits(minYRange=MIN_VALUE_SPAN)  # (the auto range widens to it)
         item.setMinimumWidth(60)
         if row == 2:
             item.setLabel("bottom", "time", units="s")
@@ -436,8 +454,8 @@ class CuePanel(QWidget):
             self._marks[key].setData(time[starts], felt[key][starts])
             self._perceived_aircraft_curves[key].setData(time, flight_perceived[key])
             self._perceived_cue_curves[key].setData(time, felt_perceived[key])
-            self._items[key].enableAutoRange(axis="y")
-            self._perceived_items[key].enableAutoRange(axis="y")
+            fit_values(self._items[key], flight[key], felt[key])
+            fit_values(self._perceived_items[key], flight_perceived[key], felt_perceived[key])
         compare = {CLASSICAL: cueing} if compare is None else compare
         self._score = {}
         notes = [f"{TUNED}: {self.tuned_text[0]}"] if TUNED in compare else []

@@ -146,7 +146,16 @@ def ten_millisecond_flight() -> AircraftMotion:
     return AircraftMotion(time, force, np.zeros((6, 3)))
 
 
-@pytest.mark.parametrize("flight", [gentle_flight, ten_millisecond_flight])
+def still_flight() -> AircraftMotion:
+    """A second at rest, sampled at 10 Hz: the washout's cue of f_z differs from it by
+    milli-m/s², whose tick labels (-9.8095, ...) were too wide for the axis: none were drawn."""
+    time = np.arange(10) * 0.1
+    force = np.zeros((10, 3))
+    force[:, 2] = -9.81
+    return AircraftMotion(time, force, np.zeros((10, 3)))
+
+
+@pytest.mark.parametrize("flight", [gentle_flight, ten_millisecond_flight, still_flight])
 def test_the_cues_tab_shows_its_four_columns_and_a_row_per_measure(window, tmp_path, qtbot,
                                                                     flight):
     from hexamodel.io.aircraft_files import write_aircraft_motion
@@ -161,6 +170,13 @@ def test_the_cues_tab_shows_its_four_columns_and_a_row_per_measure(window, tmp_p
     assert_grid_is_legible(cues.canvas, plots)
     for plot in plots:
         assert plot.titleLabel.item.scale() >= 0.9  # at most a little smaller
+        image = QImage(4, 4, QImage.Format.Format_ARGB32)
+        painter = QPainter(image)
+        try:  # every value axis says what it spans
+            labels = [text for _, _, text in plot.getAxis("left").generateDrawSpecs(painter)[2]]
+        finally:
+            painter.end()
+        assert len(labels) >= 2, (plot.titleLabel.text, labels, plot.vb.viewRange()[1])
     assert_cells_fit(cues.scores.table)
     # the classical and the tuned classical washout: per measure a row each
     assert cues.scores.table.rowCount() == 8
