@@ -217,3 +217,26 @@ def test_no_command_is_info_with_its_options(hexamodel, tmp_path):
     assert_one_line_error(hexamodel("--config", tmp_path / "absent.toml"), "--config")
     help_ = python_m_hexamodel("--help")    # the module's entry point, once
     assert help_.returncode == 0 and "COMMAND" in help_.stdout
+
+
+def numeric_options():
+    """(command, option, help) of every option of every command that takes numbers."""
+    import argparse
+
+    from hexamodel.cli import build_parser
+
+    commands = next(a for a in build_parser()._actions
+                    if isinstance(a, argparse._SubParsersAction)).choices
+    for name, parser in commands.items():
+        for action in parser._actions:
+            if action.option_strings and action.type in (int, float):
+                yield name, action, (action.help or "") % vars(action)
+
+
+def test_every_numeric_option_says_its_default_and_seconds_say_so():
+    options = list(numeric_options())
+    assert len(options) > 20
+    for command, action, text in options:
+        assert "default" in text, (command, action.option_strings, text)
+        if action.type is float and action.metavar in ("S", "H"):   # a time
+            assert "[s]" in text or "seconds" in text, (command, action.option_strings, text)

@@ -38,11 +38,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--variant", type=int, metavar="N",
                         help="with --jsbsim: simulation/test-variant (AH-1S: 1 fast flight, "
                         "2 trimmed, 3 autorotation, 4 hover ceiling; they fly alike for "
-                        "their first 120 s: give a --duration beyond)")
+                        "their first 120 s: give a --duration beyond; default: the "
+                        "script's own, 1 for the AH-1S)")
     parser.add_argument("--duration", type=float, metavar="S",
-                        help=f"with --jsbsim: flight time (default: {DURATION:g})")
+                        help=f"with --jsbsim: flight time [s] (default: {DURATION:g})")
     parser.add_argument("--step", type=float, metavar="H",
-                        help=f"with --jsbsim: sampling step (default: {STEP:g})")
+                        help=f"with --jsbsim: sampling step [s] (default: {STEP:g})")
     parser.add_argument("--algorithm", choices=("classical", "mpc"), default="classical",
                         help="classical: the linear washout with tilt coordination (default); "
                         "mpc: model-predictive cueing (needs casadi: pip install "
@@ -50,7 +51,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         "about a minute, cached in ~/.cache/hexamodel), with the classical "
                         "washout as fallback for a solve that fails or overruns")
     parser.add_argument("--budget", type=float, metavar="S",
-                        help="mpc: wall time a solve may take before its sample falls back "
+                        help="mpc: wall time [s] a solve may take before its sample falls back "
                         "(default: 0.009; 0 = always fall back)")
     common.add_mpc_mode_arguments(parser)
     parser.add_argument("--out", type=Path, metavar="FILE.csv",

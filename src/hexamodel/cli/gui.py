@@ -29,7 +29,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--duration", type=float, metavar="S",
-        help="with --aircraft jsbsim:SCRIPT: the flight time (default: 60)",
+        help="with --aircraft jsbsim:SCRIPT: the flight time [s] (default: 60)",
     )
     parser.add_argument(
         "--algorithm", choices=("classical", "mpc"), default="classical",

@@ -36,11 +36,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         "100 times slower: see --frequencies)")
     parser.add_argument("--frequencies", type=int, nargs="+", metavar="K",
                         help="run only these frequency indices 0 .. 11 (omega = "
-                        "10**(0.2 K - 1) rad/s); the others are left empty")
+                        "10**(0.2 K - 1) rad/s); the others are left empty (default: all twelve)")
     parser.add_argument("--tests", type=int, nargs="+", metavar="N",
-                        help="run only these tests 1 .. 10; the others are left empty")
-    parser.add_argument("--scale", type=float, default=1.0, metavar="S",
-                        help="multiply every input amplitude (default 1)")
+                        help="run only these tests 1 .. 10; the others are left empty (default: "
+                        "all ten)")
+    parser.add_argument("--scale", type=float, default=1.0, metavar="FACTOR",
+                        help="multiply every input amplitude by this factor (default: 1)")
     parser.add_argument("--amplitudes", type=Path, metavar="FILE.csv",
                         help="input amplitudes: test, k, omega_rad_s, amplitude (default: the "
                         "shipped table)")

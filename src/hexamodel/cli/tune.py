@@ -57,7 +57,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         "mpc.<field> in --variables; needs casadi: pip install "
                         "'hexamodel[mpc]'; writes DIR/mpc.toml) (default: classical)")
     parser.add_argument("--budget", type=float, metavar="S",
-                        help="mpc: wall time a solve may take before its sample falls back "
+                        help="mpc: wall time [s] a solve may take before its sample falls back "
                         "(default: none, every solve used: deterministic)")
     parser.add_argument("--run-in", type=float, metavar="S",
                         help="JSBSim flights: seconds before --start cued but not scored, so "
@@ -79,13 +79,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         type=Path, metavar="FILE.csv",
                         help="aircraft-motion CSV files not tuned on, compared afterwards")
     parser.add_argument("--start", type=float, metavar="S",
-                        help="JSBSim flights: score them from this time on, cued from "
+                        help="JSBSim flights: score them from this time [s] on, cued from "
                         f"--run-in seconds before (default: {WINDOW['start']:g})")
     parser.add_argument("--duration", type=float, metavar="S",
                         help="JSBSim flights: seconds scored from --start (default: "
                         f"{WINDOW['duration']:g})")
     parser.add_argument("--step", type=float, metavar="H",
-                        help=f"JSBSim flights: sampling step (default: {WINDOW['step']:g})")
+                        help=f"JSBSim flights: sampling step [s] (default: {WINDOW['step']:g})")
     parser.add_argument("--weight", action="append", metavar="FLIGHT=W",
                         help="weight of a flight in the objective (default 1 each); the "
                         "flight as named: NAME[:VARIANT] or the CSV file's stem")
