@@ -111,3 +111,17 @@ def test_the_screenshots_message_handler_drops_only_the_offscreen_noise(capfd):
     finally:
         qInstallMessageHandler(previous)
     assert capfd.readouterr().err == "a real warning\n"
+
+
+def test_a_variant_flown_only_where_the_variants_fly_alike_is_noted(hexamodel, tmp_path):
+    """jsbsim:ah1s_flight_test:3 for 5 s is every variant's flight: the command says so on
+    stderr, as cue and tune do (the window said 'variant 3' without a word)."""
+    pytest.importorskip("jsbsim")
+    run = hexamodel("gui", "--aircraft", "jsbsim:ah1s_flight_test:3", "--duration", "5",
+                    "--screenshot", str(tmp_path / "shot.png"), QT_QPA_PLATFORM="offscreen")
+    assert run.returncode == 0, run.stderr
+    assert run.stderr.splitlines() == [
+        "hexamodel gui: note: --aircraft jsbsim:ah1s_flight_test:3 (--duration 5) ends at 5 s: "
+        "the AH-1S flight test's variants fly alike until 120 s (run-up, lift-off, hover), so "
+        "this is every variant's flight; fly past 120 s for the variant's own"]
+    assert (tmp_path / "shot.png").stat().st_size > 0

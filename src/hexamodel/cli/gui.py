@@ -3,10 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from hexamodel.cli import common
 from hexamodel.cli.common import add_config_argument, load_config
+
+#: The flight time of --aircraft jsbsim:SCRIPT without --duration [s].
+DURATION = 60.0
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -29,7 +33,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--duration", type=float, metavar="S",
-        help="with --aircraft jsbsim:SCRIPT: the flight time [s] (default: 60)",
+        help=f"with --aircraft jsbsim:SCRIPT: the flight time [s] (default: {DURATION:g})",
     )
     parser.add_argument(
         "--algorithm", choices=("classical", "mpc"), default="classical",
@@ -67,6 +71,9 @@ def run(args: argparse.Namespace) -> int:
     outputs = common.Outputs()
     screenshot = outputs.file(args.screenshot, "--screenshot", suffixes=(".png",))
     options = window_options(args)
+    note = variant_note(args)  # everything checked: the window comes
+    if note is not None:
+        print(f"hexamodel gui: {note}", file=sys.stderr)
     with outputs:
         code = run_gui(screenshot=screenshot, **options)
         if code != 0:
@@ -106,6 +113,19 @@ def check_arguments(args: argparse.Namespace) -> None:
         raise ValueError(f"--design: no such directory: {args.design}")
 
 
+def variant_note(args: argparse.Namespace) -> str | None:
+    """The note for an AH-1S variant of ``--aircraft jsbsim:SCRIPT:VARIANT`` flown only where
+    the variants fly alike (:func:`hexamodel.cli.common.variant_note`), else None."""
+    if args.aircraft is None or not args.aircraft.startswith("jsbsim:"):
+        return None
+    from hexamodel.analysis.tuning import parse_jsbsim
+
+    script, variant = parse_jsbsim(args.aircraft.removeprefix("jsbsim:"))
+    duration = DURATION if args.duration is None else args.duration
+    return common.variant_note(f"--aircraft {args.aircraft} (--duration {duration:g})",
+                               script, variant, duration)
+
+
 def window_options(args: argparse.Namespace) -> dict:
     """The keyword arguments of ``hexamodel_gui.app.build_window`` (and of its ``run``,
     besides ``screenshot``) that the command's arguments give."""
@@ -116,7 +136,7 @@ def window_options(args: argparse.Namespace) -> dict:
         "trajectory": args.trajectory,
         "aircraft": args.aircraft,
         "washout": None if args.config is None else WashoutParameters.from_file(args.config),
-        **({} if args.duration is None else {"duration": args.duration}),
+        "duration": DURATION if args.duration is None else args.duration,
         "tab": args.tab,
         "design": args.design,
         "algorithm": args.algorithm,
