@@ -3,6 +3,7 @@ main (in this process: the module's entry point ``python -m hexamodel`` is run o
 test_cli_trajectories)."""
 
 import csv
+import re
 import subprocess
 
 import numpy as np
@@ -115,6 +116,19 @@ def test_cue_keeps_the_legs_in_stroke_and_says_when_it_limited(tmp_path, hexamod
     with (tmp_path / "r.csv").open() as handle:
         rows = list(csv.DictReader(handle))
     assert len(rows) == 1500
+    # every column is one --help names (it left out the speeds and the limits)
+    import argparse
+
+    from hexamodel.cli import build_parser
+
+    commands = next(a for a in build_parser()._actions
+                    if isinstance(a, argparse._SubParsersAction)).choices
+    described = next(a.help for a in commands["cue"]._actions if "--out" in a.option_strings)
+    for name in rows[0]:
+        group = name.split(".")[0]
+        pattern = (re.sub(r"\[\d\]$", "[i]", name) if "[" in name
+                   else f"{group}.*" if group in ("aircraft", "command", "cue") else name)
+        assert pattern in described, (name, described)
     limited = np.array([int(r["cueing.limited"]) for r in rows])
     lengths = np.array([[float(r[f"leg.length[{i}]"]) for i in range(1, 7)] for r in rows])
     assert 0 < limited.mean() < 1

@@ -55,8 +55,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         "(default: 0.009; 0 = always fall back)")
     common.add_mpc_mode_arguments(parser)
     parser.add_argument("--out", type=Path, metavar="FILE.csv",
-                        help="results CSV: t, aircraft.*, command.*, cue.*, cueing.limited, "
-                        "leg.length[i], leg.force[i]")
+                        help="results CSV: simulate's columns (t, leg.length[i], "
+                        "leg.velocity[i], leg.force[i], jacobian.condition, limits.ok, "
+                        "limits.violations), then aircraft.*, command.*, cue.*, "
+                        "cueing.limited")
     parser.add_argument("--plot", type=Path, metavar="FILE.png",
                         help="plot flight model vs cues and the legs (needs matplotlib)")
     parser.add_argument("--score", action="store_true",
