@@ -88,3 +88,22 @@ def test_a_slice_title_states_its_own_value():
     raised = workspace_slice(platform, "xy", 0.05, np.radians([0.0, 5.0, 0.0]), points=5,
                              bounds=[[-0.2, 0.2], [-0.2, 0.2]])
     assert slice_title(raised) == "x-y plane at z = 0.05 m, pitch = 5°"
+
+
+def test_the_tuning_convergence_shows_every_trial_and_counts_them_whole():
+    from hexamodel.plotting.tuning import plot_convergence
+
+    # a 2-trial run: the start, then a worse set, in the axes' upper right corner (where the
+    # legend sat, over it)
+    objective = np.array([0.2524, 0.2703])
+    figure = plot_convergence(objective, np.array([True, True]), np.array([0.2524, 0.2524]),
+                              0.2524)
+    figure.draw_without_rendering()
+    renderer = figure._get_renderer()
+    (axis,) = figure.axes
+    legends = [*figure.legends, *([axis.get_legend()] if axis.get_legend() else [])]
+    assert len(legends) == 1
+    box = legends[0].get_window_extent(renderer)
+    assert not box.overlaps(axis.get_window_extent(renderer))
+    ticks = [t for t in axis.get_xticks() if axis.get_xlim()[0] <= t <= axis.get_xlim()[1]]
+    assert ticks and all(float(t).is_integer() for t in ticks), ticks

@@ -36,6 +36,7 @@ def plot_convergence(objective: np.ndarray, feasible: np.ndarray, best: np.ndarr
     feasible = np.asarray(feasible, dtype=bool)
     trials = np.arange(1, objective.size + 1)
     figure = new_figure(figsize=(7.0, 4.2), layout="constrained")
+    from matplotlib.ticker import MaxNLocator
     axis = figure.subplots()
     axis.scatter(trials[feasible], objective[feasible], s=14, color="#1f77b4",
                  label="trial (feasible)")
@@ -45,10 +46,13 @@ def plot_convergence(objective: np.ndarray, feasible: np.ndarray, best: np.ndarr
     axis.step(trials, best, where="post", color="k", linewidth=1.5, label="best so far")
     axis.axhline(start, color="0.5", linestyle="--", linewidth=1.0, label="default (start)")
     axis.set_xlabel("trial")
+    axis.xaxis.set_major_locator(MaxNLocator(integer=True))  # trials are counted
     axis.set_ylabel("objective: weighted perception score (lower is better)")
     axis.set_title(title)
     axis.grid(True, alpha=0.3)
-    axis.legend(loc="upper right", fontsize="small")
+    # Above the axes, not on them: inside, it hid the trials in its corner (a 2-trial run's
+    # second trial, the worse one, was under it).
+    figure.legend(loc="outside upper center", ncols=4, fontsize="small")
     if path is not None:
         figure.savefig(path, dpi=110)
     return figure
