@@ -196,6 +196,13 @@ def test_a_resumed_run_ends_where_the_uninterrupted_one_does(flights, client, tm
                         storage=tmp_path / "cut", resume=True)
     assert refused.value.path.parent == tmp_path / "cut"
     assert refused.value.differs == "problem, seed or batch"
+    # A finished study resumed: nothing evaluated, and the progress says it is all done.
+    calls = []
+    again = tuning.optimise(problem, cluster.SerialEvaluator(problem), options,
+                            storage=tmp_path / "whole", resume=True,
+                            progress=lambda *call: calls.append(call))
+    assert calls == [(0, 0, whole.best.objective)]
+    assert len(again.history) == 10
     # The same check alone, before any evaluation: the study of these options, or refused.
     assert tuning.check_resume(problem, options, tmp_path / "cut").user_attrs["fingerprint"]
     with pytest.raises(CheckpointMismatch, match="another problem"):

@@ -200,6 +200,8 @@ def optimise(problem: TuningProblem, evaluator: Callable[..., list[TuningEvaluat
             known.append(evaluation)
         if progress is not None:  # the batch told: its sets count in the best known
             progress(done[0], total, best())
+    if progress is not None and not total:  # a finished study resumed: nothing left to do
+        progress(0, 0, best())
     history = tuple(records[k] for k in sorted(records))
     if not history:
         raise ValueError("no trial was evaluated")
