@@ -116,6 +116,7 @@ class OmctPanel(QWidget):
         self.progress.setRange(0, 1000)
         self.progress.setTextVisible(False)
         self.progress.setMaximumWidth(160)
+        self.progress.setVisible(False)  # shown while a run is on: the summary needs the room
         controls = QHBoxLayout()
         controls.addWidget(self.info, stretch=1)
         controls.addWidget(QLabel("chain"))
@@ -240,6 +241,7 @@ class OmctPanel(QWidget):
         self._stale = False
         self._started = time.perf_counter()
         self.progress.setValue(0)
+        self.progress.setVisible(True)
         self.cancel.setEnabled(True)
         self.info.setText(f"  running the OMCT ({chain} chain)…")
         self.jobs.start(omct_job(platform, washout, chain, self.frequencies))
@@ -250,6 +252,7 @@ class OmctPanel(QWidget):
         self._settle.stop()
         self.jobs.retire()
         self.cancel.setEnabled(False)
+        self.progress.setVisible(False)
 
     def _cancel_clicked(self) -> None:
         self._retire()
@@ -271,6 +274,7 @@ class OmctPanel(QWidget):
 
     def _ended(self) -> None:
         self.cancel.setEnabled(False)
+        self.progress.setVisible(False)
 
     def _show(self, result: OmctResult) -> None:
         self.show_result(result)

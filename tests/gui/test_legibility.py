@@ -107,6 +107,10 @@ def test_the_omct_tab_labels_its_log_axes_without_piles_and_shows_all_ten_tests(
     assert window.size() == QSize(1600, 1000)  # the default size
     assert_inside_the_window(window, omct)
     assert_grid_is_legible(omct.canvas, omct.gain_plots + omct.phase_plots)
+    # the run's summary is whole (it was cut at '48 limite' beside the finished progress bar)
+    assert "limited" in omct.info.text()
+    assert QFontMetrics(omct.info.font()).horizontalAdvance(omct.info.text()) \
+        <= omct.info.width(), (omct.info.text(), omct.info.width())
     for plot in omct.gain_plots:
         labels = [text for text, _ in tick_label_rects(plot)]
         assert len(labels) >= 4, labels  # a log axis says what it spans
