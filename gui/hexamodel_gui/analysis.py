@@ -146,11 +146,14 @@ class WorkspacePanel(QWidget):
         self.progress.setRange(0, 1000)
         self.progress.setTextVisible(False)
         controls = QHBoxLayout()
-        controls.addWidget(self.info, stretch=1)
-        for widget in (self.progress, self.fine, self.cancel):
+        controls.addWidget(self.progress, stretch=1)
+        for widget in (self.fine, self.cancel):
             controls.addWidget(widget)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
+        # The result on a line of its own: beside the bar and the buttons the narrow tab cut
+        # it ('0.78 m² reachable at z = 1.60 r').
+        layout.addWidget(self.info)
         layout.addLayout(controls)
         self._platform: Platform | None = None
         #: True while the slice shown is not the current platform's (computed when shown).

@@ -239,3 +239,16 @@ def test_log_ticks_never_crowd_their_labels_and_label_every_axis():
             assert pb - pa >= room - 1e-6, (low, high, pixels, a, b)
         if pixels >= 100:
             assert len(labelled) >= 2, (low, high, pixels)
+
+
+def test_the_workspace_slice_says_its_result_whole(window, qtbot):
+    # it was cut at 'z = 1.60 r' beside the finished progress bar and the buttons
+    panel = window.workspace
+    with qtbot.waitSignal(panel.computed, timeout=20000):
+        window.show_tab("Workspace slice")
+    qtbot.wait(50)
+    text = panel.info.text()
+    assert "reachable at z = " in text and "condition" in text
+    assert QFontMetrics(panel.info.font()).horizontalAdvance(text) <= panel.info.width(), (
+        text, panel.info.width())
+    assert_inside_the_window(window, panel.info)
