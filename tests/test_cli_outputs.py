@@ -182,6 +182,13 @@ REFUSED = [
       "run"], "--held-out ah1s_flight_tst:3: no JSBSim script 'ah1s_flight_tst' (looked for "),
     # the option's value as written, the option in the place of the library's parameter name
     (["cue", "--jsbsim", "nosuch"], "--jsbsim nosuch: no JSBSim script 'nosuch' (looked for "),
+    # a variant of a script that reads none (it flew the script's one flight, named a variant)
+    (["cue", "--jsbsim", "c1721", "--variant", "2"], "--variant 2: the JSBSim script c1721 has "
+     "no variants (it does not read simulation/test-variant)"),
+    (["tune", "--jsbsim", "c1721:2", "--out", "run"], "--jsbsim c1721:2: the JSBSim script "
+     "c1721 has no variants"),
+    (["gui", "--aircraft", "jsbsim:c1721:2", "--screenshot", "g.png"],
+     "--aircraft jsbsim:c1721:2: the JSBSim script c1721 has no variants"),
     (["gui", "--aircraft", "jsbsim:nosuch:2", "--screenshot", "g.png"],
      "--aircraft jsbsim:nosuch:2: no JSBSim script 'nosuch' (looked for "),
     (["tune", "--jsbsim", "ah1s_flight_test:9", "--out", "run"],

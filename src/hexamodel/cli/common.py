@@ -141,16 +141,20 @@ def check_jsbsim(option: str, script: str, variant: int | None,
     ``prefix`` is what the option's value has before the script's name (``jsbsim:``), so that
     the message quotes the value as it was written. Needs the ``cosim`` extra (:func:`require`
     it first)."""
-    from hexamodel.io.jsbsim import AH1S_SCRIPT, AH1S_VARIANTS, script_path
+    from hexamodel.io.jsbsim import AH1S_SCRIPT, AH1S_VARIANTS, VARIANT_PROPERTY, script_path
 
     spec = prefix + (script if variant is None or variant_option else f"{script}:{variant}")
     try:
-        script_path(script)
+        path = script_path(script)
     except ValueError as error:  # the option in the place of the library's parameter name
         raise ValueError(f"{option} {spec}: {str(error).removeprefix('script: ')}") from None
+    where = f"{variant_option} {variant}" if variant_option else f"{option} {spec}"
+    if variant is not None and VARIANT_PROPERTY not in Path(path).read_text(errors="replace"):
+        # the property would be set and never read: the script's one flight, named a variant
+        raise ValueError(f"{where}: the JSBSim script {script} has no variants (it does not "
+                         f"read {VARIANT_PROPERTY})")
     if variant is not None and Path(script).stem == AH1S_SCRIPT and variant not in AH1S_VARIANTS:
         listed = ", ".join(f"{k} {name}" for k, name in AH1S_VARIANTS.items())
-        where = f"{variant_option} {variant}" if variant_option else f"{option} {spec}"
         raise ValueError(f"{where}: the AH-1S flight test has variants {min(AH1S_VARIANTS)} to "
                          f"{max(AH1S_VARIANTS)} ({listed})")
 

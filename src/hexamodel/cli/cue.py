@@ -143,9 +143,9 @@ def cue(args: argparse.Namespace, platform, parameters, out: Path | None,
     if args.motion is not None:
         motion, name = read_aircraft_motion(args.motion), args.motion.stem
     else:
-        from hexamodel.io.jsbsim import fly
+        from hexamodel.io.jsbsim import VARIANT_PROPERTY, fly
 
-        properties = {} if args.variant is None else {"simulation/test-variant": args.variant}
+        properties = {} if args.variant is None else {VARIANT_PROPERTY: args.variant}
         with ProgressBar(f"fly {args.jsbsim} {args.duration:g} s") as bar:
             motion = fly(args.jsbsim, args.duration, args.step, properties,
                          progress=bar).motion

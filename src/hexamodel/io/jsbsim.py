@@ -34,6 +34,9 @@ BODY_RATES = tuple(f"velocities/{axis}-rad_sec" for axis in "pqr")
 ATTITUDE = ("attitude/phi-rad", "attitude/theta-rad", "attitude/psi-rad")
 ALTITUDE = "position/h-agl-ft"
 
+#: The property a script reads its variant from (only the AH-1S flight test, of JSBSim's
+#: scripts, reads one).
+VARIANT_PROPERTY = "simulation/test-variant"
 #: The AH-1S flight test script shipped with JSBSim, and its variants
 #: (``simulation/test-variant``; the script's own default is 1).
 AH1S_SCRIPT = "ah1s_flight_test"

@@ -124,9 +124,9 @@ def fly_window(spec: str, start: float = 0.0, duration: float = 60.0, step: floa
     if path is not None and path.is_file():
         motion = read_aircraft_motion(path)
     else:
-        from hexamodel.io.jsbsim import fly
+        from hexamodel.io.jsbsim import VARIANT_PROPERTY, fly
 
-        properties = {} if variant is None else {"simulation/test-variant": variant}
+        properties = {} if variant is None else {VARIANT_PROPERTY: variant}
         motion = fly(script, start + duration, step, properties).motion
         if path is not None:
             path.parent.mkdir(parents=True, exist_ok=True)
