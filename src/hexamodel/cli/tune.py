@@ -168,6 +168,12 @@ def check_problem(args: argparse.Namespace, platform, start, variables,
         raise ValueError(f"--weight: no flight {', '.join(unknown)} (flights: "
                          f"{', '.join(names)})")
     held = [*map(str, args.held_out), *(Path(path).stem for path in args.held_out_motion)]
+    for options, given in (("--jsbsim, --motion", names), ("--held-out, --held-out-motion",
+                                                            held)):
+        repeated = sorted({name for name in given if given.count(name) > 1})
+        if repeated:  # (the problem's own check named neither the options nor the flight once)
+            raise ValueError(f"{options}: {', '.join(repeated)} given more than once (a flight "
+                             "is named NAME[:VARIANT], or by its CSV file's stem)")
     both = sorted(set(held) & set(names))
     if both:
         raise ValueError(f"{', '.join(both)}: both a training and a held-out flight (the "
