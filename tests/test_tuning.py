@@ -109,6 +109,20 @@ def test_cached_flights_are_the_flights(flights, cache):
     assert not np.allclose(flights[0].motion.specific_force, flights[1].motion.specific_force)
 
 
+def test_the_progress_best_at_the_end_is_the_runs_best(flights):
+    # One batch of four: the start and three random sets, told together at the end. The
+    # progress's last best is the result's, not the start's (it lagged a batch behind).
+    problem = problem_for(flights)
+    calls = []
+    result = tuning.optimise(problem, cluster.SerialEvaluator(problem),
+                             tuning.SearchOptions(trials=4, batch=4, seed=1),
+                             progress=lambda done, total, best: calls.append((done, total,
+                                                                              best)))
+    assert result.best.objective < result.start.objective   # a set beat the start
+    assert calls[-1] == (4, 4, result.best.objective)
+    assert [c[2] for c in calls[:4]] == [result.start.objective] * 4  # before the tell
+
+
 def test_a_short_run_beats_the_default_by_25_percent_within_the_limits(flights, held, client,
                                                                         tmp_path):
     problem = problem_for(flights)
@@ -182,6 +196,19 @@ def test_a_resumed_run_ends_where_the_uninterrupted_one_does(flights, client, tm
                         storage=tmp_path / "cut", resume=True)
     assert refused.value.path.parent == tmp_path / "cut"
     assert refused.value.differs == "problem, seed or batch"
+    # A finished study resumed: nothing evaluated, and the progress says it is all done.
+    calls = []
+    again = tuning.optimise(problem, cluster.SerialEvaluator(problem), options,
+                            storage=tmp_path / "whole", resume=True,
+                            progress=lambda *call: calls.append(call))
+    assert calls == [(0, 0, whole.best.objective)]
+    assert len(again.history) == 10
+    # The same check alone, before any evaluation: the study of these options, or refused.
+    assert tuning.check_resume(problem, options, tmp_path / "cut").user_attrs["fingerprint"]
+    with pytest.raises(CheckpointMismatch, match="another problem"):
+        tuning.check_resume(problem, dataclasses.replace(options, batch=3), tmp_path / "cut")
+    with pytest.raises(ValueError, match="no study"):
+        tuning.check_resume(problem, options, tmp_path / "none")
 
 
 def test_the_command_line(flights, client, tmp_path, capsys):
@@ -208,9 +235,11 @@ def test_the_command_line(flights, client, tmp_path, capsys):
     assert main(["tune", "--motion", str(csv), "--trials", "4", "--batch", "3", "--scheduler",
                  scheduler_address(client), "--seed", "3", "--axis-weight", "r=2", "--out",
                  str(out), "--no-plot", "--resume"]) == 2
-    assert capsys.readouterr().err.strip().splitlines()[-1] == (
+    refused = capsys.readouterr()
+    assert refused.err.strip().splitlines()[-1] == (
         f"hexamodel tune: error: --resume: {out} holds a run of another problem, seed or "
         "batch: resume it with the options it was run with")
+    assert refused.out == ""  # before the run's header and the start's evaluation
     assert json.loads((out / "comparison.json").read_text())["trials"] == 3
 
     assert main(["tune", "--out", str(out)]) == 2

@@ -107,6 +107,10 @@ def test_the_omct_tab_labels_its_log_axes_without_piles_and_shows_all_ten_tests(
     assert window.size() == QSize(1600, 1000)  # the default size
     assert_inside_the_window(window, omct)
     assert_grid_is_legible(omct.canvas, omct.gain_plots + omct.phase_plots)
+    # the run's summary is whole (it was cut at '48 limite' beside the finished progress bar)
+    assert "limited" in omct.info.text()
+    assert QFontMetrics(omct.info.font()).horizontalAdvance(omct.info.text()) \
+        <= omct.info.width(), (omct.info.text(), omct.info.width())
     for plot in omct.gain_plots:
         labels = [text for text, _ in tick_label_rects(plot)]
         assert len(labels) >= 4, labels  # a log axis says what it spans
@@ -146,7 +150,16 @@ def ten_millisecond_flight() -> AircraftMotion:
     return AircraftMotion(time, force, np.zeros((6, 3)))
 
 
-@pytest.mark.parametrize("flight", [gentle_flight, ten_millisecond_flight])
+def still_flight() -> AircraftMotion:
+    """A second at rest, sampled at 10 Hz: the washout's cue of f_z differs from it by
+    milli-m/s², whose tick labels (-9.8095, ...) were too wide for the axis: none were drawn."""
+    time = np.arange(10) * 0.1
+    force = np.zeros((10, 3))
+    force[:, 2] = -9.81
+    return AircraftMotion(time, force, np.zeros((10, 3)))
+
+
+@pytest.mark.parametrize("flight", [gentle_flight, ten_millisecond_flight, still_flight])
 def test_the_cues_tab_shows_its_four_columns_and_a_row_per_measure(window, tmp_path, qtbot,
                                                                     flight):
     from hexamodel.io.aircraft_files import write_aircraft_motion
@@ -161,6 +174,13 @@ def test_the_cues_tab_shows_its_four_columns_and_a_row_per_measure(window, tmp_p
     assert_grid_is_legible(cues.canvas, plots)
     for plot in plots:
         assert plot.titleLabel.item.scale() >= 0.9  # at most a little smaller
+        image = QImage(4, 4, QImage.Format.Format_ARGB32)
+        painter = QPainter(image)
+        try:  # every value axis says what it spans
+            labels = [text for _, _, text in plot.getAxis("left").generateDrawSpecs(painter)[2]]
+        finally:
+            painter.end()
+        assert len(labels) >= 2, (plot.titleLabel.text, labels, plot.vb.viewRange()[1])
     assert_cells_fit(cues.scores.table)
     # the classical and the tuned classical washout: per measure a row each
     assert cues.scores.table.rowCount() == 8
@@ -219,3 +239,16 @@ def test_log_ticks_never_crowd_their_labels_and_label_every_axis():
             assert pb - pa >= room - 1e-6, (low, high, pixels, a, b)
         if pixels >= 100:
             assert len(labelled) >= 2, (low, high, pixels)
+
+
+def test_the_workspace_slice_says_its_result_whole(window, qtbot):
+    # it was cut at 'z = 1.60 r' beside the finished progress bar and the buttons
+    panel = window.workspace
+    with qtbot.waitSignal(panel.computed, timeout=20000):
+        window.show_tab("Workspace slice")
+    qtbot.wait(50)
+    text = panel.info.text()
+    assert "reachable at z = " in text and "condition" in text
+    assert QFontMetrics(panel.info.font()).horizontalAdvance(text) <= panel.info.width(), (
+        text, panel.info.width())
+    assert_inside_the_window(window, panel.info)

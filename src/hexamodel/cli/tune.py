@@ -57,7 +57,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         "mpc.<field> in --variables; needs casadi: pip install "
                         "'hexamodel[mpc]'; writes DIR/mpc.toml) (default: classical)")
     parser.add_argument("--budget", type=float, metavar="S",
-                        help="mpc: wall time a solve may take before its sample falls back "
+                        help="mpc: wall time [s] a solve may take before its sample falls back "
                         "(default: none, every solve used: deterministic)")
     parser.add_argument("--run-in", type=float, metavar="S",
                         help="JSBSim flights: seconds before --start cued but not scored, so "
@@ -79,13 +79,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         type=Path, metavar="FILE.csv",
                         help="aircraft-motion CSV files not tuned on, compared afterwards")
     parser.add_argument("--start", type=float, metavar="S",
-                        help="JSBSim flights: score them from this time on, cued from "
+                        help="JSBSim flights: score them from this time [s] on, cued from "
                         f"--run-in seconds before (default: {WINDOW['start']:g})")
     parser.add_argument("--duration", type=float, metavar="S",
                         help="JSBSim flights: seconds scored from --start (default: "
                         f"{WINDOW['duration']:g})")
     parser.add_argument("--step", type=float, metavar="H",
-                        help=f"JSBSim flights: sampling step (default: {WINDOW['step']:g})")
+                        help=f"JSBSim flights: sampling step [s] (default: {WINDOW['step']:g})")
     parser.add_argument("--weight", action="append", metavar="FLIGHT=W",
                         help="weight of a flight in the objective (default 1 each); the "
                         "flight as named: NAME[:VARIANT] or the CSV file's stem")
@@ -168,6 +168,12 @@ def check_problem(args: argparse.Namespace, platform, start, variables,
         raise ValueError(f"--weight: no flight {', '.join(unknown)} (flights: "
                          f"{', '.join(names)})")
     held = [*map(str, args.held_out), *(Path(path).stem for path in args.held_out_motion)]
+    for options, given in (("--jsbsim, --motion", names), ("--held-out, --held-out-motion",
+                                                            held)):
+        repeated = sorted({name for name in given if given.count(name) > 1})
+        if repeated:  # (the problem's own check named neither the options nor the flight once)
+            raise ValueError(f"{options}: {', '.join(repeated)} given more than once (a flight "
+                             "is named NAME[:VARIANT], or by its CSV file's stem)")
     both = sorted(set(held) & set(names))
     if both:
         raise ValueError(f"{', '.join(both)}: both a training and a held-out flight (the "
@@ -222,6 +228,9 @@ def run(args: argparse.Namespace) -> int:
         problem = tuning.TuningProblem(platform, start, variables, flights,
                                        axis_weights=axis_weights, max_limited=args.max_limited,
                                        algorithm=args.algorithm, mpc=mpc)
+        if args.resume:  # a study of another run is refused before the start's evaluation
+            with common.resume_in_options_words(args.out):
+                tuning.check_resume(problem, options, stage)
         where = common.cluster_description(args)
         print(f"tune: {common.plural(len(variables), 'parameter')} "
               f"({', '.join(problem.names)}), {common.plural(len(flights), 'flight')} "
