@@ -88,3 +88,12 @@ def test_progress_is_reported_and_an_exception_from_it_stops_the_flight():
 
     with pytest.raises(Stop):
         fly(duration=3.0, step=0.01, progress=stop_halfway)
+
+
+def test_a_script_with_outputs_writes_no_file(tmp_path, monkeypatch):
+    # c1723 (a C172 takeoff run) has an <output> element that writes JSBout172B.csv into the
+    # working directory; flying it gives the motion and leaves the directory as it was
+    monkeypatch.chdir(tmp_path)
+    motion = fly("c1723", 1.0, 0.01).motion
+    assert motion.time[-1] == pytest.approx(1.0)
+    assert list(tmp_path.iterdir()) == []

@@ -19,6 +19,7 @@ z down):
 from __future__ import annotations
 
 import os
+import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -122,6 +123,11 @@ class FlightSession:
         jsbsim.set_logger(self._logger)
         self.fdm = jsbsim.FGFDMExec(root)
         self.fdm.set_debug_level(0)
+        # A script's or an aircraft's <output> elements write files (c1723: JSBout172B.csv),
+        # by default into the working directory, at load time: into a scratch folder of this
+        # session instead (removed with it), and not written to at all.
+        self._scratch = tempfile.TemporaryDirectory(prefix="hexamodel-jsbsim-")
+        self.fdm.set_output_path(self._scratch.name)
         if script:
             if not self.fdm.load_script(script_path(script, root)):
                 raise ValueError(f"script: JSBSim could not load {script!r}: {self._errors()}")
@@ -131,6 +137,7 @@ class FlightSession:
                                  f"{self._errors()}")
             if not self.fdm.load_ic(initial, True):
                 raise ValueError(f"initial: JSBSim could not load {initial!r}: {self._errors()}")
+        self.fdm.disable_output()
         for name, value in (properties or {}).items():
             self.fdm[name] = float(value)
         if not self.fdm.run_ic():
