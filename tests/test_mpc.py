@@ -562,6 +562,9 @@ def test_cue_score_json_of_the_mpc_has_the_classical_shape(tmp_path, monkeypatch
                      "--score", "--json", *extra]) == 0
         data = json.loads(capsys.readouterr().out)
         assert data["score"]["total"] > 0 and 0 <= data["limited_fraction"] <= 1
+        # the washout never falls back; the MPC may, under load (its 9 ms budget)
+        assert (data["fallback_fraction"] == 0.0 if algorithm == "classical"
+                else 0.0 <= data["fallback_fraction"] <= 1.0)
         shapes.append(shape(data))
     assert shapes[0] == shapes[1]
     assert main(["cue", "--motion", str(tmp_path / "m.csv"), "--prediction", "hold"]) == 2
@@ -583,8 +586,12 @@ def test_cue_and_omct_take_the_mpcs_parameters_from_a_file(tmp_path, monkeypatch
         return json.loads(capsys.readouterr().out)["score"]["total"]
 
     classical = total()
-    # the file's budget of 0 is used: every sample is the classical washout's, exactly
+    # the file's budget of 0 is used: every sample is the classical washout's, exactly, and
+    # every one a fallback
     assert total("--algorithm", "mpc", "--mpc", str(tmp_path / "never.toml")) == classical
+    assert main(["cue", "--motion", str(flight), "--score", "--json", "--algorithm", "mpc",
+                 "--mpc", str(tmp_path / "never.toml")]) == 0
+    assert json.loads(capsys.readouterr().out)["fallback_fraction"] == 1.0
     # and an option given on the command line goes over the file
     assert total("--algorithm", "mpc", "--mpc", str(tmp_path / "never.toml"),
                  "--budget", "10") != classical

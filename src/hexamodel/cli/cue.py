@@ -68,7 +68,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         "axis and a total (lower is better; see docs/omct.md)")
     parser.add_argument("--json", action="store_true",
                         help="with --score: print only one JSON object {score, "
-                        "limited_fraction}")
+                        "limited_fraction (the safety layer's share of the samples), "
+                        "fallback_fraction (the MPC's fallbacks'; 0 for the classical "
+                        "washout)}")
     parser.set_defaults(run=run)
 
 
@@ -184,8 +186,11 @@ def cue(args: argparse.Namespace, platform, parameters, out: Path | None,
         if args.json:
             import json
 
+            fallback = getattr(result, "fallback", None)  # the MPC's; the washout has none
             print(json.dumps({"score": score.to_dict(),
-                              "limited_fraction": float(result.limited.mean())}))
+                              "limited_fraction": float(result.limited.mean()),
+                              "fallback_fraction": 0.0 if fallback is None
+                              else float(fallback.mean())}))
             return 0
     trajectory = Trajectory.from_relative(motion.time, result.pose, result.velocity,
                                           result.acceleration, platform.neutral_pose, name)
