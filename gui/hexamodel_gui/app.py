@@ -70,7 +70,8 @@ def build_window(platform: Platform | None = None, trajectory: str | None = None
                  aircraft: str | None = None, washout: WashoutParameters | None = None,
                  duration: float = 60.0, tab: str | None = None,
                  design: str | Path | None = None, algorithm: str = "classical",
-                 prediction: str | None = None, tracking: str | None = None) -> MainWindow:
+                 prediction: str | None = None, tracking: str | None = None,
+                 mpc=None) -> MainWindow:
     """A window over ``platform`` (default: the default platform) and ``washout`` playing
     ``trajectory`` (a built-in name or a CSV path; default: the default built-in) or cueing
     ``aircraft`` (a flight CSV, or ``jsbsim:SCRIPT[:VARIANT]`` flown for ``duration`` seconds
@@ -78,7 +79,8 @@ def build_window(platform: Platform | None = None, trajectory: str | None = None
     (a ``hexamodel design --out`` folder) in the *Design* tab, and the tab ``tab`` in front
     (:meth:`MainWindow.show_tab`; the *Design* tab when ``design`` is given), playing the
     Motion cues tab's ``algorithm`` (``"classical"`` or ``"mpc"``, with the MPC's
-    ``prediction`` and ``tracking``, default the core's)."""
+    ``prediction`` and ``tracking``, default the core's, and the MPC's other parameters
+    ``mpc``, an ``MpcParameters``, default the core's)."""
     platform = Platform.default() if platform is None else platform
     if trajectory is not None and aircraft is not None:
         raise ValueError("--trajectory and --aircraft: give one of them")
@@ -93,6 +95,7 @@ def build_window(platform: Platform | None = None, trajectory: str | None = None
     else:
         source = sources.from_spec(trajectory, platform)
     window = MainWindow(Session(platform, source, washout))
+    window.mpc_base = mpc
     cues = window.cues
     for box, value, name in ((cues.prediction, prediction, "prediction"),
                              (cues.tracking, tracking, "tracking"),
@@ -163,7 +166,7 @@ def run(platform: Platform | None = None, trajectory: str | None = None,
         washout: WashoutParameters | None = None, duration: float = 60.0,
         tab: str | None = None, design: str | Path | None = None,
         algorithm: str = "classical", prediction: str | None = None,
-        tracking: str | None = None) -> int:
+        tracking: str | None = None, mpc=None) -> int:
     """Open the window (until it is closed) or, with ``screenshot``, save it and return.
 
     Returns the exit status (0 on success). Without a display, a screenshot is made on Qt's
@@ -182,7 +185,7 @@ def run(platform: Platform | None = None, trajectory: str | None = None,
         os.environ["QT_QPA_PLATFORM"] = "offscreen"
     app = application()
     window = build_window(platform, trajectory, aircraft, washout, duration, tab, design,
-                          algorithm, prediction, tracking)
+                          algorithm, prediction, tracking, mpc)
     if screenshot is None:
         window.show()
         return app.exec()

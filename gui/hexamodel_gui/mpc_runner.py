@@ -58,13 +58,15 @@ def compiler_found() -> bool:
     return shutil.which(os.environ.get("CC", "gcc")) is not None
 
 
-def gui_parameters(prediction: str, tracking: str, compiled: bool | None = None
-                   ) -> MpcParameters:
-    """The ``MpcParameters`` the GUI runs: the core's defaults with this ``prediction`` and
-    ``tracking``, ``budget=None`` and ``compiled`` (default: when a C compiler is found)."""
+def gui_parameters(prediction: str, tracking: str, compiled: bool | None = None,
+                   base: MpcParameters | None = None) -> MpcParameters:
+    """The ``MpcParameters`` the GUI runs: ``base`` (default: the core's defaults) with this
+    ``prediction`` and ``tracking``, ``budget=None`` and ``compiled`` (default: when a C
+    compiler is found)."""
     compiled = compiler_found() if compiled is None else compiled
-    return dataclasses.replace(MpcParameters(), prediction=prediction, tracking=tracking,
-                               budget=None, compiled=compiled)
+    return dataclasses.replace(MpcParameters() if base is None else base,
+                               prediction=prediction, tracking=tracking, budget=None,
+                               compiled=compiled)
 
 
 def describe(mpc: MpcParameters) -> str:

@@ -58,6 +58,8 @@ class MainWindow(QMainWindow):
         self._tuned_cueing: tuple[tuple, object] | None = None  # (key, cueing or error)
         #: Whether the MPC is compiled (a C compiler is here) or run on CasADi's VM.
         self.mpc_compiled = compiler_found()
+        #: The MPC's other parameters (``hexamodel gui --mpc FILE.toml``); None: the defaults.
+        self.mpc_base = None
         self.setWindowTitle("hexamodel: Stewart-Gough motion platform")
 
         self.parameters = ParameterPanel(self.session)
@@ -236,9 +238,10 @@ class MainWindow(QMainWindow):
 
     @property
     def mpc_parameters(self):
-        """The ``MpcParameters`` the MPC runs with: the tab's prediction and tracking (see
-        :func:`hexamodel_gui.mpc_runner.gui_parameters`)."""
-        return gui_parameters(*self.cues.mpc_mode, compiled=self.mpc_compiled)
+        """The ``MpcParameters`` the MPC runs with: :attr:`mpc_base` with the tab's
+        prediction and tracking (see :func:`hexamodel_gui.mpc_runner.gui_parameters`)."""
+        return gui_parameters(*self.cues.mpc_mode, compiled=self.mpc_compiled,
+                              base=self.mpc_base)
 
     def tuned_cueing(self):
         """The tuned classical washout's cueing of the current flight on the current platform

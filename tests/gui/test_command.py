@@ -49,6 +49,13 @@ def test_bad_input_gives_a_one_line_error(refused, tmp_path):
     assert "--trajectory: no such trajectory file" in refused(
         "gui", "--trajectory", tmp_path / "missing.csv", "--screenshot", tmp_path / "x.png")
     assert "no such file" in refused("gui", "--config", tmp_path / "missing.toml")
+    # --mpc FILE.toml: with the MPC only, a file that exists, of MpcParameters fields
+    (tmp_path / "typo.toml").write_text("[mpc]\nweight_jerks = 1.0\n")
+    assert "--mpc: only with --algorithm mpc" in refused("gui", "--mpc", tmp_path / "typo.toml")
+    assert "--mpc: no such file" in refused("gui", "--algorithm", "mpc", "--mpc",
+                                            tmp_path / "absent.toml")
+    assert "unknown key(s) weight_jerks" in refused("gui", "--algorithm", "mpc", "--mpc",
+                                                    tmp_path / "typo.toml")
 
 
 def test_without_a_display_a_screenshot_is_made_offscreen(hexamodel, refused, tmp_path):

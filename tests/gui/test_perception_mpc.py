@@ -245,6 +245,20 @@ def test_the_mpc_runs_in_the_chosen_mode_beside_both_washouts(window, flight, qt
     assert session.cueing is played and not window.mpc_pending
 
 
+def test_the_mpc_runs_with_the_parameters_it_was_given(window, flight, qtbot):
+    # hexamodel gui --mpc FILE.toml: the window's mpc_base, under the tab's mode
+    require("casadi", "mpc")
+    motion = flight(short_flight(1.0))
+    session = window.session
+    window.mpc_base = MpcParameters(weight_jerk=1.5, budget=0.0)  # the budget is the GUI's
+    with qtbot.waitSignal(window.cues.mpc.computed, timeout=60000):
+        window.cues.algorithm.setCurrentIndex(1)
+    qtbot.waitUntil(lambda: session.cueing is not session.classical_cueing, timeout=5000)
+    expected = independent_mpc(session, motion, offline(weight_jerk=1.5))
+    np.testing.assert_allclose(session.cueing.pose, expected.pose, atol=1e-9)
+    assert np.abs(independent_mpc(session, motion, offline()).pose - expected.pose).max() > 1e-4
+
+
 def test_a_change_while_the_mpc_runs_replaces_it_and_cancel_stops_it(window, flight, qtbot):
     require("casadi", "mpc")
     motion = flight(short_flight(1.0))

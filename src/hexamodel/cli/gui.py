@@ -42,6 +42,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "the background, the classical washout plays meanwhile)",
     )
     common.add_mpc_mode_arguments(parser)
+    common.add_mpc_file_argument(parser)
     parser.add_argument(
         "--screenshot", type=Path, metavar="FILE.png",
         help="save the window to FILE.png after playing the trajectory once, then exit "
@@ -97,7 +98,12 @@ def check_arguments(args: argparse.Namespace) -> None:
         if not args.duration > 0:
             raise ValueError(f"--duration must be positive, got {args.duration:g}")
     common.require("gui")
-    common.check_mpc_mode(args)
+    common.check_mpc_mode(args, ("mpc",))
+    args.mpc_parameters = None
+    if args.algorithm == "mpc" and args.mpc is not None:
+        from hexamodel.cueing.mpc_parameters import MpcParameters
+
+        args.mpc_parameters = common.read_mpc_file(args, MpcParameters())
     if args.aircraft is not None and args.aircraft.startswith("jsbsim:"):
         from hexamodel.analysis.tuning import parse_jsbsim
 
@@ -142,4 +148,5 @@ def window_options(args: argparse.Namespace) -> dict:
         "algorithm": args.algorithm,
         "prediction": args.prediction,
         "tracking": args.tracking,
+        "mpc": getattr(args, "mpc_parameters", None),
     }
