@@ -11,6 +11,7 @@ from PySide6.QtCore import QElapsedTimer, QThread, qInstallMessageHandler
 from PySide6.QtWidgets import QApplication
 
 from hexamodel import Platform, WashoutParameters
+from hexamodel.cueing.mpc_parameters import MpcParameters
 
 from . import sources
 from .session import Session
@@ -71,7 +72,7 @@ def build_window(platform: Platform | None = None, trajectory: str | None = None
                  duration: float = 60.0, tab: str | None = None,
                  design: str | Path | None = None, algorithm: str = "classical",
                  prediction: str | None = None, tracking: str | None = None,
-                 mpc=None) -> MainWindow:
+                 mpc: MpcParameters | None = None) -> MainWindow:
     """A window over ``platform`` (default: the default platform) and ``washout`` playing
     ``trajectory`` (a built-in name or a CSV path; default: the default built-in) or cueing
     ``aircraft`` (a flight CSV, or ``jsbsim:SCRIPT[:VARIANT]`` flown for ``duration`` seconds
@@ -166,7 +167,7 @@ def run(platform: Platform | None = None, trajectory: str | None = None,
         washout: WashoutParameters | None = None, duration: float = 60.0,
         tab: str | None = None, design: str | Path | None = None,
         algorithm: str = "classical", prediction: str | None = None,
-        tracking: str | None = None, mpc=None) -> int:
+        tracking: str | None = None, mpc: MpcParameters | None = None) -> int:
     """Open the window (until it is closed) or, with ``screenshot``, save it and return.
 
     Returns the exit status (0 on success). Without a display, a screenshot is made on Qt's
