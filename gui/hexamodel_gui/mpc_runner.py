@@ -69,9 +69,26 @@ def gui_parameters(prediction: str, tracking: str, compiled: bool | None = None,
                                compiled=compiled)
 
 
+#: Fields the GUI sets itself or names already; the others, where not the core's defaults,
+#: come from ``--mpc FILE.toml`` and are named in the label.
+_NAMED = ("prediction", "tracking", "budget", "compiled")
+#: Changed fields named in full before the label says how many more there are.
+_NAMED_CHANGES = 2
+
+
 def describe(mpc: MpcParameters) -> str:
-    """The MPC's mode as the tab names it: ``MPC (decay, physical)``."""
-    return f"MPC ({mpc.prediction}, {mpc.tracking})"
+    """The MPC's mode as the tab names it: ``MPC (decay, physical)``, and the fields that
+    are not the core's defaults: ``MPC (decay, perceived; weight_jerk=0.3)``,
+    ``MPC (decay, perceived; horizon=8, step=0.1, +2 more)``."""
+    defaults = MpcParameters()
+    changed = [f"{f.name}={getattr(mpc, f.name)!r}" for f in dataclasses.fields(mpc)
+               if f.name not in _NAMED and getattr(mpc, f.name) != getattr(defaults, f.name)]
+    mode = f"{mpc.prediction}, {mpc.tracking}"
+    if changed:
+        more = len(changed) - _NAMED_CHANGES
+        mode += "; " + ", ".join(changed[:_NAMED_CHANGES]) + (f", +{more} more" if more > 0
+                                                               else "")
+    return f"MPC ({mode})"
 
 
 #: What the job says while it builds the solver.

@@ -257,6 +257,20 @@ def test_the_mpc_runs_with_the_parameters_it_was_given(window, flight, qtbot):
     expected = independent_mpc(session, motion, offline(weight_jerk=1.5))
     np.testing.assert_allclose(session.cueing.pose, expected.pose, atol=1e-9)
     assert np.abs(independent_mpc(session, motion, offline()).pose - expected.pose).max() > 1e-4
+    # the file's field is named where the MPC is (its budget is the GUI's: not named)
+    label = "MPC (decay, perceived; weight_jerk=1.5)"
+    assert set(window.cues.score) == {"classical", "tuned classical", label}
+    assert f"Playing the command of the {label}" in window.cues.info.text()
+
+
+def test_the_mpcs_label_names_the_fields_not_the_cores_defaults():
+    from hexamodel_gui.mpc_runner import describe
+
+    assert describe(MpcParameters(budget=0.0, compiled=True)) == "MPC (decay, perceived)"
+    assert describe(MpcParameters(prediction="hold", horizon=8)) == (
+        "MPC (hold, perceived; horizon=8)")
+    assert describe(MpcParameters(horizon=8, step=0.1, weight_jerk=1.0, backoff=0.0)) == (
+        "MPC (decay, perceived; horizon=8, step=0.1, +2 more)")
 
 
 def test_a_change_while_the_mpc_runs_replaces_it_and_cancel_stops_it(window, flight, qtbot):

@@ -369,7 +369,7 @@ class MpcCueing:
         H = c.H_fixed + J.T @ QJ
         g = J.T @ (c.P_z @ z0 + c.Q @ error - QJ @ flat) + c.K_x @ x0 + c.K_u @ self._u_prev
         if self.mpc.weight_tilt_rate > 0.0:
-            H, g = self._tilt_rate_terms(c, J, error, flat, H, g)
+            H, g = self._tilt_rate_terms(c, J, error, reference.reshape(-1), flat, H, g)
         A = np.empty((self._rows, 6 * N))
         nodes_rows = c.G_c.shape[0] * self._node_rows
         A[:nodes_rows] = (Cx @ c.G_c).reshape(nodes_rows, 6 * N)
@@ -381,14 +381,19 @@ class MpcCueing:
         uba = np.concatenate([c.high + shift, self._end_speed - free])
         return H, g, A, lba, uba
 
-    def _tilt_rate_terms(self, c, J: np.ndarray, error: np.ndarray, flat: np.ndarray,
-                         H: np.ndarray, g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _tilt_rate_terms(self, c, J: np.ndarray, error: np.ndarray, reference: np.ndarray,
+                         flat: np.ndarray, H: np.ndarray,
+                         g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``H``, ``g`` with the Gauss-Newton terms of the roll- and pitch-rate errors' excess
         over the tilt-rate limit (``mpc.weight_tilt_rate``): the residual ``e - L sign(e)``
-        where the linearisation's error ``|e|`` is above ``L``, none elsewhere."""
+        where the linearisation's error ``|e|`` is above ``L`` and the cue is not merely
+        short of the aircraft's rotation (a rotation the aircraft has, only smaller, is
+        ``weight_rate``'s business), none elsewhere."""
         limit = self._tilt_rate_limit
         rates = error.reshape(-1, 6)[:, 3:5]
-        stage, axis = np.nonzero(np.abs(rates) > limit)
+        flown = reference.reshape(-1, 6)[:, 3:5]
+        short = (rates * flown < 0.0) & (np.abs(rates) <= np.abs(flown))
+        stage, axis = np.nonzero((np.abs(rates) > limit) & ~short)
         if stage.size == 0:
             return H, g
         rows = 6 * stage + 3 + axis

@@ -126,9 +126,11 @@ class MpcParameters:
     weight_tilt_rate : float
         Weight [1], >= 0, of the roll- and pitch-rate errors' excess over
         ``tilt_rate_limit``: a cue rate that differs from the aircraft's by ``e`` costs
-        ``weight_tilt_rate * max(|e| - limit, 0)^2`` per unit time on top of ``weight_rate``
-        (the classical washout's tilt-rate limit as a soft one: tilting faster than the
-        pilot's rotation threshold is felt as a rotation). 0 (the default): none.
+        ``weight_tilt_rate * max(|e| - limit, 0)^2`` per unit time on top of ``weight_rate``,
+        unless the cue turns the aircraft's way, only less (a rotation cued short is
+        ``weight_rate``'s alone). The classical washout's tilt-rate limit as a soft one:
+        tilting faster than the pilot's rotation threshold is felt as a rotation. 0 (the
+        default): none.
     tilt_rate_limit : float, optional
         That limit [rad/s], > 0; default ``washout.tilt_rate_limit``.
     backoff : float
