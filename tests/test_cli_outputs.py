@@ -299,6 +299,12 @@ REFUSED = [
      "--out: give a .csv file, got cue.txt"),
     (["omct", "--derive-amplitudes", "amplitudes.txt"],
      "--derive-amplitudes: give a .csv file, got amplitudes.txt"),
+    # omct --png: the Bode plots alone, a .png in a folder that exists
+    (["omct", "--png", "omct.jpg"], "--png: give a .png file, got omct.jpg"),
+    (["omct", "--png", "omct"], "--png: give a .png file, got omct"),
+    (["omct", "--png", "missing/omct.png"], "--png: no such directory: missing"),
+    (["omct", "--derive-amplitudes", "amplitudes.csv", "--png", "omct.png"],
+     "--derive-amplitudes: not with --png"),
 ]
 
 
@@ -348,6 +354,24 @@ def test_omct_overwrite_replaces_the_report_at_the_end(tmp_path, monkeypatch, ca
     assert sorted(p.name for p in (tmp_path / "report").iterdir()) == [
         "omct.csv", "omct.html", "omct.json", "omct.png"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report"]
+
+
+def test_omct_png_writes_the_bode_plots_replacing_an_existing_file(tmp_path, monkeypatch,
+                                                                   capfd):
+    """``omct --png FILE``: the figure ``--out`` puts in omct.png, alone; an existing file is
+    replaced at the end, as ``cue --plot``'s is."""
+    pytest.importorskip("matplotlib")
+    (tmp_path / "omct.png").write_text("old")
+    run = main_in_process(["omct", "--chain", "commanded", "--frequencies", "6", "--workers",
+                           "1", "--png", "omct.png"], tmp_path, monkeypatch, capfd)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.splitlines()[-1] == "png: omct.png"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["omct.png"]
+    data = (tmp_path / "omct.png").read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and data[12:16] == b"IHDR"
+    width, height = int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
+    assert width >= 800 and height >= 1000  # ten tests' gain and phase panels, legible
+    assert len(data) > 20_000  # drawn panels, not an empty canvas
 
 
 def test_version(monkeypatch, capfd):

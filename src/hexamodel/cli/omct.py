@@ -54,6 +54,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--out", type=Path, metavar="DIR",
                         help="write omct.json, omct.csv, omct.png and omct.html there (a new "
                         "folder, or an empty one)")
+    parser.add_argument("--png", type=Path, metavar="FILE.png",
+                        help="write the Bode plots (omct.png of --out) to this file (needs "
+                        "matplotlib; an existing file is replaced at the end)")
     common.add_output_arguments(parser)
     parser.add_argument("--derive-amplitudes", type=Path, metavar="FILE.csv",
                         help="instead: derive an amplitude table for this platform and "
@@ -181,7 +184,7 @@ def check_derive_alone(args: argparse.Namespace) -> None:
         ("--amplitudes", args.amplitudes is not None), ("--regions", args.regions is not None),
         ("--scale", args.scale != 1.0), ("--algorithm", args.algorithm != "classical"),
         ("--json", args.json), ("--out", args.out is not None),
-        ("--overwrite", args.overwrite)) if given]
+        ("--png", args.png is not None), ("--overwrite", args.overwrite)) if given]
     if ignored:
         raise ValueError(f"--derive-amplitudes: not with {', '.join(ignored)} (the rule "
                          "searches every test and frequency of the classical washout's "
@@ -247,17 +250,24 @@ def run(args: argparse.Namespace) -> int:
     if args.out is not None:
         report = outputs.folder(args.out, "--out", overwrite=args.overwrite)
         common.require("fmu", "matplotlib", purpose="--out (omct.png)")
+    png = outputs.file(args.png, "--png", suffixes=(".png",))
+    if png is not None:
+        common.require("fmu", "matplotlib", purpose="--png")
     with outputs:
         report_omct(args, platform, parameters, amplitudes, regions, options, frequencies,
-                    report)
-    if args.out is not None and not args.json:
-        print(f"report: {args.out / 'omct.html'}")
+                    report, png)
+    if not args.json:
+        for kind, path in (("report", args.out and args.out / "omct.html"),
+                           ("png", args.png)):
+            if path is not None:
+                print(f"{kind}: {path}")
     return 0
 
 
 def report_omct(args: argparse.Namespace, platform, parameters, amplitudes, regions, options,
-                frequencies, report: Path | None) -> None:
-    """Run the OMCT, print it, and write the report into ``report`` (staged)."""
+                frequencies, report: Path | None, png: Path | None = None) -> None:
+    """Run the OMCT, print it, write the report into ``report`` and the Bode plots to
+    ``png`` (both staged)."""
     from hexamodel.cli.progress import ProgressBar
     from hexamodel.cueing import omct
 
@@ -271,15 +281,19 @@ def report_omct(args: argparse.Namespace, platform, parameters, amplitudes, regi
         print(json.dumps(data))
     else:
         print("\n".join(table_lines(result)))
-    if report is not None:
+    source = (str(args.amplitudes) if args.amplitudes else "the shipped table "
+              "(this project's rule, not ICAO's)")
+    title = (f"OMCT, {args.chain} chain, {args.algorithm} cueing | amplitudes x "
+             f"{args.scale:g}: {source}")
+    figure = None
+    if report is not None or png is not None:
         from hexamodel.plotting.omct import omct_figure
 
+        figure = omct_figure(result, regions, title=title.split(" | ")[0])
+    if png is not None:
+        figure.savefig(png, dpi=80)
+    if report is not None:
         (report / "omct.json").write_text(json.dumps(data, indent=1), encoding="utf-8")
         write_csv(report / "omct.csv", result)
-        source = (str(args.amplitudes) if args.amplitudes else "the shipped table "
-                  "(this project's rule, not ICAO's)")
-        title = (f"OMCT, {args.chain} chain, {args.algorithm} cueing | amplitudes x "
-                 f"{args.scale:g}: {source}")
-        omct_figure(result, regions, title=title.split(" | ")[0]).savefig(
-            report / "omct.png", dpi=80)
+        figure.savefig(report / "omct.png", dpi=80)
         write_html(report / "omct.html", result, regions, title)
