@@ -107,3 +107,30 @@ def test_the_tuning_convergence_shows_every_trial_and_counts_them_whole():
     assert not box.overlaps(axis.get_window_extent(renderer))
     ticks = [t for t in axis.get_xticks() if axis.get_xlim()[0] <= t <= axis.get_xlim()[1]]
     assert ticks and all(float(t).is_integer() for t in ticks), ticks
+
+
+@pytest.mark.parametrize("count", [2, 3])
+def test_the_pareto_figures_key_covers_no_panel(count):
+    """design's pareto.png: the key sat inside the axis, over the feasible designs' points
+    (docs/design-pareto.png: its lower right corner)."""
+    from types import SimpleNamespace
+
+    from hexamodel.plotting.design import plot_pareto
+
+    objectives = [SimpleNamespace(name=f"o{k}", unit="1", maximise=k == 1) for k in range(count)]
+    rng = np.random.default_rng(3)
+    feasible = rng.uniform(0.0, 1.0, (200, count))  # points everywhere, corners included
+    front = rng.uniform(0.0, 0.3, (6, count))
+    figure = plot_pareto(objectives, front, np.full(count, 0.9), feasible)
+    figure.draw_without_rendering()
+    renderer = figure._get_renderer()
+    assert all(axis.get_legend() is None for axis in figure.axes)
+    (legend,) = figure.legends
+    assert _legend_texts(legend) == ["feasible designs evaluated", "Pareto front",
+                                     "starting design"]
+    box = legend.get_window_extent(renderer)
+    for axis in figure.axes:
+        assert not box.overlaps(axis.get_window_extent(renderer))
+    assert not box.overlaps(figure._suptitle.get_window_extent(renderer))
+    inside = figure.bbox
+    assert inside.x0 <= box.x0 and box.x1 <= inside.x1 and inside.y0 <= box.y0

@@ -15,6 +15,8 @@ def plot_pareto(objectives: list[Any], front: np.ndarray, start: np.ndarray,
                 feasible: np.ndarray | None = None, path: str | PathLike | None = None):
     """The Pareto front, pair of objectives by pair of objectives, with the starting design.
 
+    The key sits below the panels, outside their data (inside an axis it covered points).
+
     Parameters
     ----------
     objectives : list
@@ -54,7 +56,8 @@ def plot_pareto(objectives: list[Any], front: np.ndarray, start: np.ndarray,
         axis.set_xlabel(label(objectives[i]))
         axis.set_ylabel(label(objectives[j]))
         axis.grid(True, alpha=0.3)
-        axis.legend(fontsize=8)
+    handles, labels = axes[0].get_legend_handles_labels()
+    figure.legend(handles, labels, loc="outside lower center", ncols=len(handles), fontsize=8)
     figure.suptitle("Design optimisation: Pareto front (NSGA-II)")
     if path is not None:
         figure.savefig(path, dpi=110)
