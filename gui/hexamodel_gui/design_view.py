@@ -152,10 +152,12 @@ class DesignPanel(QWidget):
             plot.getAxis(side).enableAutoSIPrefix(False)
         self._front = pg.ScatterPlotItem(size=10, pen=pg.mkPen("k", width=0.5),
                                          hoverable=True, tip=None)
-        self._start = pg.ScatterPlotItem(symbol="star", size=18, brush=START_BRUSH,
+        self._start = pg.ScatterPlotItem(symbol="star", size=24, brush=START_BRUSH,
                                          pen=pg.mkPen("k", width=0.8))
         self._chosen = pg.ScatterPlotItem(size=16, pen=CHOSEN_PEN, brush=pg.mkBrush(None))
-        for item in (self._front, self._start, self._chosen):
+        # the star beneath the dots: a Pareto design with the start's objectives (the front
+        # can hold the start) shows its dot on the star instead of hiding under it
+        for item in (self._start, self._front, self._chosen):
             plot.addItem(item)
         self._front.sigClicked.connect(self._clicked)
         layout = self.layout()

@@ -79,3 +79,40 @@ def test_the_command_line_opens_a_design_result_in_the_design_tab(adopt_window, 
     window.close()
     with pytest.raises(ValueError, match="--design: .*no pareto.csv"):
         build_window(design=tmp_path)
+
+
+def test_a_design_at_the_start_is_drawn_over_its_star(window, design_folder):
+    """Every Pareto design the label counts shows its dot: a design with the start's
+    objectives (the front can hold the start itself) was hidden under the start's star, so
+    the tab said "3 Pareto designs" and showed 2 dots."""
+    from PySide6.QtCore import QPointF
+    from PySide6.QtGui import QColor
+
+    from hexamodel_gui.design_view import DOMINATING_BRUSH, FRONT_BRUSH, START_BRUSH
+
+    pareto = design_folder / "pareto.csv"
+    Platform.default().to_file(design_folder / "design-003.toml")
+    pareto.write_text(pareto.read_text() + "design-003.toml,1.0285,7618.0,0.254,false\n")
+    dialog = window.design
+    assert window.open_design_result(design_folder)
+    window.resize(1200, 800)
+    window.show()
+    dialog.plot.autoRange()
+    assert dialog.info.text() == "3 Pareto designs, 1 dominates the start."
+    image = dialog.plot.grab().toImage()
+    ratio = image.devicePixelRatio()
+    view = dialog.plot.getPlotItem().getViewBox()
+    known = {name: np.array(brush.color().getRgb()[:3], dtype=float) for name, brush in (
+        ("front", FRONT_BRUSH), ("dominating", DOMINATING_BRUSH), ("start", START_BRUSH))}
+
+    def seen(x: float, y: float) -> str:
+        """Which marker's fill is nearest the colour at the point (the grid's faint lines
+        and the antialiasing blend in a little)."""
+        at = dialog.plot.mapFromScene(view.mapViewToScene(QPointF(x, y)))
+        pixel = QColor(image.pixel(int(at.x() * ratio), int(at.y() * ratio)))
+        rgb = np.array(pixel.getRgb()[:3], dtype=float)
+        return min(known, key=lambda name: np.linalg.norm(known[name] - rgb))
+
+    x, y = dialog.front.getData()
+    assert [seen(*point) for point in zip(x, y, strict=True)] == [
+        "dominating", "front", "front"]
