@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt, QTimer, Signal
+from PySide6.QtGui import QFontMetrics
 from PySide6.QtWidgets import (
     QAbstractItemView,
     QHBoxLayout,
@@ -189,6 +190,12 @@ class WorkspacePanel(QWidget):
                                            colorMap=pg.colormap.get("viridis"),
                                            label="condition number", interactive=False)
         self._colour_bar.setImageItem(self._image, insert_in=plot.getPlotItem())
+        # the bar's ends are the view's, its end labels centred on them: room above the view
+        # for half a label, or the top one ('2.5') is cut at the widget's edge
+        layout = plot.getPlotItem().layout
+        left, _, right, bottom = layout.getContentsMargins()
+        font = self._colour_bar.axis.style["tickFont"] or plot.font()
+        layout.setContentsMargins(left, QFontMetrics(font).height() / 2 + 1, right, bottom)
         self.layout().addWidget(plot)
         plot.show()  # (at once, not when the event loop next runs: it is made while shown)
         self.layout().activate()  # its size now: the slice's range is fitted to it

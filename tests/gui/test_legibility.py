@@ -252,3 +252,23 @@ def test_the_workspace_slice_says_its_result_whole(window, qtbot):
     assert QFontMetrics(panel.info.font()).horizontalAdvance(text) <= panel.info.width(), (
         text, panel.info.width())
     assert_inside_the_window(window, panel.info)
+
+
+def test_the_workspace_colour_bar_shows_its_tick_labels_whole(window, qtbot):
+    # its top label (the highest condition number, '2.5') was cut at the plot's top edge
+    panel = window.workspace
+    with qtbot.waitSignal(panel.computed, timeout=20000):
+        window.show_tab("Workspace slice")
+    qtbot.wait(50)
+    axis = panel.colour_bar.axis
+    image = QImage(4, 4, QImage.Format.Format_ARGB32)
+    painter = QPainter(image)
+    try:
+        labels = [(text, axis.mapRectToScene(rect))
+                  for rect, _flags, text in axis.generateDrawSpecs(painter)[2]]
+    finally:
+        painter.end()
+    assert len(labels) >= 3, labels
+    view = viewport_rect(panel.plot)
+    for text, rect in labels:
+        assert inside(view, rect), (text, rect, view)
