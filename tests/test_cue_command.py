@@ -181,6 +181,32 @@ def test_cue_score_json(tmp_path, hexamodel):
     assert hexamodel("cue", "--motion", tmp_path / "m.csv", "--json").returncode == 2
 
 
+def test_the_delay_of_an_axis_the_flight_does_not_move_is_null_and_n_a(tmp_path, hexamodel):
+    """A flight in the pitch plane: no sway, roll or yaw. Their delays are not defined (the
+    table said -1.00 s, the search's bound, for such an axis); the JSON stays strict JSON."""
+    import json
+
+    t = np.arange(800) * 0.01
+    write_aircraft_motion(tmp_path / "m.csv", AircraftMotion(
+        t, np.column_stack([2 * np.sin(t), 0 * t, -G + np.sin(2 * t)]),
+        np.column_stack([0 * t, 0.1 * np.sin(t), 0 * t])))
+
+    def no_constant(name):
+        raise AssertionError(f"{name} in the JSON")
+
+    done = hexamodel("cue", "--motion", tmp_path / "m.csv", "--score", "--json")
+    assert done.returncode == 0, done.stderr
+    axes = json.loads(done.stdout, parse_constant=no_constant)["score"]["axes"]
+    assert {name for name, axis in axes.items() if axis["delay_s"] is None} == {"f_y", "p", "r"}
+    assert all(set(axis) == {"rms", "correlation", "delay_s", "false_cue_s"}
+               for axis in axes.values())
+    text = hexamodel("cue", "--motion", tmp_path / "m.csv", "--score")
+    rows = {line.split()[0]: line.split() for line in text.stdout.splitlines()
+            if line.split() and line.split()[0] in axes}
+    assert {name for name, row in rows.items() if row[4] == "n/a"} == {"f_y", "p", "r"}
+    assert float(rows["q"][4]) == pytest.approx(axes["q"]["delay_s"], abs=0.005)
+
+
 def test_a_variant_flown_only_where_the_variants_fly_alike_is_noted(tmp_path, hexamodel):
     """--variant 3 for the default 60 s is variant 1's flight too: the command says so (on
     stderr, the report unchanged); not without a variant, nor past the fly-off."""

@@ -103,3 +103,26 @@ def test_normalised_errors_are_rms_over_the_larger_of_rms_and_threshold():
     for axis in AXES:
         assert score.normalised[axis] == pytest.approx(expected[axis], rel=1e-12)
     assert score.total == pytest.approx(np.mean(list(expected.values())), rel=1e-12)
+
+
+@pytest.mark.parametrize("level", [0.0, 0.1, -0.3])
+def test_the_delay_of_an_axis_without_signal_is_not_defined(level):
+    """A constant (no signal) on one side: no lag matches better than another. The mean
+    subtracted left round-off of 1e-17, whose correlation's maximum the search found at its
+    bound (+-1.00 s); the moving axes still have theirs."""
+    from hexamodel.cueing.perception import Perceived
+
+    dt, n = 0.01, 1000
+    t = np.arange(n) * dt
+    moving = np.sin(t)[:, None] * np.ones(3)
+    still = np.full((n, 3), level)
+    aircraft = Perceived(still, moving)           # forces constant, rates moving
+    cue = Perceived(np.sin(t - 0.1)[:, None] * np.ones(3), moving)
+    score = score_cues(aircraft, cue, dt)
+    for axis in ("f_x", "f_y", "f_z"):
+        assert np.isnan(score.axes[axis].delay_s)
+        assert score.to_dict()["axes"][axis]["delay_s"] is None  # JSON's null
+    for axis in ("p", "q", "r"):
+        assert score.axes[axis].delay_s == 0.0
+    flat = score_cues(Perceived(moving, moving), Perceived(still, moving), dt)  # no cue
+    assert all(np.isnan(flat.axes[axis].delay_s) for axis in ("f_x", "f_y", "f_z"))

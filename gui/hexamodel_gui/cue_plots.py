@@ -149,7 +149,7 @@ def score_table(scores: dict[str, CueScore], notes: list[str] | tuple[str, ...] 
                 value = (a.rms, a.correlation, a.delay_s, a.false_cue_s)[k]
                 if k == 0 and not axis.startswith("f_"):
                     value = np.degrees(value)
-                row.append(form.format(value))
+                row.append("n/a" if np.isnan(value) else form.format(value))  # no signal
             row.append(f"{score.total:.3f}" if k == 0 else "")
             rows.append(row)
     verdict = "Perception score: " + ", ".join(f"{name} {score.total:.3f}"

@@ -85,7 +85,8 @@ def assert_table_shows(table, expected: dict) -> None:
                 if k == 0 and not axis.startswith("f_"):
                     value = np.degrees(value)
                 form = ("{:.3f}", "{:+.2f}", "{:+.2f}", "{:.1f}")[k]
-                assert table.cell(row, c) == form.format(value), (name, measure, axis)
+                shown = "n/a" if np.isnan(value) else form.format(value)  # a delay of no signal
+                assert table.cell(row, c) == shown, (name, measure, axis)
             assert table.cell(row, 8) == (f"{score.total:.3f}" if k == 0 else "")
 
 

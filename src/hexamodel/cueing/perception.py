@@ -33,10 +33,12 @@ state for the first sample.
 **Score** (:func:`score_cues`), per axis ``f_x, f_y, f_z, p, q, r`` of the perceived aircraft
 signal ``a`` and the perceived cue ``c``: ``rms`` of ``c - a``; Pearson ``correlation``;
 ``delay_s``, the lag of ``c`` behind ``a`` that maximises their cross-correlation (within
-``max_delay``); ``false_cue_s``, how long ``c`` is above its threshold while ``a`` is below
-it or of the other sign. ``total`` is the mean over the six axes of
-``rms / max(RMS(a), threshold)``: 0 for perfect cues, about 1 for no motion at all (a fixed
-base), lower is better.
+``max_delay``; NaN, not defined, where ``a`` or ``c`` is no signal: its range under
+:data:`NO_SIGNAL` times the axis's threshold, e.g. a constant, whose mean subtracted leaves
+round-off the search would answer at its bound); ``false_cue_s``, how long ``c`` is above
+its threshold while ``a`` is below it or of the other sign. ``total`` is the mean over the
+six axes of ``rms / max(RMS(a), threshold)``: 0 for perfect cues, about 1 for no motion at
+all (a fixed base), lower is better.
 """
 
 from __future__ import annotations
@@ -192,7 +194,8 @@ def perceive(specific_force: np.ndarray, angular_rate: np.ndarray, dt: float,
 
 @dataclass(frozen=True)
 class AxisScore:
-    """How well one axis is cued (see the module docstring); units of the axis, seconds."""
+    """How well one axis is cued (see the module docstring); units of the axis, seconds
+    (``delay_s`` NaN where the aircraft's or the cue's signal is none)."""
 
     rms: float
     correlation: float
@@ -210,17 +213,29 @@ class CueScore:
     normalised: dict[str, float] = field(default_factory=dict)
 
     def to_dict(self) -> dict:
-        """``{"total": float, "axes": {"f_x": {"rms": ..., ...}, ...}}`` (plain types)."""
-        return {"total": self.total, "axes": {name: asdict(score)
-                                              for name, score in self.axes.items()}}
+        """``{"total": float, "axes": {"f_x": {"rms": ..., ...}, ...}}`` (plain types; a
+        delay not defined, NaN, is ``None``: JSON's null)."""
+        return {"total": self.total, "axes": {
+            name: {key: None if isinstance(value, float) and math.isnan(value) else value
+                   for key, value in asdict(score).items()}
+            for name, score in self.axes.items()}}
 
 
-def _delay(a: np.ndarray, c: np.ndarray, dt: float, max_delay: float) -> float:
+#: A signal whose range (max - min) is at most this fraction of its axis's threshold is no
+#: signal: its delay is not defined (NaN). Far below anything perceived, far above round-off.
+NO_SIGNAL = 1e-9
+
+
+def _delay(a: np.ndarray, c: np.ndarray, dt: float, max_delay: float, floor: float) -> float:
+    """The lag of ``c`` behind ``a`` [s] maximising their cross-correlation, within
+    ``max_delay``; NaN where either's range is at most ``floor`` (no signal)."""
+    if a.size < 2 or np.ptp(a) <= floor or np.ptp(c) <= floor:
+        return math.nan
     lags = int(max_delay / dt)
     a0, c0 = a - a.mean(), c - c.mean()
     n = a0.size
-    if lags < 1 or n < 2 or not np.any(a0) or not np.any(c0):
-        return 0.0
+    if lags < 1:
+        return 0.0  # the only lag searched
     size = 1 << int(np.ceil(np.log2(2 * n)))
     spectrum = np.fft.rfft(c0, size) * np.conj(np.fft.rfft(a0, size))
     cross = np.fft.irfft(spectrum, size)
@@ -266,7 +281,8 @@ def score_cues(aircraft: Perceived, cue: Perceived, dt: float,
                        if sa > 0 and sc > 0 else 0.0)
         felt = np.abs(ci) > thresholds[i]
         false = felt & ((np.abs(ai) < thresholds[i]) | (np.sign(ci) != np.sign(ai)))
-        axes[name] = AxisScore(rms, correlation, _delay(ai, ci, dt, max_delay),
+        axes[name] = AxisScore(rms, correlation,
+                               _delay(ai, ci, dt, max_delay, NO_SIGNAL * thresholds[i]),
                                float(np.count_nonzero(false) * dt))
         normalised[name] = rms / max(float(np.sqrt(np.mean(ai**2))), thresholds[i])
     return CueScore(float(np.mean(list(normalised.values()))), axes, normalised)
