@@ -260,6 +260,11 @@ REFUSED = [
      "manoeuvre (hover_turbulence, "),
     (["simulate", "--trajectory", "absent.csv"],
      "--trajectory: no such trajectory file: absent.csv"),
+    # aircraft motion given as a trajectory: the columns expected, and where it belongs
+    (["simulate", "--trajectory", "flight.csv"], "--trajectory: flight.csv: header (line 1): "
+     "expected the columns t, x, y, z, roll, pitch, yaw (optionally vx ... vyaw, ax ... ayaw), "
+     "got t, f_x, f_y, f_z, p, q, r: this looks like aircraft motion: use hexamodel cue "
+     "--motion flight.csv"),
     (["design", "--out", "run", "--manoeuvres", "pedal_turn,nosuch"],
      "--manoeuvres: 'nosuch' is neither a built-in manoeuvre"),
     (["design", "--out", "run", "--manoeuvres", "absent.csv"],

@@ -106,3 +106,25 @@ def test_load_trajectory_resolves_names_and_files(tmp_path):
     with pytest.raises(UnknownTrajectory, match="neither a built-in manoeuvre") as refused:
         load_trajectory("barrel_roll", platform)
     assert refused.value.spec == "barrel_roll"
+
+
+def test_an_aircraft_motion_file_is_named_as_such_with_the_columns_expected(tmp_path):
+    """A file of specific force and angular rate (what cue --motion reads) given as a
+    trajectory: the error names a trajectory's columns and the file's, and says what it is
+    (it said only: unknown column 'f_x')."""
+    from hexamodel.errors import AircraftMotionGiven
+
+    path = tmp_path / "flight.csv"
+    path.write_text("# a flight\nt,f_x,f_y,f_z,p,q,r\n0,0,0,-9.8,0,0,0\n0.01,0,0,-9.8,0,0,0\n")
+    with pytest.raises(AircraftMotionGiven) as caught:
+        read_trajectory(path, np.zeros(6))
+    assert str(caught.value) == (
+        f"{path}: header (line 2): expected the columns t, x, y, z, roll, pitch, yaw "
+        "(optionally vx ... vyaw, ax ... ayaw), got t, f_x, f_y, f_z, p, q, r: aircraft "
+        "motion (read by hexamodel.io.aircraft_files.read_aircraft_motion)")
+    assert isinstance(caught.value, ValueError)
+    # some of a trajectory's columns with one of motion's: the unknown column, as before
+    path.write_text("t,x,f_x\n0,0,0\n")
+    with pytest.raises(ValueError, match="unknown column 'f_x'; known: t, x, y") as caught:
+        read_trajectory(path, np.zeros(6))
+    assert not isinstance(caught.value, AircraftMotionGiven)

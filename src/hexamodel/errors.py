@@ -37,6 +37,29 @@ class UnknownTrajectory(ValueError):
         self.spec = spec
 
 
+class AircraftMotionGiven(ValueError):
+    """A trajectory file whose header holds aircraft motion's columns (``t, f_x, f_y, f_z, p,
+    q, r``: what the washout reads), not a platform trajectory's.
+
+    Attributes
+    ----------
+    where : str
+        The file and its header's line, ``FILE: header (line L)``.
+    columns : tuple of str
+        The header's columns.
+    expected : str
+        The columns a trajectory has, in words.
+    """
+
+    def __init__(self, where: str, columns, expected: str):
+        self.where = where
+        self.columns = tuple(columns)
+        self.expected = expected
+        super().__init__(f"{where}: expected the columns {expected}, got "
+                         f"{', '.join(self.columns)}: aircraft motion (read by "
+                         f"hexamodel.io.aircraft_files.read_aircraft_motion)")
+
+
 class CheckpointMismatch(ValueError):
     """A search asked to resume a checkpoint that another run wrote.
 

@@ -9,6 +9,7 @@ from pathlib import Path
 from hexamodel.cli import common
 from hexamodel.cli.common import add_config_argument, load_config
 from hexamodel.cli.progress import ProgressBar
+from hexamodel.errors import AircraftMotionGiven
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -46,8 +47,15 @@ def run(args: argparse.Namespace) -> int:
     out = outputs.file(args.out, "--out", suffixes=(".csv",))
     plot = outputs.plot(args.plot, "--plot")
     platform = load_config(args)
-    with common.naming("--trajectory", *common.UNKNOWN_TRAJECTORY):
-        trajectory = load_trajectory(args.trajectory, platform, sample_rate=args.sample_rate)
+    try:
+        with common.naming("--trajectory", *common.UNKNOWN_TRAJECTORY):
+            trajectory = load_trajectory(args.trajectory, platform,
+                                         sample_rate=args.sample_rate)
+    except AircraftMotionGiven as error:
+        raise ValueError(f"--trajectory: {error.where}: expected the columns "
+                         f"{error.expected}, got {', '.join(error.columns)}: this looks like "
+                         f"aircraft motion: use hexamodel cue --motion {args.trajectory}"
+                         ) from None
     with outputs:
         with ProgressBar(f"simulate {len(trajectory)} samples") as bar:
             result = simulate(platform, trajectory, progress=bar)

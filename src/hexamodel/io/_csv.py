@@ -64,6 +64,13 @@ def read_table(path: Path, known: Sequence[str], required: Sequence[str],
     return Table(path, columns, _to_numbers(table, rows), lines)
 
 
+def read_header(path: Path) -> tuple[int, list[str]]:
+    """The header's line number and its columns (stripped), as :func:`read_table` reads them
+    (``ValueError`` for a file that is not text or is empty)."""
+    line, columns, _, _ = _read_cells(path, ())
+    return line, columns
+
+
 def _read_cells(path: Path, required: Sequence[str]):
     try:
         # utf-8-sig: a byte-order mark (as spreadsheet programs write) is not part of 't'.

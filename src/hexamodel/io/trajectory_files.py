@@ -18,8 +18,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from hexamodel.constants import AXES
-from hexamodel.errors import UnknownTrajectory
-from hexamodel.io._csv import check_time, read_table
+from hexamodel.errors import AircraftMotionGiven, UnknownTrajectory
+from hexamodel.io._csv import check_time, read_header, read_table
 from hexamodel.trajectories.smoothing import (
     DEFAULT_DEGREE,
     DEFAULT_WINDOW,
@@ -61,11 +61,25 @@ def read_trajectory(
         count from 1, lines from 1 with the header and skipped lines; ``FILE: header (line
         L): reason`` for the header), for a missing, unknown or duplicated column, a short
         row, a cell that is not a number, NaN or infinity, or a time that does not increase.
+    AircraftMotionGiven
+        A ``ValueError`` too, for a header of aircraft motion's columns (``t, f_x, ...``,
+        :mod:`hexamodel.io.aircraft_files`), naming the columns a trajectory has.
     """
     path = Path(path)
-    table = read_table(path, POSE_COLUMNS + VELOCITY_COLUMNS + ACCELERATION_COLUMNS,
-                       POSE_COLUMNS, (VELOCITY_COLUMNS, ACCELERATION_COLUMNS),
-                       known_text=f"{', '.join(POSE_COLUMNS)}, vx ... vyaw, ax ... ayaw")
+    known = POSE_COLUMNS + VELOCITY_COLUMNS + ACCELERATION_COLUMNS
+    expected = f"{', '.join(POSE_COLUMNS)}, vx ... vyaw, ax ... ayaw"
+    try:
+        table = read_table(path, known, POSE_COLUMNS, (VELOCITY_COLUMNS, ACCELERATION_COLUMNS),
+                           known_text=expected)
+    except ValueError:
+        from hexamodel.io.aircraft_files import COLUMNS as MOTION_COLUMNS
+
+        line, columns = read_header(path)
+        if set(columns) - {"t"} and set(columns) <= set(MOTION_COLUMNS):
+            raise AircraftMotionGiven(f"{path}: header (line {line})", columns,
+                                      f"{', '.join(POSE_COLUMNS)} (optionally vx ... vyaw, "
+                                      f"ax ... ayaw)") from None
+        raise
     time = check_time(table)
     pose = np.column_stack([table.column(column) for column in AXES])
     groups = {}
