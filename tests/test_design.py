@@ -168,6 +168,13 @@ def test_resumed_run_ends_where_an_uninterrupted_one_does(tmp_path):
         design.optimise(p, cluster.SerialEvaluator(p), generations=4, population=6, seed=6,
                         checkpoint=tmp_path / "b", resume=True)
     assert refused.value.differs == "problem, population or seed"
+    # the same verdicts before any evaluation (the command's check ahead of its header)
+    design.check_resume(p, 6, 5, tmp_path / "b")
+    for population, seed in ((6, 6), (8, 5)):
+        with pytest.raises(CheckpointMismatch):
+            design.check_resume(p, population, seed, tmp_path / "b")
+    with pytest.raises(ValueError, match="resume: no checkpoint .*c.checkpoint.json"):
+        design.check_resume(p, 6, 5, tmp_path / "c")
 
 
 class _Payload:
@@ -340,12 +347,16 @@ def test_resume_through_the_command(dask_client, tmp_path, capsys):
     status, stdout, err = in_process(capsys, *options, "--generations", "2", "--resume")
     assert status == 0, err
     assert "over 2 generations" in stdout
-    status, _, err = in_process(capsys, *options, "--generations", "2", "--resume", "--seed",
-                                "9")
+    before = sorted((p.name, p.read_bytes()) for p in out.iterdir())
+    status, stdout, err = in_process(capsys, *options, "--generations", "2", "--resume",
+                                     "--seed", "9")
     assert status == 2
-    assert err.strip().splitlines()[-1] == (
+    assert err.strip().splitlines() == [  # one line (it said 'resume: RUN.partial/')
         f"hexamodel design: error: --resume: {out} holds a run of another problem, population "
-        "or seed: resume it with the options it was run with")  # it said 'resume: RUN.partial/'
+        "or seed: resume it with the options it was run with"]
+    assert stdout == ""  # refused before the header 'design: 6 variables ...' (it came first)
+    assert sorted((p.name, p.read_bytes()) for p in out.iterdir()) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # no RUN.partial left
 
 
 def test_import_hexamodel_stays_light():

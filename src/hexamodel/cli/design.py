@@ -84,6 +84,10 @@ def run(args: argparse.Namespace) -> int:
         motions = design.load_motions(specs, args.sample_rate)
     with common.naming("--objectives", "unknown objective", "needs a [drive] table"):
         problem = design.DesignProblem(platform, variables, objectives, motions)
+    if args.resume:  # a checkpoint of another run is refused before the header
+        saved = stage if (stage / design.CHECKPOINT).is_file() else args.out  # or finished
+        with common.resume_in_options_words(args.out):
+            design.check_resume(problem, args.population, args.seed, saved)
     print(f"design: {common.plural(len(variables), 'variable')} ({', '.join(problem.names)}), "
           f"objectives {', '.join(objectives)}, {common.plural(len(specs), 'manoeuvre')}, "
           f"{common.plural(args.population, 'design')} x "

@@ -35,11 +35,16 @@ from hexamodel.analysis.design.motions import Motion, cued_motion, load_motions
 from hexamodel.analysis.design.objectives import CONSTRAINTS, OBJECTIVES
 from hexamodel.analysis.design.problem import MARGIN, DesignProblem
 from hexamodel.analysis.design.results import DesignResult
-from hexamodel.analysis.design.search import MIN_POPULATION, latin_hypercube, optimise
+from hexamodel.analysis.design.search import (
+    MIN_POPULATION,
+    check_resume,
+    latin_hypercube,
+    optimise,
+)
 from hexamodel.analysis.design.variables import default_variables, read_variables
 
 __all__ = [
     "CHECKPOINT", "CONSTRAINTS", "MARGIN", "MIN_POPULATION", "OBJECTIVES", "DesignProblem",
-    "DesignResult", "Motion", "cued_motion", "default_variables", "latin_hypercube",
+    "DesignResult", "Motion", "check_resume", "cued_motion", "default_variables", "latin_hypercube",
     "load_motions", "optimise", "read_variables",
 ]

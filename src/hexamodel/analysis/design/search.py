@@ -36,6 +36,27 @@ def latin_hypercube(problem: DesignProblem, size: int, seed: int) -> np.ndarray:
     return X
 
 
+def check_resume(problem: DesignProblem, population: int, seed: int,
+                 checkpoint: str | PathLike) -> None:
+    """Refuse, before any evaluation, to resume the run saved in ``checkpoint`` (a directory)
+    with another problem, population or seed (:class:`~hexamodel.errors.CheckpointMismatch`),
+    or a checkpoint that is missing or does not parse (``ValueError`` naming the file), as
+    :func:`optimise` with ``resume`` would. Reads the checkpoint, evaluates nothing."""
+    _read_resumable(problem, [problem.fingerprint(), int(population), int(seed)],
+                    Path(checkpoint) / CHECKPOINT)
+
+
+def _read_resumable(problem: DesignProblem, fingerprint: list[Any], path: Path | None):
+    """What the checkpoint at ``path`` holds (:func:`read_checkpoint`), if it is a run of
+    ``fingerprint``'s."""
+    if path is None or not path.is_file():
+        raise ValueError(f"resume: no checkpoint {path} to resume from")
+    saved, *rest = read_checkpoint(path, problem)
+    if saved != fingerprint:
+        raise CheckpointMismatch(path, "problem, population or seed")
+    return rest
+
+
 def optimise(problem: DesignProblem, evaluator: Callable[..., list[DesignEvaluation]],
              generations: int = 20, population: int = 24, seed: int = 1,
              checkpoint: str | PathLike | None = None, resume: bool = False,
@@ -97,11 +118,7 @@ def optimise(problem: DesignProblem, evaluator: Callable[..., list[DesignEvaluat
     archive: list[DesignEvaluation] = []
     start = None
     if resume:
-        if path is None or not path.is_file():
-            raise ValueError(f"resume: no checkpoint {path} to resume from")
-        saved, saved_sizes, start, saved_archive = read_checkpoint(path, problem)
-        if saved != fingerprint:
-            raise CheckpointMismatch(path, "problem, population or seed")
+        saved_sizes, start, saved_archive = _read_resumable(problem, fingerprint, path)
         # The algorithm's state is not saved: the seeded algorithm is told the saved
         # evaluations again, generation by generation, and must ask for the same designs.
         for generation, size in enumerate(saved_sizes):
