@@ -69,7 +69,10 @@ def flight(variant: int, start: float, duration: float, cache: Path | None = Non
     and kept in ``cache``): an AircraftMotion."""
     from hexamodel import AircraftMotion
 
-    path = None if cache is None else cache / f"ah1s_{variant}_{start:g}_{duration:g}.npz"
+    from hexamodel.io.jsbsim import SAMPLING_VERSION
+
+    path = None if cache is None else cache / (f"ah1s_{variant}_{start:g}_{duration:g}"
+                                               f"-r{SAMPLING_VERSION}.npz")
     if path is not None and path.exists():
         data = np.load(path)
         return AircraftMotion(data["time"], data["force"], data["rate"])

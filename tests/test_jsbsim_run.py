@@ -51,6 +51,18 @@ def test_the_sampling_is_even_and_the_script_choice_is_checked():
     assert session.fdm["simulation/test-variant"] == 3
 
 
+def test_the_first_sample_is_the_flight_after_the_scripts_events_at_0_s():
+    # rudder_kick trims at 0 s, in JSBSim's first step; the initial conditions' own state
+    # reads 0.29 g of vertical force and a surge force of the wrong sign. The flight it
+    # begins is trimmed, straight and level: its first sample must be that flight's.
+    run = fly("rudder_kick", duration=0.05, step=0.01)
+    force = run.motion.specific_force
+    assert np.abs(force[0] - force[1]).max() < 0.01
+    assert force[0, 2] == pytest.approx(-G, rel=0.02) and force[0, 0] > 0.0
+    session = FlightSession("rudder_kick")  # what the sample was before
+    assert session.motion()[0][2] > -0.5 * G
+
+
 def test_the_ah1s_variants_fly_alike_until_they_part():
     """What the command line's note on a short variant flight says: the variants' flights are
     the same until AH1S_VARIANTS_PART, and not after it."""

@@ -104,7 +104,7 @@ def test_cached_flights_are_the_flights(flights, cache):
         np.testing.assert_array_equal(a.motion.specific_force, b.motion.specific_force)
     # The whole flights are kept, from 0 s, and every window is cut from them.
     assert sorted(p.name for p in cache.iterdir())[:2] == [
-        "ah1s_flight_test-v1-0-140s-0.01.csv", "ah1s_flight_test-v2-0-140s-0.01.csv"]
+        "ah1s_flight_test-v1-0-140s-0.01-r2.csv", "ah1s_flight_test-v2-0-140s-0.01-r2.csv"]
     # The variants really differ in this window (they share their first 120 s).
     assert not np.allclose(flights[0].motion.specific_force, flights[1].motion.specific_force)
 

@@ -108,6 +108,9 @@ class JSBSimFlightModel(Fmi2Slave):
         if int(self.test_variant) >= 0:
             properties["simulation/test-variant"] = int(self.test_variant)
         self.session = FlightSession(self.script, self.aircraft, self.initial, properties)
+        # the script's events at 0 s (a trim) run in JSBSim's first step: the outputs at the
+        # start are the flight's, as hexamodel.io.jsbsim.fly samples it
+        self.session.run_initial_events()
         self.session.advance_to(getattr(self, "start_time", 0.0))
         self._read()
 

@@ -35,6 +35,11 @@ BODY_RATES = tuple(f"velocities/{axis}-rad_sec" for axis in "pqr")
 ATTITUDE = ("attitude/phi-rad", "attitude/theta-rad", "attitude/psi-rad")
 ALTITUDE = "position/h-agl-ft"
 
+#: The version of :func:`fly`'s sampling; a cache of flown flights names it, so a flight
+#: kept by an earlier version is flown again (2: the sample at 0 s is taken after JSBSim's
+#: first step).
+SAMPLING_VERSION = 2
+
 #: The property a script reads its variant from (only the AH-1S flight test, of JSBSim's
 #: scripts, reads one).
 VARIANT_PROPERTY = "simulation/test-variant"
@@ -171,8 +176,19 @@ class FlightSession:
                 self.finished = True
         return not self.finished
 
+    def run_initial_events(self) -> bool:
+        """Take JSBSim's first step if none has been taken: a script's events at 0 s (a
+        trim, say) run in it, so the state of the initial conditions alone is not yet the
+        flight's. Returns False once the script has ended."""
+        if self.time > 0.0:
+            return not self.finished
+        return self.advance_to(self.dt)
+
     def motion(self) -> tuple[np.ndarray, np.ndarray]:
-        """Specific force at the pilot [m/s²] and body rates [rad/s], aerospace body axes."""
+        """Specific force at the pilot [m/s²] and body rates [rad/s], aerospace body axes.
+
+        Before the first step this is the initial conditions' state alone
+        (:meth:`run_initial_events`)."""
         force = np.array([self.fdm[name] for name in SPECIFIC_FORCE]) * FOOT
         rate = np.array([self.fdm[name] for name in BODY_RATES])
         return force, rate
@@ -212,7 +228,11 @@ def fly(script: str = "ah1s_flight_test", duration: float = 60.0, step: float = 
 
     Samples are taken at ``0, step, 2 step, ...`` as the JSBSim state nearest in time from
     below (JSBSim's own step, 7.5 ms for the AH-1S script, should be no coarser than
-    ``step``); the run stops early if the script ends. ``progress(fraction)``, if given, is
+    ``step``); the run stops early if the script ends. The sample at 0 s is the state after
+    JSBSim's first step: a script's events at 0 s (a trim among them) run in that step, and
+    the state of the initial conditions alone is not the flight's (the 737's
+    ``rudder_kick`` reads a vertical specific force of 0.29 g there, untrimmed, and 0.99 g
+    after the step). ``progress(fraction)``, if given, is
     called with the fraction of ``duration`` flown every :data:`PROGRESS_EVERY` samples and
     at the end; an exception it raises ends the flight (how a GUI cancels one).
 
@@ -223,6 +243,7 @@ def fly(script: str = "ah1s_flight_test", duration: float = 60.0, step: float = 
     if not duration > 0 or not step > 0:
         raise ValueError(f"duration and step must be positive, got {duration} and {step}")
     session = FlightSession(script, properties=properties, root=root)
+    session.run_initial_events()
     times, forces, rates, attitudes, altitudes = [], [], [], [], []
     for k, t in enumerate(np.arange(int(np.floor(duration / step + 1e-9)) + 1) * step):
         if progress is not None and k % PROGRESS_EVERY == 0:

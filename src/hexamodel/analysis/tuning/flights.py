@@ -97,9 +97,13 @@ def parse_jsbsim(spec: str) -> tuple[str, int | None]:
 
 
 def _cache_name(script: str, variant: int | None, end: float, step: float) -> str:
+    """The cached flight's file name: script, variant, end, step and the sampling's version
+    (a flight kept by an earlier version is flown again)."""
+    from hexamodel.io.jsbsim import SAMPLING_VERSION
+
     stem = re.sub(r"[^A-Za-z0-9_.-]", "_", Path(script).stem)
     part = "" if variant is None else f"-v{variant}"
-    return f"{stem}{part}-0-{end:g}s-{step:g}.csv"
+    return f"{stem}{part}-0-{end:g}s-{step:g}-r{SAMPLING_VERSION}.csv"
 
 
 def fly_window(spec: str, start: float = 0.0, duration: float = 60.0, step: float = 0.01,
