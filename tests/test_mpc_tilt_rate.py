@@ -1,12 +1,12 @@
-"""The MPC's soft tilt-rate limit (``weight_tilt_rate``, ``tilt_rate_limit``): its
-Gauss-Newton terms are those of the cost it states, it leaves rate errors inside the limit
-alone and a rotation the cue only falls short of, and it makes a surge step's tilt slower."""
+"""The MPC's soft tilt-rate limit (``weight_tilt_rate``, ``tilt_rate_limit``): its slack QP
+minimises the cost it states, it leaves rates inside the limit alone and a rotation the cue
+only falls short of, it makes a surge step's tilt slower, and its default weight is the one
+its design rule gives."""
 
 from __future__ import annotations
 
 import dataclasses
 import math
-from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -14,6 +14,7 @@ import pytest
 pytest.importorskip("casadi")
 pytest.importorskip("daqp")
 
+from hexamodel.cueing import mpc_tilt_rate  # noqa: E402
 from hexamodel.cueing.mpc import MpcCueing, MpcParameters  # noqa: E402
 
 G = 9.80665
@@ -45,49 +46,46 @@ def excess(result, rate):
     return float(np.mean(np.maximum(error - LIMIT, 0.0) ** 2))
 
 
-def test_the_terms_are_the_gauss_newton_model_of_the_stated_cost():
-    # cost(U) = 1/2 sum_k w h_k (e_k(U) - L sign(e_k(flat)))^2 over the roll and pitch rates
-    # whose linearisation's error is beyond L and whose cue is not between zero and the
-    # aircraft's rate, e(U) = error + J (U - flat): the quadratic model's differences must
-    # be the cost's, for any U.
+def test_the_slack_qp_minimises_the_stated_cost():
+    # min 1/2 U'HU + g'U + 1/2 sum_k w_k excess_k(U)^2, excess outside [min(0, a) - L,
+    # max(0, a) + L] of c(U) = cue + J (U - plan): a convex, once differentiable cost. The
+    # extended QP's U must make its gradient vanish (no other constraint binds), and its
+    # slacks must be the excesses there.
+    import daqp
+
     rng = np.random.default_rng(3)
-    N, weight = 4, 50.0
-    steps = np.array([0.05, 0.15, 0.15, 0.15])
-    J = rng.normal(size=(6 * N, 6 * N))
-    error = rng.normal(scale=2 * LIMIT, size=6 * N)
-    flat = rng.normal(size=6 * N)
-    flown = rng.normal(scale=4 * LIMIT, size=6 * N)
-    owner = SimpleNamespace(_tilt_rate_limit=LIMIT, mpc=SimpleNamespace(weight_tilt_rate=weight))
-    H, g = MpcCueing._tilt_rate_terms(owner, SimpleNamespace(steps=steps), J, error, flown,
-                                      flat, np.zeros((6 * N, 6 * N)), np.zeros(6 * N))
-    rows = [6 * k + a for k in range(N) for a in (3, 4)]
-    cue = error + flown
-
-    def short(r):  # the cue turns the aircraft's way, only less
-        return 0.0 <= cue[r] / flown[r] < 1.0
-
-    beyond = [r for r in rows if abs(error[r]) > LIMIT and not short(r)]
-    assert 0 < len(beyond) < 2 * N  # some rate errors beyond the limit, some inside it
-    assert any(abs(error[r]) > LIMIT and short(r) for r in rows)  # and some only short
-
-    def cost(U):
-        e = error + J @ (U - flat)
-        return sum(0.5 * weight * steps[r // 6] * (e[r] - LIMIT * np.sign(error[r])) ** 2
-                   for r in beyond)
-
-    def model(U):
-        return 0.5 * U @ H @ U + g @ U
-
-    for _ in range(5):
-        a, b = rng.normal(size=(2, 6 * N))
-        assert model(a) - model(b) == pytest.approx(cost(a) - cost(b), rel=1e-9, abs=1e-9)
+    n, r = 8, 6
+    M = rng.normal(size=(n, n))
+    H, g = M @ M.T + 0.1 * np.eye(n), rng.normal(size=n)
+    J = rng.normal(scale=0.01, size=(r, n))  # c(U) stays near cue: some rates inside
+    plan = rng.normal(size=n)
+    cue = rng.normal(scale=3 * LIMIT, size=r)
+    flown = rng.normal(scale=3 * LIMIT, size=r)
+    weights = rng.uniform(50.0, 500.0, size=r)
+    wide = np.full(n, 1e3)
+    A, low_rows, high_rows = np.zeros((0, n)), np.zeros(0), np.zeros(0)
+    H2, g2, A2, lba, uba, lbx, ubx = mpc_tilt_rate.with_tilt_rate_slacks(
+        H, g, A, low_rows, high_rows, -wide, wide, cue, J, plan, flown, LIMIT, weights)
+    x, _, flag, _ = daqp.solve(H2, g2, A2, np.concatenate([ubx, uba]),
+                               np.concatenate([lbx, lba]),
+                               np.zeros(n + r + 2 * r, dtype=np.int32), primal_tol=1e-12)
+    assert flag >= 1
+    U, slack = np.asarray(x[:n]), np.asarray(x[n:])
+    c = cue + J @ (U - plan)
+    low, high = np.minimum(flown, 0) - LIMIT, np.maximum(flown, 0) + LIMIT
+    signed = np.maximum(c - high, 0.0) - np.maximum(low - c, 0.0)  # d excess^2/2 / dc
+    gradient = H @ U + g + J.T @ (weights * signed)
+    assert np.abs(gradient).max() < 1e-6 * (1 + np.abs(g).max())
+    np.testing.assert_allclose(slack, mpc_tilt_rate.excess(c, flown, LIMIT), atol=1e-8)
+    assert 0 < np.count_nonzero(slack > 1e-6) < r  # some rates beyond the span, some inside
 
 
 def test_rate_errors_inside_the_limit_cost_nothing_more(platform, cache):
     force, rate = surge_step(200)
-    plain = make(platform, cache).run(force, rate)
+    plain = make(platform, cache, weight_tilt_rate=0.0).run(force, rate)
     limited = make(platform, cache, weight_tilt_rate=1e3, tilt_rate_limit=10.0).run(force, rate)
-    np.testing.assert_array_equal(limited.pose, plain.pose)
+    # the same optimum: equal to the solver's tolerance (the QP has slacks, not zero ones)
+    np.testing.assert_allclose(limited.pose, plain.pose, atol=1e-6)
 
 
 def test_a_rotation_the_cue_falls_short_of_is_not_chased(platform, cache):
@@ -99,7 +97,7 @@ def test_a_rotation_the_cue_falls_short_of_is_not_chased(platform, cache):
     force = np.tile([0.0, 0.0, -G], (n, 1))
     rate = np.zeros((n, 3))
     rate[50:150, 1] = math.radians(10.0)
-    plain = make(platform, cache).run(force, rate)
+    plain = make(platform, cache, weight_tilt_rate=0.0).run(force, rate)
     limited = make(platform, cache, weight_tilt_rate=1e3, tilt_rate_limit=LIMIT).run(force,
                                                                                      rate)
     assert np.max(plain.cue_angular_rate[:, 1]) < LIMIT  # short of the aircraft's rate
@@ -122,3 +120,27 @@ def test_a_surge_step_is_tilted_for_more_slowly_the_more_the_excess_weighs(platf
         # the tilt still comes: at the end the pitch gives most of the push, as without
         assert G * math.sin(-result.pose[-1, 4]) == pytest.approx(2.0, rel=0.3)
         assert not result.fallback.any() and not np.asarray(result.limited).any()
+
+
+def step_rate(platform, cache, axis, amplitude, **changes):
+    """The largest roll or pitch rate [rad/s] of the cue for a step of ``amplitude`` m/s² of
+    specific force along ``axis`` (0 surge, 1 sway) from 0.5 s on, held 5.5 s."""
+    force = np.tile([0.0, 0.0, -G], (600, 1))
+    force[50:, axis] = amplitude
+    result = make(platform, cache, **changes).run(force, np.zeros((600, 3)))
+    assert not result.fallback.any() and not np.asarray(result.limited).any()
+    return float(np.max(np.abs(result.cue_angular_rate[:, :2])))
+
+
+def test_the_default_weight_is_the_design_rules(platform, cache):
+    # The rule (docs/mpc.md): the smallest power of ten that keeps steps of 1 and 2 m/s² of
+    # surge and of sway within 1.25 times the limit. The training flights never reach it, so
+    # they cannot choose it; this requirement of the design does.
+    weight = MpcParameters().weight_tilt_rate
+    assert math.log10(weight) == round(math.log10(weight))
+    for axis in (0, 1):
+        for amplitude in (1.0, 2.0):
+            assert step_rate(platform, cache, axis, amplitude,
+                             weight_tilt_rate=weight) <= 1.25 * LIMIT
+    assert step_rate(platform, cache, 0, 2.0, weight_tilt_rate=weight / 10) \
+        > 1.25 * LIMIT

@@ -76,6 +76,7 @@ from hexamodel.cueing.cues import pilot_cues
 from hexamodel.cueing.mpc_parameters import SOLVERS, TRACKINGS, MpcParameters
 from hexamodel.cueing.mpc_reference import OnsetFilter, PerceptionState, RateFilter, predict
 from hexamodel.cueing.mpc_result import MpcPlan, MpcResult, stack_results
+from hexamodel.cueing.mpc_tilt_rate import slacks_for, with_tilt_rate_slacks
 from hexamodel.cueing.pipeline import CueingResult, MotionCueing
 from hexamodel.cueing.safety import limit_command
 from hexamodel.cueing.washout import WashoutOutput
@@ -177,8 +178,10 @@ class MpcCueing:
         points = problem.checked_points(N, m.checked_middles)
         self._node_rows = problem.NODE_ROWS
         self._rows = problem.NODE_ROWS * points + problem.TERMINAL_ROWS + problem.NU
-        self._qp = qp_solver(m.solver, problem.NU * N, self._rows, m.max_iterations,
-                             m.tolerance)
+        # the soft tilt-rate limit: a slack per stage for roll and pitch, two rows each
+        self._slacks = 2 * N if m.weight_tilt_rate > 0.0 else 0
+        self._qp = qp_solver(m.solver, problem.NU * N + self._slacks,
+                             self._rows + 2 * self._slacks, m.max_iterations, m.tolerance)
         self._weights = problem.Weights(
             np.array(m.weight_force + m.weight_rate),
             np.array(m.weight_position + m.weight_attitude + m.weight_velocity
@@ -368,8 +371,11 @@ class MpcCueing:
         QJ = c.Q @ J
         H = c.H_fixed + J.T @ QJ
         g = J.T @ (c.P_z @ z0 + c.Q @ error - QJ @ flat) + c.K_x @ x0 + c.K_u @ self._u_prev
-        if self.mpc.weight_tilt_rate > 0.0:
-            H, g = self._tilt_rate_terms(c, J, error, reference.reshape(-1), flat, H, g)
+        tilt = None
+        if self._slacks:
+            rows = (6 * np.arange(N)[:, None] + np.array([3, 4])).reshape(-1)
+            tilt = (y.reshape(-1)[rows], J[rows], np.asarray(reference).reshape(-1)[rows],
+                    self.mpc.weight_tilt_rate * np.repeat(c.steps, 2))
         A = np.empty((self._rows, 6 * N))
         nodes_rows = c.G_c.shape[0] * self._node_rows
         A[:nodes_rows] = (Cx @ c.G_c).reshape(nodes_rows, 6 * N)
@@ -379,29 +385,7 @@ class MpcCueing:
         free = (c.Phi_n[-1] @ x0)[6:]
         lba = np.concatenate([c.low + shift, -self._end_speed - free])
         uba = np.concatenate([c.high + shift, self._end_speed - free])
-        return H, g, A, lba, uba
-
-    def _tilt_rate_terms(self, c, J: np.ndarray, error: np.ndarray, reference: np.ndarray,
-                         flat: np.ndarray, H: np.ndarray,
-                         g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``H``, ``g`` with the Gauss-Newton terms of the roll- and pitch-rate errors' excess
-        over the tilt-rate limit (``mpc.weight_tilt_rate``): the residual ``e - L sign(e)``
-        where the linearisation's error ``|e|`` is above ``L`` and the cue is not merely
-        short of the aircraft's rotation (a rotation the aircraft has, only smaller, is
-        ``weight_rate``'s business), none elsewhere."""
-        limit = self._tilt_rate_limit
-        rates = error.reshape(-1, 6)[:, 3:5]
-        flown = reference.reshape(-1, 6)[:, 3:5]
-        short = (rates * flown < 0.0) & (np.abs(rates) <= np.abs(flown))
-        stage, axis = np.nonzero((np.abs(rates) > limit) & ~short)
-        if stage.size == 0:
-            return H, g
-        rows = 6 * stage + 3 + axis
-        weight = self.mpc.weight_tilt_rate * c.steps[stage]
-        Jr = J[rows]
-        residual = error[rows] - limit * np.sign(error[rows])
-        return (H + Jr.T @ (weight[:, None] * Jr),
-                g + Jr.T @ (weight * (residual - Jr @ flat)))
+        return H, g, A, lba, uba, tilt
 
     def _solve(self, condensing, reference: np.ndarray):
         """``(U (N, 6) or None, seconds, iterations)``: Gauss-Newton SQP steps from the
@@ -416,21 +400,30 @@ class MpcCueing:
         # leg's length), a step can slide along it and end further outside.
         best = (violation, plan)
         for step in range(self.mpc.sqp_iterations):
-            H, g, A, lba, uba = self._qp_data(condensing, plan, linearised, reference)
+            H, g, A, lba, uba, tilt = self._qp_data(condensing, plan, linearised, reference)
+            flat = plan.reshape(-1)
             low, high = -self._u_bound, self._u_bound
             if step > 0:  # a correction: near the plan, where its linearisation holds
-                flat = plan.reshape(-1)
                 low = np.maximum(low, flat - self._trust)
                 high = np.minimum(high, flat + self._trust)
+            start_point = flat
+            if tilt is not None:
+                cue, jacobian, flown, weights = tilt
+                limit = self._tilt_rate_limit
+                H, g, A, lba, uba, low, high = with_tilt_rate_slacks(
+                    H, g, A, lba, uba, low, high, cue, jacobian, flat, flown, limit, weights)
+                start_point = np.concatenate([flat, slacks_for(cue, flown, limit)])
             U, count = self._qp.solve(H, g, A, lba, uba, low, high)
             iterations += count
             if U is None and step == 0:
                 # Restoration: the rows the plan violates may not get worse but need not be
                 # met at once, so the plan itself is feasible and the QP has a solution.
-                now = A @ plan.reshape(-1)
+                now = A @ start_point
                 U, count = self._qp.solve(H, g, A, np.minimum(lba, now), np.maximum(uba, now),
                                           low, high)
                 iterations += count
+            if U is not None:
+                U = U[:flat.size]  # without the slacks
             if U is None or not np.all(np.isfinite(U)):
                 if step == 0:
                     return None, time.perf_counter() - start, iterations

@@ -124,13 +124,15 @@ class MpcParameters:
         Largest combined tilt ``acos(cos roll cos pitch)`` [rad], in (0, pi/2); default
         ``washout.tilt_limit``.
     weight_tilt_rate : float
-        Weight [1], >= 0, of the roll- and pitch-rate errors' excess over
-        ``tilt_rate_limit``: a cue rate that differs from the aircraft's by ``e`` costs
-        ``weight_tilt_rate * max(|e| - limit, 0)^2`` per unit time on top of ``weight_rate``,
-        unless the cue turns the aircraft's way, only less (a rotation cued short is
-        ``weight_rate``'s alone). The classical washout's tilt-rate limit as a soft one:
-        tilting faster than the pilot's rotation threshold is felt as a rotation. 0 (the
-        default): none.
+        Weight [1/(rad/s)² s], >= 0, of the soft tilt-rate limit
+        (:mod:`hexamodel.cueing.mpc_tilt_rate`): at each stage the cue's roll and pitch rates
+        may lie anywhere between zero and the aircraft's rate, and up to ``tilt_rate_limit``
+        beyond that span; an excess ``s`` costs ``weight_tilt_rate * s^2 / 2`` per unit time
+        (a slack of the QP: exact, never infeasible). The classical washout's tilt-rate limit
+        as a soft one: tilting faster than the pilot's rotation threshold is felt as a
+        rotation. The default is the smallest power of ten that keeps steps of 1 and 2 m/s²
+        of surge and of sway within 1.25 times the limit (a requirement of the design, as
+        ``docs/mpc.md`` says); 0: none (and no slacks in the QP).
     tilt_rate_limit : float, optional
         That limit [rad/s], > 0; default ``washout.tilt_rate_limit``.
     backoff : float
@@ -202,7 +204,7 @@ class MpcParameters:
     max_angular_acceleration: float | tuple[float, float, float] = 30.0
     braking_time: float = 0.8
     tilt_limit: float | None = None
-    weight_tilt_rate: float = 0.0
+    weight_tilt_rate: float = 1e5
     tilt_rate_limit: float | None = None
     backoff: float = 3e-3
     speed_backoff: float = 0.01
