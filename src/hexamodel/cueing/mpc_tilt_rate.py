@@ -24,10 +24,9 @@ from __future__ import annotations
 
 import numpy as np
 
-#: Upper bound of a slack [rad/s] and of a row's open side: none in practice (finite, as
-#: some solvers want them).
-SLACK_BOUND = 1e3
-OPEN = 1e20
+#: A slack's upper bound and a row's open side: none (every solver offered takes infinite
+#: bounds; a large finite one made PIQP's interior point fail).
+OPEN = np.inf
 
 
 def rate_span(flown: np.ndarray, limit: float) -> tuple[np.ndarray, np.ndarray]:
@@ -89,7 +88,7 @@ def with_tilt_rate_slacks(H: np.ndarray, g: np.ndarray, A: np.ndarray, lba: np.n
     lba2 = np.concatenate([lba, -inf, low - offset])
     uba2 = np.concatenate([uba, high - offset, inf])
     return (H2, np.concatenate([g, np.zeros(r)]), A2, lba2, uba2,
-            np.concatenate([lbx, np.zeros(r)]), np.concatenate([ubx, np.full(r, SLACK_BOUND)]))
+            np.concatenate([lbx, np.zeros(r)]), np.concatenate([ubx, np.full(r, OPEN)]))
 
 
 def slacks_for(cue: np.ndarray, flown: np.ndarray, limit: float) -> np.ndarray:
