@@ -34,7 +34,6 @@ from mpc_flights import flight, judge  # noqa: E402
 
 from hexamodel import Platform  # noqa: E402
 from hexamodel.analysis.tuning.flights import Flight  # noqa: E402
-from hexamodel.cueing import mpc_problem  # noqa: E402
 from hexamodel.cueing.mpc import MpcCueing, MpcParameters  # noqa: E402
 
 BUSY = "while True:\n    pass\n"
@@ -75,8 +74,8 @@ def main() -> None:
     variants = [MpcParameters(compiled=True, checked_middles=m) for m in args.middles]
     platform = Platform.default()
     motion = flight(3, 110.0, args.duration, args.cache)
-    for mpc in variants:
-        MpcCueing(platform, dt=motion.step, mpc=mpc)  # compile once
+    qp_rows = [MpcCueing(platform, dt=motion.step, mpc=mpc).qp_size[1]  # compile once
+               for mpc in variants]
     runs: list[list[dict]] = [[] for _ in variants]
     busy = subprocess.Popen([sys.executable, "-c", BUSY]) if args.busy else None
     try:
@@ -92,13 +91,11 @@ def main() -> None:
             busy.kill()
             busy.wait()
     rows = []
-    for mpc, variant in zip(variants, runs, strict=True):
+    for mpc, variant, qp in zip(variants, runs, qp_rows, strict=True):
         cpu = sum(r["cpu"] for r in variant) / sum(r["samples"] for r in variant) * 1e3
         solve = np.concatenate([r["solve"] for r in variant])
         rows.append({"middles": mpc.checked_middles,
-                     "rows": mpc_problem.NODE_ROWS * mpc_problem.checked_points(
-                         mpc.horizon, mpc.checked_middles) + mpc_problem.TERMINAL_ROWS
-                     + mpc_problem.NU,
+                     "rows": qp,
                      "cpu": cpu, "iterations": float(np.mean(np.concatenate(
                          [r["iterations"] for r in variant]))),
                      "median": float(np.median(solve)),

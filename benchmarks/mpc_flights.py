@@ -68,7 +68,6 @@ def flight(variant: int, start: float, duration: float, cache: Path | None = Non
     """The AH-1S flight test's motion in ``[start, start + duration)`` at 100 Hz (flown once
     and kept in ``cache``): an AircraftMotion."""
     from hexamodel import AircraftMotion
-
     from hexamodel.io.jsbsim import SAMPLING_VERSION
 
     path = None if cache is None else cache / (f"ah1s_{variant}_{start:g}_{duration:g}"

@@ -144,3 +144,11 @@ def test_the_default_weight_is_the_design_rules(platform, cache):
                              weight_tilt_rate=weight) <= 1.25 * LIMIT
     assert step_rate(platform, cache, 0, 2.0, weight_tilt_rate=weight / 10) \
         > 1.25 * LIMIT
+
+
+def test_the_limit_adds_a_slack_per_interval_and_axis_and_two_rows_each(platform, cache):
+    plain = make(platform, cache, weight_tilt_rate=0.0).qp_size
+    limited = make(platform, cache).qp_size
+    horizon = OFFLINE.horizon
+    assert plain[0] == 6 * horizon  # the accelerations only
+    assert (limited[0] - plain[0], limited[1] - plain[1]) == (2 * horizon, 4 * horizon)

@@ -207,6 +207,12 @@ class MpcCueing:
         self._tilt_rate_limit = (p.tilt_rate_limit if m.tilt_rate_limit is None
                                  else m.tilt_rate_limit)
 
+    @property
+    def qp_size(self) -> tuple[int, int]:
+        """``(unknowns, rows)`` of the QP solved at each sample: the accelerations over the
+        horizon (and the tilt-rate limit's slacks), the constraint rows besides their bounds."""
+        return self._qp.variables, self._qp.rows
+
     def _grid(self) -> int:
         """Samples per interval of the horizon."""
         return max(1, int(round(self.mpc.step / self.dt)))
@@ -358,7 +364,10 @@ class MpcCueing:
 
     def _qp_data(self, condensing, plan: np.ndarray, linearised: tuple,
                  reference: np.ndarray):
-        """The QP ``min 1/2 U'HU + g'U, lba <= A U <= uba`` linearised about ``plan``."""
+        """The QP ``min 1/2 U'HU + g'U, lba <= A U <= uba`` linearised about ``plan``, and
+        what the tilt-rate limit's slacks need (:mod:`~hexamodel.cueing.mpc_tilt_rate`): the
+        stages' roll and pitch cue rates, their Jacobian, the aircraft's rates and each
+        slack's weight, or None with ``weight_tilt_rate`` 0."""
         c, N = condensing, self.mpc.horizon
         x0, flat = self._state, plan.reshape(-1)
         y, Yx, Yu, con, Cx, ter, Tx = linearised
