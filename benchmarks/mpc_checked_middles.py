@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -31,12 +30,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from docs_block import check_block, write_blocks  # noqa: E402
 from mpc_flights import flight, judge  # noqa: E402
+from timing import busy_core  # noqa: E402
 
 from hexamodel import Platform  # noqa: E402
 from hexamodel.analysis.tuning.flights import Flight  # noqa: E402
 from hexamodel.cueing.mpc import MpcCueing, MpcParameters  # noqa: E402
 
-BUSY = "while True:\n    pass\n"
 BLOCK = "mpc_checked_middles"
 
 
@@ -77,8 +76,7 @@ def main() -> None:
     qp_rows = [MpcCueing(platform, dt=motion.step, mpc=mpc).qp_size[1]  # compile once
                for mpc in variants]
     runs: list[list[dict]] = [[] for _ in variants]
-    busy = subprocess.Popen([sys.executable, "-c", BUSY]) if args.busy else None
-    try:
+    with busy_core(args.busy):
         for round_ in range(args.rounds):
             for index, mpc in enumerate(variants):
                 run = timed(platform, motion, mpc)
@@ -86,10 +84,6 @@ def main() -> None:
                 print(f"round {round_ + 1}, checked_middles {mpc.checked_middles}: "
                       f"{1e3 * run['cpu'] / run['samples']:.2f} ms CPU a sample, "
                       f"fallback {100 * np.mean(run['fallback']):.2f} %", flush=True)
-    finally:
-        if busy is not None:
-            busy.kill()
-            busy.wait()
     rows = []
     for mpc, variant, qp in zip(variants, runs, qp_rows, strict=True):
         cpu = sum(r["cpu"] for r in variant) / sum(r["samples"] for r in variant) * 1e3

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -32,11 +31,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from docs_block import check_block, write_blocks  # noqa: E402
 from mpc_flights import flight  # noqa: E402
+from timing import busy_core  # noqa: E402
 
 from hexamodel import Platform  # noqa: E402
 from hexamodel.cueing.mpc import MpcCueing, MpcParameters  # noqa: E402
 
-BUSY = "while True:\n    pass\n"
 BLOCK = "mpc_realtime"
 
 
@@ -88,21 +87,13 @@ def main() -> None:
     MpcCueing(platform, dt=motion.step, mpc=MpcParameters(compiled=True))  # compile once
     rows = []
     for condition in ("as the machine is", "one core kept busy"):
-        busy = None
-        if condition == "one core kept busy":
-            busy = subprocess.Popen([sys.executable, "-c", BUSY])
-            time.sleep(1.0)
-        try:
+        with busy_core(condition == "one core kept busy", settle=1.0):
             for solver in args.solvers:
                 row = dict(measure(platform, motion, solver), condition=condition)
                 rows.append(row)
                 print(f"{condition}, {solver}: median {row['median']:.2f} ms, 99.9th "
                       f"{row['p999']:.2f} ms, fallback {100 * row['fallback']:.2f} %",
                       flush=True)
-        finally:
-            if busy is not None:
-                busy.kill()
-                busy.wait()
     text = table(rows)
     print("\n" + text)
     if args.table is not None:

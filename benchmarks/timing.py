@@ -2,9 +2,35 @@
 
 from __future__ import annotations
 
+import contextlib
+import subprocess
+import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any
+
+#: A Python loop that keeps one core busy until the process that started it is gone (a
+#: killed benchmark leaves no loop spinning: its child would spoil the next measurement).
+BUSY = ("import os\n"
+        "parent = os.getppid()\n"
+        "while os.getppid() == parent:\n"
+        "    pass\n")
+
+
+@contextlib.contextmanager
+def busy_core(active: bool = True, settle: float = 0.0) -> Iterator[None]:
+    """Keep one core busy with :data:`BUSY` inside the block (``active``; ``settle`` [s]
+    waited after starting it), and stop it at the block's end."""
+    if not active:
+        yield
+        return
+    busy = subprocess.Popen([sys.executable, "-c", BUSY])
+    try:
+        time.sleep(settle)
+        yield
+    finally:
+        busy.kill()
+        busy.wait()
 
 
 def best_time(function: Callable[[], object], repeats: int = 3) -> float:
