@@ -16,7 +16,7 @@ from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability
 from pythonfmu.enums import Fmi2Status
 from pythonfmu.variables import Boolean, Integer, Real, String
 
-from hexamodel.io.jsbsim import FlightSession
+from hexamodel.io.jsbsim import VARIANT_PROPERTY, FlightSession
 
 _UNITS = {"m": {"m": 1}, "m/s2": {"m": 1, "s": -2}, "rad": {"rad": 1},
           "rad/s": {"rad": 1, "s": -1}}
@@ -106,7 +106,7 @@ class JSBSimFlightModel(Fmi2Slave):
     def exit_initialization_mode(self):
         properties = {}
         if int(self.test_variant) >= 0:
-            properties["simulation/test-variant"] = int(self.test_variant)
+            properties[VARIANT_PROPERTY] = int(self.test_variant)
         self.session = FlightSession(self.script, self.aircraft, self.initial, properties)
         # the script's events at 0 s (a trim) run in JSBSim's first step: the outputs at the
         # start are the flight's, as hexamodel.io.jsbsim.fly samples it
