@@ -126,3 +126,27 @@ def test_the_delay_of_an_axis_without_signal_is_not_defined(level):
         assert score.axes[axis].delay_s == 0.0
     flat = score_cues(Perceived(moving, moving), Perceived(still, moving), dt)  # no cue
     assert all(np.isnan(flat.axes[axis].delay_s) for axis in ("f_x", "f_y", "f_z"))
+
+
+def test_the_delay_of_an_axis_the_pilot_cannot_feel_is_not_defined():
+    """A moving aircraft signal that never exceeds its threshold (as the AH-1S lift-off's yaw
+    rate, 0-8 s, whose delay the table showed as -1.00 s, the search's bound): nothing felt to
+    be late for, NaN; the same motion, the same cue 0.23 s late, a little above the
+    threshold: its delay is found."""
+    from hexamodel.cueing.perception import Perceived
+
+    thresholds = PerceptionParameters().thresholds
+    dt, n, shift = 0.01, 3000, 23
+    t = np.arange(n) * dt
+    shape = np.sin(0.7 * t) + 0.4 * np.sin(2.9 * t)             # peak below 1.4
+    for scale, defined in ((0.99 / np.max(np.abs(shape)), False),
+                           (1.01 / np.max(np.abs(shape)), True)):
+        a = scale * shape[:, None] * thresholds
+        c = np.vstack([np.repeat(a[:1], shift, axis=0), a[:-shift]])
+        score = score_cues(Perceived(a[:, :3], a[:, 3:]), Perceived(c[:, :3], c[:, 3:]), dt)
+        for axis in AXES:
+            if defined:
+                assert score.axes[axis].delay_s == pytest.approx(0.23)
+            else:
+                assert np.isnan(score.axes[axis].delay_s)
+                assert score.to_dict()["axes"][axis]["delay_s"] is None

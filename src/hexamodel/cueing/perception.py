@@ -33,9 +33,11 @@ state for the first sample.
 **Score** (:func:`score_cues`), per axis ``f_x, f_y, f_z, p, q, r`` of the perceived aircraft
 signal ``a`` and the perceived cue ``c``: ``rms`` of ``c - a``; Pearson ``correlation``;
 ``delay_s``, the lag of ``c`` behind ``a`` that maximises their cross-correlation (within
-``max_delay``; NaN, not defined, where ``a`` or ``c`` is no signal: its range under
-:data:`NO_SIGNAL` times the axis's threshold, e.g. a constant, whose mean subtracted leaves
-round-off the search would answer at its bound); ``false_cue_s``, how long ``c`` is above
+``max_delay``; NaN, not defined, where the pilot cannot feel ``a``: ``|a|`` never above the
+axis's threshold over the scored samples, e.g. the AH-1S lift-off's yaw rate, whose best
+match the search answered at its bound; and where ``a`` or ``c`` is no signal: its range
+under :data:`NO_SIGNAL` times the threshold, e.g. a constant, whose mean subtracted leaves
+round-off); ``false_cue_s``, how long ``c`` is above
 its threshold while ``a`` is below it or of the other sign. ``total`` is the mean over the
 six axes of ``rms / max(RMS(a), threshold)``: 0 for perfect cues, about 1 for no motion at
 all (a fixed base), lower is better.
@@ -195,7 +197,8 @@ def perceive(specific_force: np.ndarray, angular_rate: np.ndarray, dt: float,
 @dataclass(frozen=True)
 class AxisScore:
     """How well one axis is cued (see the module docstring); units of the axis, seconds
-    (``delay_s`` NaN where the aircraft's or the cue's signal is none)."""
+    (``delay_s`` NaN where the aircraft's signal stays within its threshold or either signal
+    is none)."""
 
     rms: float
     correlation: float
@@ -226,10 +229,14 @@ class CueScore:
 NO_SIGNAL = 1e-9
 
 
-def _delay(a: np.ndarray, c: np.ndarray, dt: float, max_delay: float, floor: float) -> float:
+def _delay(a: np.ndarray, c: np.ndarray, dt: float, max_delay: float,
+           threshold: float) -> float:
     """The lag of ``c`` behind ``a`` [s] maximising their cross-correlation, within
-    ``max_delay``; NaN where either's range is at most ``floor`` (no signal)."""
-    if a.size < 2 or np.ptp(a) <= floor or np.ptp(c) <= floor:
+    ``max_delay``; NaN where ``|a|`` stays within ``threshold`` (nothing the pilot feels to
+    be late for) or either's range is at most :data:`NO_SIGNAL` ``* threshold`` (no signal)."""
+    floor = NO_SIGNAL * threshold
+    if (a.size < 2 or np.max(np.abs(a)) <= threshold or np.ptp(a) <= floor
+            or np.ptp(c) <= floor):
         return math.nan
     lags = int(max_delay / dt)
     a0, c0 = a - a.mean(), c - c.mean()
@@ -282,7 +289,7 @@ def score_cues(aircraft: Perceived, cue: Perceived, dt: float,
         felt = np.abs(ci) > thresholds[i]
         false = felt & ((np.abs(ai) < thresholds[i]) | (np.sign(ci) != np.sign(ai)))
         axes[name] = AxisScore(rms, correlation,
-                               _delay(ai, ci, dt, max_delay, NO_SIGNAL * thresholds[i]),
+                               _delay(ai, ci, dt, max_delay, thresholds[i]),
                                float(np.count_nonzero(false) * dt))
         normalised[name] = rms / max(float(np.sqrt(np.mean(ai**2))), thresholds[i])
     return CueScore(float(np.mean(list(normalised.values()))), axes, normalised)
