@@ -10,6 +10,7 @@ seconds are not a start from rest the flight never makes.
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 
@@ -19,7 +20,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from hexamodel import Platform, simulate  # noqa: E402
 from hexamodel.analysis.tuning.flights import RUN_IN, Flight, fly_window  # noqa: E402
-from hexamodel.cueing.perception import AXES, PerceptionParameters, perceive, score_cues  # noqa: E402
+from hexamodel.cueing.perception import PerceptionParameters, perceive, score_cues  # noqa: E402
 from hexamodel.trajectories.trajectory import Trajectory  # noqa: E402
 
 #: (name, variant, start [s], duration [s]): the windows the MPC's defaults were chosen on
@@ -114,17 +115,24 @@ def perception_score(platform: Platform, flight: Flight, force: np.ndarray,
     return score_cues(aircraft, cue, motion.step, perception)
 
 
+def shown(value: float | None, form: str) -> str:
+    """``value`` as ``form`` formats it, ``n/a`` where it is not defined (None, NaN: the
+    correlation of an axis without signal, which ``judge`` keeps as None, JSON's null)."""
+    return "n/a" if value is None or math.isnan(value) else format(value, form)
+
+
 def judge(platform: Platform, flight: Flight, result, legs: bool = True) -> dict:
-    """Perception score (total, per-axis normalised errors, correlations), safety-layer
-    activity, fallbacks and the legs' largest stroke, speed and force usage (1 = limit) of
-    ``result``, the cueing of the whole ``flight.motion``, over the window (from
-    ``flight.first``): perceived from the run-in's start, scored from the window's, as
-    ``hexamodel tune`` scores a flight."""
+    """Perception score (total, per-axis normalised errors, correlations: None where not
+    defined, see :func:`shown`), safety-layer activity, fallbacks and the legs' largest
+    stroke, speed and force usage (1 = limit) of ``result``, the cueing of the whole
+    ``flight.motion``, over the window (from ``flight.first``): perceived from the run-in's
+    start, scored from the window's, as ``hexamodel tune`` scores a flight."""
     motion, k = flight.motion, flight.first
     score = perception_score(platform, flight, result.cue_specific_force, result.cue_angular_rate)
     row = {"total": score.total,
            "axes": dict(score.normalised),
-           "correlation": {axis: score.axes[axis].correlation for axis in AXES},
+           "correlation": {axis: axis_score["correlation"]
+                           for axis, axis_score in score.to_dict()["axes"].items()},
            "limited_fraction": float(np.mean(np.asarray(result.limited)[k:])),
            "fallback": int(np.sum(getattr(result, "fallback", np.zeros(motion.time.size))[k:]))}
     if legs:

@@ -45,6 +45,7 @@ from mpc_flights import (  # noqa: E402
     HELD_OUT,
     add_variant_option,
     add_window_options,
+    shown,
     variants_of,
     window,
 )
@@ -102,7 +103,7 @@ def rows(platform, motion, results) -> list[str]:
             cue = perceived(result.cue_specific_force, result.cue_angular_rate, motion.step,
                             platform.gravity, from_rest).window(first)
             total, heave, pitch, correlation = judged(aircraft, cue, motion.step)
-            cells.append(f"{total:.4f} | {heave:.3f} | {pitch:.3f} | {correlation:+.2f}")
+            cells.append(f"{total:.4f} | {heave:.3f} | {pitch:.3f} | {shown(correlation, '+.2f')}")
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     return lines
 

@@ -17,6 +17,7 @@ Prints a table. The classical washout's pulse row is for comparison.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -50,15 +51,18 @@ def pulse(gravity: float) -> tuple[np.ndarray, np.ndarray]:
     return force, rate
 
 
-def pulse_scores(platform: Platform, result, force, rate) -> tuple[float, float, float]:
-    """Normalised f_z error, f_z correlation and total of the perception score."""
+def pulse_scores(platform: Platform, result, force, rate) -> tuple[float, str, float]:
+    """Normalised f_z error, f_z correlation (as the table shows it: ``n/a`` where not
+    defined, a cue without signal) and total of the perception score."""
     g = platform.gravity
     aircraft = perceive(force, rate, DT, g)
     cue = perceive(result.cue_specific_force, result.cue_angular_rate, DT, g)
     score = score_cues(aircraft, cue, DT)
     scale = max(float(np.sqrt(np.mean(aircraft.stacked()[:, 2] ** 2))),
                 PerceptionParameters().threshold_z)
-    return score.axes["f_z"].rms / scale, score.axes["f_z"].correlation, score.total
+    correlation = score.axes["f_z"].correlation
+    return (score.axes["f_z"].rms / scale,
+            "n/a" if math.isnan(correlation) else f"{correlation:.2f}", score.total)
 
 
 def main() -> None:
@@ -75,7 +79,7 @@ def main() -> None:
     force, rate = pulse(g)
     classical = MotionCueing(platform, dt=DT).run(force, rate)
     error, correlation, total = pulse_scores(platform, classical, force, rate)
-    rows.append(f"| classical washout | | | {error:.3f} | {correlation:.2f} | {total:.4f} |")
+    rows.append(f"| classical washout | | | {error:.3f} | {correlation} | {total:.4f} |")
     for time in args.times:
         mpc = MpcParameters(compiled=True, budget=None, onset_time_force=(0.0, 0.0, time))
         cueing = MpcCueing(platform, dt=DT, mpc=mpc)
@@ -84,7 +88,7 @@ def main() -> None:
         cueing.reset()
         error, correlation, total = pulse_scores(platform, cueing.run(force, rate), force, rate)
         rows.append(f"| MPC, onset_time_force z = {time:g} s | {-deviation[50:150].min():.3f} | "
-                    f"{deviation.max():.3f} | {error:.3f} | {correlation:.2f} | {total:.4f} |")
+                    f"{deviation.max():.3f} | {error:.3f} | {correlation} | {total:.4f} |")
     print("\n".join(rows))
 
 

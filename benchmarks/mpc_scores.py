@@ -48,6 +48,7 @@ from mpc_flights import (  # noqa: E402
     add_variant_option,
     add_window_options,
     judge,
+    shown,
     variants_of,
     window,
 )
@@ -156,7 +157,8 @@ def table(rows: list[dict]) -> str:
         axes = " | ".join(f"{row['axes'][a]:.3f}" for a in AXES)
         lines.append(f"| {row['window']}{' (held out)' if row['held_out'] else ''} | "
                      f"{row['cueing']} | **{row['total']:.4f}** | {axes} | "
-                     f"{row['correlation']['f_z']:.2f} | {100 * row['limited_fraction']:.2f} % "
+                     f"{shown(row['correlation']['f_z'], '.2f')} | "
+                     f"{100 * row['limited_fraction']:.2f} % "
                      f"| {row['fallback']} | {u['stroke']:.2f} | {u['speed']:.2f} | "
                      f"{u['force']:.2f} |")
     return "\n".join(lines)
@@ -189,9 +191,8 @@ def targets(rows: list[dict]) -> str:
                  if r["axes"][a] > d["axes"][a] + 1e-9]
         lines.append(f"  - no axis worse than the default classical's: "
                      f"{'met' if not worse else 'NOT met: ' + '; '.join(worse)}")
-        correlation = [r["correlation"]["f_z"] for r in mpc]
-        lines.append(f"  - perceived f_z correlation: {', '.join(f'{c:.2f}' for c in correlation)}"
-                     f" (target > 0.5)")
+        correlation = ", ".join(shown(r["correlation"]["f_z"], ".2f") for r in mpc)
+        lines.append(f"  - perceived f_z correlation: {correlation} (target > 0.5)")
         more = [r["window"] for r, c in zip(mpc, of("classical, default"), strict=True)
                 if r["limited_fraction"] > c["limited_fraction"] or not r["legs_within_limits"]]
         lines.append(f"  - no more safety-layer activity, legs within limits: "

@@ -182,8 +182,9 @@ def test_cue_score_json(tmp_path, hexamodel):
 
 
 def test_the_delay_of_an_axis_the_flight_does_not_move_is_null_and_n_a(tmp_path, hexamodel):
-    """A flight in the pitch plane: no sway, roll or yaw. Their delays are not defined (the
-    table said -1.00 s, the search's bound, for such an axis); the JSON stays strict JSON."""
+    """A flight in the pitch plane: no sway, roll or yaw. Their delays and correlations are
+    not defined (the table said -1.00 s, the search's bound, and a correlation of 0.000 for
+    such an axis); the JSON stays strict JSON."""
     import json
 
     t = np.arange(800) * 0.01
@@ -205,6 +206,10 @@ def test_the_delay_of_an_axis_the_flight_does_not_move_is_null_and_n_a(tmp_path,
             if line.split() and line.split()[0] in axes}
     assert {name for name, row in rows.items() if row[4] == "n/a"} == {"f_y", "p", "r"}
     assert float(rows["q"][4]) == pytest.approx(axes["q"]["delay_s"], abs=0.005)
+    assert {name for name, axis in axes.items() if axis["correlation"] is None} == {"f_y", "p",
+                                                                                   "r"}
+    assert {name for name, row in rows.items() if row[3] == "n/a"} == {"f_y", "p", "r"}
+    assert float(rows["q"][3]) == pytest.approx(axes["q"]["correlation"], abs=0.0005)
 
 
 def test_a_variant_flown_only_where_the_variants_fly_alike_is_noted(tmp_path, hexamodel):

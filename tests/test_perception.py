@@ -150,3 +150,24 @@ def test_the_delay_of_an_axis_the_pilot_cannot_feel_is_not_defined():
             else:
                 assert np.isnan(score.axes[axis].delay_s)
                 assert score.to_dict()["axes"][axis]["delay_s"] is None
+
+
+@pytest.mark.parametrize("level", [0.0, 0.1, -0.3])
+def test_the_correlation_of_an_axis_without_signal_is_not_defined(level):
+    """A constant on either side has no correlation with anything: NaN, not 0.0 (what an
+    exact zero's standard deviation gave) nor 2e-17 (what the round-off a constant of 0.1 or
+    -0.3 leaves, its mean subtracted, gave); the moving axes keep theirs."""
+    from hexamodel.cueing.perception import Perceived
+
+    dt, n = 0.01, 1000
+    t = np.arange(n) * dt
+    moving = np.sin(t)[:, None] * np.ones(3)
+    still = np.full((n, 3), level)
+    for aircraft, cue in ((Perceived(still, moving), Perceived(moving, moving)),
+                          (Perceived(moving, moving), Perceived(still, moving))):
+        score = score_cues(aircraft, cue, dt)
+        for axis in ("f_x", "f_y", "f_z"):
+            assert np.isnan(score.axes[axis].correlation)
+            assert score.to_dict()["axes"][axis]["correlation"] is None  # JSON's null
+        for axis in ("p", "q", "r"):
+            assert score.axes[axis].correlation == pytest.approx(1.0)

@@ -121,6 +121,25 @@ def test_the_perceived_signals_and_both_washouts_scores_are_the_cores(window, fl
         expected["tuned classical"].total, rel=1e-12)
 
 
+def test_the_score_table_says_n_a_for_what_is_not_defined():
+    """A flight in the pitch plane, cued by the core's washout: sway, roll and yaw move
+    neither aircraft nor cue, so their correlation and delay are not defined (the table
+    showed a correlation of +0.00 for them); pitch, felt and cued, has both."""
+    from hexamodel_gui.cue_plots import score_table
+
+    t = np.arange(800) * STEP
+    motion = AircraftMotion(t, np.column_stack([2 * np.sin(t), 0 * t, -G + np.sin(2 * t)]),
+                            np.column_stack([0 * t, 0.1 * np.sin(t), 0 * t]))
+    cueing = core_cueing(Platform.default(), motion)
+    score = expected_scores(motion, {"classical": cueing})["classical"]
+    table = score_table({"classical": score})
+    rows = {row[0]: dict(zip(AXES, row[2:8], strict=True)) for row in table.rows}
+    for measure in ("correlation", "delay [s]"):
+        assert {axis for axis, cell in rows[measure].items() if cell == "n/a"} == {"f_y", "p",
+                                                                                  "r"}
+    assert rows["correlation"]["q"] == f"{score.axes['q'].correlation:+.2f}"
+
+
 def test_a_platform_edit_says_the_tuned_set_is_for_another_platform(window, flight):
     flight(short_flight(0.5))
     cues = window.cues

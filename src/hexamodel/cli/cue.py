@@ -217,8 +217,11 @@ def cue(args: argparse.Namespace, platform, parameters, out: Path | None,
         print("axis   rms          correlation  delay [s]  false cue [s]")
         for axis_name, axis in score.axes.items():
             unit = "m/s2 " if axis_name.startswith("f") else "rad/s"
-            delay = "n/a" if math.isnan(axis.delay_s) else f"{axis.delay_s:.2f}"  # no signal
-            print(f"{axis_name:<5}  {axis.rms:9.4f} {unit}  {axis.correlation:10.3f}  "
+            # not defined (NaN): no signal, or for the delay nothing felt
+            correlation, delay = ("n/a" if math.isnan(value) else f"{value:.{digits}f}"
+                                  for value, digits in ((axis.correlation, 3),
+                                                        (axis.delay_s, 2)))
+            print(f"{axis_name:<5}  {axis.rms:9.4f} {unit}  {correlation:>10}  "
                   f"{delay:>9}  {axis.false_cue_s:13.2f}")
     if out is not None:
         write_results(legs, out, cueing=result, motion=motion)

@@ -31,7 +31,8 @@ state for the first sample.
   not read; replace them when checked.
 
 **Score** (:func:`score_cues`), per axis ``f_x, f_y, f_z, p, q, r`` of the perceived aircraft
-signal ``a`` and the perceived cue ``c``: ``rms`` of ``c - a``; Pearson ``correlation``;
+signal ``a`` and the perceived cue ``c``: ``rms`` of ``c - a``; Pearson ``correlation``
+(NaN, not defined, where ``a`` or ``c`` is no signal, as below);
 ``delay_s``, the lag of ``c`` behind ``a`` that maximises their cross-correlation (within
 ``max_delay``; NaN, not defined, where the pilot cannot feel ``a``: ``|a|`` never above the
 axis's threshold over the scored samples, e.g. the AH-1S lift-off's yaw rate, whose best
@@ -197,8 +198,8 @@ def perceive(specific_force: np.ndarray, angular_rate: np.ndarray, dt: float,
 @dataclass(frozen=True)
 class AxisScore:
     """How well one axis is cued (see the module docstring); units of the axis, seconds
-    (``delay_s`` NaN where the aircraft's signal stays within its threshold or either signal
-    is none)."""
+    (``correlation`` NaN where either signal is none; ``delay_s`` NaN there too and where the
+    aircraft's signal stays within its threshold)."""
 
     rms: float
     correlation: float
@@ -217,7 +218,7 @@ class CueScore:
 
     def to_dict(self) -> dict:
         """``{"total": float, "axes": {"f_x": {"rms": ..., ...}, ...}}`` (plain types; a
-        delay not defined, NaN, is ``None``: JSON's null)."""
+        correlation or delay not defined, NaN, is ``None``: JSON's null)."""
         return {"total": self.total, "axes": {
             name: {key: None if isinstance(value, float) and math.isnan(value) else value
                    for key, value in asdict(score).items()}
@@ -225,8 +226,19 @@ class CueScore:
 
 
 #: A signal whose range (max - min) is at most this fraction of its axis's threshold is no
-#: signal: its delay is not defined (NaN). Far below anything perceived, far above round-off.
+#: signal: its correlation and delay are not defined (NaN). Far below anything perceived,
+#: far above round-off.
 NO_SIGNAL = 1e-9
+
+
+def _correlation(a: np.ndarray, c: np.ndarray, threshold: float) -> float:
+    """Pearson's correlation of ``a`` and ``c``; NaN where either's range is at most
+    :data:`NO_SIGNAL` ``* threshold`` (no signal: a zero or round-off standard deviation)."""
+    floor = NO_SIGNAL * threshold
+    if a.size < 2 or np.ptp(a) <= floor or np.ptp(c) <= floor:
+        return math.nan
+    a0, c0 = a - a.mean(), c - c.mean()
+    return float(np.mean(a0 * c0) / (np.std(a) * np.std(c)))
 
 
 def _delay(a: np.ndarray, c: np.ndarray, dt: float, max_delay: float,
@@ -283,12 +295,9 @@ def score_cues(aircraft: Perceived, cue: Perceived, dt: float,
     for i, name in enumerate(AXES):
         ai, ci = a[:, i], c[:, i]
         rms = float(np.sqrt(np.mean((ci - ai) ** 2)))
-        sa, sc = np.std(ai), np.std(ci)
-        correlation = (float(np.mean((ai - ai.mean()) * (ci - ci.mean())) / (sa * sc))
-                       if sa > 0 and sc > 0 else 0.0)
         felt = np.abs(ci) > thresholds[i]
         false = felt & ((np.abs(ai) < thresholds[i]) | (np.sign(ci) != np.sign(ai)))
-        axes[name] = AxisScore(rms, correlation,
+        axes[name] = AxisScore(rms, _correlation(ai, ci, thresholds[i]),
                                _delay(ai, ci, dt, max_delay, thresholds[i]),
                                float(np.count_nonzero(false) * dt))
         normalised[name] = rms / max(float(np.sqrt(np.mean(ai**2))), thresholds[i])
