@@ -175,6 +175,13 @@ def test_resumed_run_ends_where_an_uninterrupted_one_does(tmp_path):
             design.check_resume(p, population, seed, tmp_path / "b")
     with pytest.raises(ValueError, match="resume: no checkpoint .*c.checkpoint.json"):
         design.check_resume(p, 6, 5, tmp_path / "c")
+    # other objectives: named, with the run's and the given (the checkpoint's array shape was
+    # named for another count, a hash for the same count)
+    for objectives in (("peak_force",), ("peak_force", "condition")):
+        with pytest.raises(CheckpointMismatch, match="objectives") as refused:
+            design.check_resume(problem(objectives), 6, 5, tmp_path / "b")
+        assert (refused.value.differs, refused.value.saved, refused.value.given) == (
+            "objectives", ("peak_force", "workspace_volume"), objectives)
 
 
 class _Payload:
@@ -357,6 +364,31 @@ def test_resume_through_the_command(dask_client, tmp_path, capsys):
     assert stdout == ""  # refused before the header 'design: 6 variables ...' (it came first)
     assert sorted((p.name, p.read_bytes()) for p in out.iterdir()) == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # no RUN.partial left
+
+
+def test_resume_with_other_objectives_names_the_option(dask_client, tmp_path, capsys):
+    """--resume with other --objectives: one line naming the option, the run's objectives
+    and the ones given (it named the checkpoint's array shape, or for as many objectives
+    'another problem, population or seed'), before any output; nothing in the run changed."""
+    from dask_support import scheduler_address
+
+    out = tmp_path / "run"
+    options = ["design", "--manoeuvres", "pedal_turn", "--sample-rate", "10", "--population",
+               "4", "--scheduler", scheduler_address(dask_client), "--seed", "2", "--out",
+               str(out), "--no-plot", "--objectives", "peak_force,condition"]
+    assert in_process(capsys, *options, "--generations", "1")[0] == 0
+    before = sorted((p.name, p.read_bytes()) for p in out.iterdir())
+    for given in ("peak_force", "peak_force,workspace_volume", "condition,peak_force"):
+        status, stdout, err = in_process(capsys, *options, "--generations", "2", "--resume",
+                                         "--objectives", given)
+        assert status == 2
+        assert err.strip().splitlines() == [
+            f"hexamodel design: error: --resume: {out} holds a run with --objectives "
+            f"peak_force,condition, not {given}: resume it with --objectives "
+            "peak_force,condition"]
+        assert stdout == ""
+        assert sorted((p.name, p.read_bytes()) for p in out.iterdir()) == before
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
 
 
 def test_import_hexamodel_stays_light():

@@ -68,15 +68,25 @@ class CheckpointMismatch(ValueError):
     path : pathlib.Path
         The checkpoint (a tuning's study, a design's checkpoint file).
     differs : str
-        What may differ, in the search's words (``"problem, seed or batch"``).
+        What may differ, in the search's words (``"problem, seed or batch"``), or the one
+        parameter known to differ (``"objectives"``) where ``saved`` and ``given`` say how.
+    saved, given : tuple or None
+        The checkpoint's value of that parameter and the one given (None where the checkpoint
+        records only a fingerprint).
     """
 
-    def __init__(self, path, differs: str):
+    def __init__(self, path, differs: str, saved: tuple | None = None,
+                 given: tuple | None = None):
         from pathlib import Path
 
         self.path = Path(path)
         self.differs = differs
-        super().__init__(f"resume: {self.path} is of another {differs}")
+        self.saved, self.given = saved, given
+        if saved is None:
+            super().__init__(f"resume: {self.path} is of another {differs}")
+        else:
+            super().__init__(f"resume: {self.path} is of a run with {differs} {saved}, not "
+                             f"{given}")
 
 
 class FmuStepError(RuntimeError):

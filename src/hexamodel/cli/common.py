@@ -440,14 +440,23 @@ def add_output_arguments(parser: argparse.ArgumentParser, resume: str | None = N
 
 
 @contextlib.contextmanager
-def resume_in_options_words(out: Path) -> Iterator[None]:
+def resume_in_options_words(out: Path, options: dict[str, str] | None = None
+                            ) -> Iterator[None]:
     """A search's refusal to resume a checkpoint of another run
     (:class:`~hexamodel.errors.CheckpointMismatch`: the library's parameter and its staging
     path) in the command's words:
-    ``--resume: DIR holds a run of another problem, ...``."""
+    ``--resume: DIR holds a run of another problem, ...``; where the refusal knows the
+    parameter that differs and ``options`` maps it to the command's option (``{"objectives":
+    "--objectives"}``), that option with the run's values and the ones given, comma-separated
+    as the option takes them."""
     try:
         yield
     except CheckpointMismatch as error:
+        option = (options or {}).get(error.differs)
+        if option is not None and error.saved is not None:
+            saved, given = (",".join(map(str, values)) for values in (error.saved, error.given))
+            raise ValueError(f"--resume: {out} holds a run with {option} {saved}, not {given}: "
+                             f"resume it with {option} {saved}") from None
         raise ValueError(f"--resume: {out} holds a run of another {error.differs}: resume it "
                          f"with the options it was run with") from None
 

@@ -11,6 +11,8 @@ from hexamodel.cli.common import add_config_argument, load_config
 from hexamodel.cli.progress import ProgressBar
 
 DEFAULT_OBJECTIVES = "peak_force,workspace_volume"
+#: The parameters a refused ``--resume`` can name (CheckpointMismatch.differs) as options.
+RESUME_OPTIONS = {"objectives": "--objectives"}
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -86,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
         problem = design.DesignProblem(platform, variables, objectives, motions)
     if args.resume:  # a checkpoint of another run is refused before the header
         saved = stage if (stage / design.CHECKPOINT).is_file() else args.out  # or finished
-        with common.resume_in_options_words(args.out):
+        with common.resume_in_options_words(args.out, RESUME_OPTIONS):
             design.check_resume(problem, args.population, args.seed, saved)
     print(f"design: {common.plural(len(variables), 'variable')} ({', '.join(problem.names)}), "
           f"objectives {', '.join(objectives)}, {common.plural(len(specs), 'manoeuvre')}, "
@@ -97,7 +99,7 @@ def run(args: argparse.Namespace) -> int:
     # before it, and a finished run resumed with nothing left to do starts none.
     evaluator = common.LazyEvaluator(args, lambda client: cluster.DaskEvaluator(client, problem))
     with outputs, evaluator, ProgressBar(f"design {args.population} x {args.generations}") as bar, \
-            common.resume_in_options_words(args.out):
+            common.resume_in_options_words(args.out, RESUME_OPTIONS):
         result = design.optimise(problem, evaluator, generations=args.generations,
                                  population=args.population, seed=args.seed,
                                  checkpoint=stage, resume=args.resume, progress=bar)

@@ -14,14 +14,15 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from hexamodel.analysis.design.problem import DesignEvaluation
+from hexamodel.errors import CheckpointMismatch
 
 if TYPE_CHECKING:
     from hexamodel.analysis.design.problem import DesignProblem
 
 
-#: The checkpoint's head (JSON: the run's fingerprint, generation sizes and the evaluations'
-#: array file, ``checkpoint-GGGG.npz``, with its SHA-256); plain data, no pickle, so resuming
-#: a folder someone else sent runs no code of theirs.
+#: The checkpoint's head (JSON: the run's fingerprint, its objectives' names, generation
+#: sizes and the evaluations' array file, ``checkpoint-GGGG.npz``, with its SHA-256); plain
+#: data, no pickle, so resuming a folder someone else sent runs no code of theirs.
 CHECKPOINT = "checkpoint.json"
 CHECKPOINT_FORMAT = "hexamodel design checkpoint 1"
 
@@ -31,9 +32,12 @@ def _sha256(path: Path) -> str:
 
 
 def write_checkpoint(path: Path, fingerprint: list[Any], sizes: Sequence[int],
-                      start: DesignEvaluation, archive: Sequence[DesignEvaluation]) -> None:
+                     start: DesignEvaluation, archive: Sequence[DesignEvaluation],
+                     objectives: Sequence[str]) -> None:
     """Write the evaluations (an ``.npz``) and then the head naming it (JSON), each by a
-    rename, so a run stopped at any moment leaves a whole pair; older array files go."""
+    rename, so a run stopped at any moment leaves a whole pair; older array files go.
+    ``objectives`` (the problem's names) are in the head, so that a resume with others is
+    refused naming them (the fingerprint, a hash, cannot say what differs)."""
     arrays_name = f"checkpoint-{len(sizes):04d}.npz"
     arrays = path.with_name(arrays_name)
     partial = path.with_name(f".{arrays_name}.tmp")
@@ -50,6 +54,7 @@ def write_checkpoint(path: Path, fingerprint: list[Any], sizes: Sequence[int],
                  start_constraints=start.constraints.astype(float))
     os.replace(partial, arrays)
     head = {"format": CHECKPOINT_FORMAT, "fingerprint": fingerprint,
+            "objectives": [str(name) for name in objectives],
             "generation_sizes": [int(size) for size in sizes], "arrays": arrays_name,
             "arrays_sha256": _sha256(arrays), "errors": [e.error for e in archive],
             "start": {"feasible": start.feasible, "error": start.error}}
@@ -65,7 +70,10 @@ def read_checkpoint(path: Path, problem: DesignProblem
                      ) -> tuple[list[Any], list[int], DesignEvaluation, list[DesignEvaluation]]:
     """The fingerprint, generation sizes, start and evaluations a checkpoint holds, read as
     data only (JSON, and an ``.npz`` loaded with ``allow_pickle=False``); ``ValueError``
-    naming the file and what is wrong for anything else."""
+    naming the file and what is wrong for anything else, and
+    :class:`~hexamodel.errors.CheckpointMismatch` (``differs`` ``"objectives"``, the saved
+    and the given names) for a run of other objectives than ``problem``'s, before its arrays
+    are read (a checkpoint written before the head named them: their shapes are checked)."""
     def refuse(file: Path, why: str) -> ValueError:
         return ValueError(f"resume: {file} is not a design checkpoint: {why}")
 
@@ -82,6 +90,12 @@ def read_checkpoint(path: Path, problem: DesignProblem
             raise refuse(path, f"{key!r} is missing or not a {kind.__name__}")
     if head["format"] != CHECKPOINT_FORMAT:
         raise refuse(path, f"format {head['format']!r}, expected {CHECKPOINT_FORMAT!r}")
+    if "objectives" in head:
+        saved = head["objectives"]
+        if not (isinstance(saved, list) and all(isinstance(name, str) for name in saved)):
+            raise refuse(path, "'objectives' must be a list of names")
+        if tuple(saved) != tuple(problem.objectives):
+            raise CheckpointMismatch(path, "objectives", tuple(saved), tuple(problem.objectives))
     sizes, errors, start_head = head["generation_sizes"], head["errors"], head["start"]
     if not all(type(size) is int and size > 0 for size in sizes):
         raise refuse(path, "'generation_sizes' must be positive integers")

@@ -39,9 +39,11 @@ def latin_hypercube(problem: DesignProblem, size: int, seed: int) -> np.ndarray:
 def check_resume(problem: DesignProblem, population: int, seed: int,
                  checkpoint: str | PathLike) -> None:
     """Refuse, before any evaluation, to resume the run saved in ``checkpoint`` (a directory)
-    with another problem, population or seed (:class:`~hexamodel.errors.CheckpointMismatch`),
-    or a checkpoint that is missing or does not parse (``ValueError`` naming the file), as
-    :func:`optimise` with ``resume`` would. Reads the checkpoint, evaluates nothing."""
+    with another problem, population or seed (:class:`~hexamodel.errors.CheckpointMismatch`;
+    for other objectives its ``differs`` is ``"objectives"``, with the saved and the given
+    names), or a checkpoint that is missing or does not parse (``ValueError`` naming the
+    file), as :func:`optimise` with ``resume`` would. Reads the checkpoint, evaluates
+    nothing."""
     _read_resumable(problem, [problem.fingerprint(), int(population), int(seed)],
                     Path(checkpoint) / CHECKPOINT)
 
@@ -150,7 +152,7 @@ def optimise(problem: DesignProblem, evaluator: Callable[..., list[DesignEvaluat
         sizes.append(len(evaluations))
         if path is not None:
             path.parent.mkdir(parents=True, exist_ok=True)
-            write_checkpoint(path, fingerprint, sizes, start, archive)
+            write_checkpoint(path, fingerprint, sizes, start, archive, problem.objectives)
     if progress is not None:
         progress(1.0)
     return DesignResult(problem, start, tuple(archive), pareto_front(problem, archive), len(sizes))
