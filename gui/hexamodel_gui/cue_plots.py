@@ -149,7 +149,7 @@ def score_table(scores: dict[str, CueScore], notes: list[str] | tuple[str, ...] 
                 value = (a.rms, a.correlation, a.delay_s, a.false_cue_s)[k]
                 if k == 0 and not axis.startswith("f_"):
                     value = np.degrees(value)
-                row.append("n/a" if np.isnan(value) else form.format(value))  # no signal
+                row.append("n/a" if np.isnan(value) else form.format(value))  # not defined
             row.append(f"{score.total:.3f}" if k == 0 else "")
             rows.append(row)
     verdict = "Perception score: " + ", ".join(f"{name} {score.total:.3f}"
@@ -250,7 +250,10 @@ class CuePanel(QWidget):
         self._scores.setToolTip("The core's perception score (hexamodel.cueing.perception."
                                 "score_cues) of each algorithm's cues against the aircraft's "
                                 "motion, both perceived: the classical washout with the "
-                                "platform's [washout], the tuned classical washout, the MPC")
+                                "platform's [washout], the tuned classical washout, the MPC."
+                                "\nn/a: not defined (a correlation or delay of an axis "
+                                "without signal; a delay where the aircraft's motion stays "
+                                "below the threshold, nothing felt to be late for)")
         controls = QHBoxLayout()
         controls.addWidget(QLabel("  Algorithm:"))
         controls.addWidget(self.algorithm)
