@@ -126,3 +126,48 @@ def test_the_delay_of_an_axis_without_signal_is_not_defined(level):
         assert score.axes[axis].delay_s == 0.0
     flat = score_cues(Perceived(moving, moving), Perceived(still, moving), dt)  # no cue
     assert all(np.isnan(flat.axes[axis].delay_s) for axis in ("f_x", "f_y", "f_z"))
+
+
+def test_the_delay_of_an_axis_the_pilot_cannot_feel_is_not_defined():
+    """A moving aircraft signal that never exceeds its threshold (as the AH-1S lift-off's yaw
+    rate, 0-8 s, whose delay the table showed as -1.00 s, the search's bound): nothing felt to
+    be late for, NaN; the same motion, the same cue 0.23 s late, a little above the
+    threshold: its delay is found."""
+    from hexamodel.cueing.perception import Perceived
+
+    thresholds = PerceptionParameters().thresholds
+    dt, n, shift = 0.01, 3000, 23
+    t = np.arange(n) * dt
+    shape = np.sin(0.7 * t) + 0.4 * np.sin(2.9 * t)             # peak below 1.4
+    for scale, defined in ((0.99 / np.max(np.abs(shape)), False),
+                           (1.01 / np.max(np.abs(shape)), True)):
+        a = scale * shape[:, None] * thresholds
+        c = np.vstack([np.repeat(a[:1], shift, axis=0), a[:-shift]])
+        score = score_cues(Perceived(a[:, :3], a[:, 3:]), Perceived(c[:, :3], c[:, 3:]), dt)
+        for axis in AXES:
+            if defined:
+                assert score.axes[axis].delay_s == pytest.approx(0.23)
+            else:
+                assert np.isnan(score.axes[axis].delay_s)
+                assert score.to_dict()["axes"][axis]["delay_s"] is None
+
+
+@pytest.mark.parametrize("level", [0.0, 0.1, -0.3])
+def test_the_correlation_of_an_axis_without_signal_is_not_defined(level):
+    """A constant on either side has no correlation with anything: NaN, not 0.0 (what an
+    exact zero's standard deviation gave) nor 2e-17 (what the round-off a constant of 0.1 or
+    -0.3 leaves, its mean subtracted, gave); the moving axes keep theirs."""
+    from hexamodel.cueing.perception import Perceived
+
+    dt, n = 0.01, 1000
+    t = np.arange(n) * dt
+    moving = np.sin(t)[:, None] * np.ones(3)
+    still = np.full((n, 3), level)
+    for aircraft, cue in ((Perceived(still, moving), Perceived(moving, moving)),
+                          (Perceived(moving, moving), Perceived(still, moving))):
+        score = score_cues(aircraft, cue, dt)
+        for axis in ("f_x", "f_y", "f_z"):
+            assert np.isnan(score.axes[axis].correlation)
+            assert score.to_dict()["axes"][axis]["correlation"] is None  # JSON's null
+        for axis in ("p", "q", "r"):
+            assert score.axes[axis].correlation == pytest.approx(1.0)
