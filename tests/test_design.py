@@ -163,16 +163,26 @@ def test_resumed_run_ends_where_an_uninterrupted_one_does(tmp_path):
     assert resumed.generations == whole.generations == 3
     np.testing.assert_array_equal([e.x for e in resumed.archive], [e.x for e in whole.archive])
     np.testing.assert_array_equal([e.x for e in resumed.pareto], [e.x for e in whole.pareto])
-    with pytest.raises(CheckpointMismatch, match="another problem, population or seed") \
-            as refused:
+    with pytest.raises(CheckpointMismatch, match="with seed") as refused:
         design.optimise(p, cluster.SerialEvaluator(p), generations=4, population=6, seed=6,
                         checkpoint=tmp_path / "b", resume=True)
-    assert refused.value.differs == "problem, population or seed"
-    # the same verdicts before any evaluation (the command's check ahead of its header)
+    assert (refused.value.differs, refused.value.saved, refused.value.given) == ("seed", (5,), (6,))
+    # the same verdicts before any evaluation (the command's check ahead of its header),
+    # naming the one that differs
     design.check_resume(p, 6, 5, tmp_path / "b")
-    for population, seed in ((6, 6), (8, 5)):
-        with pytest.raises(CheckpointMismatch):
+    for population, seed, differs, saved, given in ((6, 6, "seed", (5,), (6,)),
+                                                    (8, 5, "population", (6,), (8,)),
+                                                    (8, 6, "population", (6,), (8,))):
+        with pytest.raises(CheckpointMismatch) as refused:
             design.check_resume(p, population, seed, tmp_path / "b")
+        assert (refused.value.differs, refused.value.saved, refused.value.given) == (
+            differs, saved, given)
+    # another problem (here: other design variables) cannot say which of its parts differs
+    other = problem(variables=design.default_variables(Platform.default())[:-1])
+    with pytest.raises(CheckpointMismatch, match="another problem, population or seed") \
+            as refused:
+        design.check_resume(other, 6, 5, tmp_path / "b")
+    assert refused.value.saved is None
     with pytest.raises(ValueError, match="resume: no checkpoint .*c.checkpoint.json"):
         design.check_resume(p, 6, 5, tmp_path / "c")
     # other objectives: named, with the run's and the given (the checkpoint's array shape was
@@ -355,15 +365,25 @@ def test_resume_through_the_command(dask_client, tmp_path, capsys):
     assert status == 0, err
     assert "over 2 generations" in stdout
     before = sorted((p.name, p.read_bytes()) for p in out.iterdir())
-    status, stdout, err = in_process(capsys, *options, "--generations", "2", "--resume",
-                                     "--seed", "9")
+    for option, given, saved in (("--seed", "9", "2"), ("--population", "6", "4")):
+        status, stdout, err = in_process(capsys, *options, "--generations", "2", "--resume",
+                                         option, given)
+        assert status == 2
+        assert err.strip().splitlines() == [  # one line naming the option and both values
+            f"hexamodel design: error: --resume: {out} holds a run with {option} {saved}, not "
+            f"{given}: resume it with {option} {saved}"]
+        assert stdout == ""  # refused before the header 'design: 6 variables ...'
+        assert sorted((p.name, p.read_bytes()) for p in out.iterdir()) == before
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # no RUN.partial left
+    # another problem (one more manoeuvre) cannot say which part differs
+    status, stdout, err = in_process(capsys, *options[:2], "pedal_turn,hover_sequence",
+                                     *options[3:], "--generations", "2", "--resume")
     assert status == 2
-    assert err.strip().splitlines() == [  # one line (it said 'resume: RUN.partial/')
+    assert err.strip().splitlines() == [
         f"hexamodel design: error: --resume: {out} holds a run of another problem, population "
         "or seed: resume it with the options it was run with"]
-    assert stdout == ""  # refused before the header 'design: 6 variables ...' (it came first)
+    assert stdout == ""
     assert sorted((p.name, p.read_bytes()) for p in out.iterdir()) == before
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # no RUN.partial left
 
 
 def test_resume_with_other_objectives_names_the_option(dask_client, tmp_path, capsys):

@@ -69,7 +69,8 @@ class CheckpointMismatch(ValueError):
         The checkpoint (a tuning's study, a design's checkpoint file).
     differs : str
         What may differ, in the search's words (``"problem, seed or batch"``), or the one
-        parameter known to differ (``"objectives"``) where ``saved`` and ``given`` say how.
+        parameter known to differ (``"objectives"``, ``"population"``, ``"seed"``) where
+        ``saved`` and ``given`` say how.
     saved, given : tuple or None
         The checkpoint's value of that parameter and the one given (None where the checkpoint
         records only a fingerprint).

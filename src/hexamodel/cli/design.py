@@ -12,7 +12,8 @@ from hexamodel.cli.progress import ProgressBar
 
 DEFAULT_OBJECTIVES = "peak_force,workspace_volume"
 #: The parameters a refused ``--resume`` can name (CheckpointMismatch.differs) as options.
-RESUME_OPTIONS = {"objectives": "--objectives"}
+RESUME_OPTIONS = {"objectives": "--objectives", "population": "--population",
+                  "seed": "--seed"}
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:

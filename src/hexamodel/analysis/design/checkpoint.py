@@ -66,14 +66,30 @@ def write_checkpoint(path: Path, fingerprint: list[Any], sizes: Sequence[int],
             old.unlink()
 
 
-def read_checkpoint(path: Path, problem: DesignProblem
-                     ) -> tuple[list[Any], list[int], DesignEvaluation, list[DesignEvaluation]]:
+def _check_run(path: Path, saved: list[Any], given: list[Any]) -> None:
+    """Refuse a checkpoint whose run fingerprint ``[problem, population, seed]`` is not the
+    one given (:class:`~hexamodel.errors.CheckpointMismatch`): for the same problem naming
+    the population or seed that differs, with both values; else "problem, population or
+    seed" (a problem's fingerprint is a hash, which cannot say what differs)."""
+    if saved == given:
+        return
+    if len(saved) == len(given) == 3 and saved[0] == given[0]:
+        for name, old, new in zip(("population", "seed"), saved[1:], given[1:], strict=True):
+            if old != new:
+                raise CheckpointMismatch(path, name, (old,), (new,))
+    raise CheckpointMismatch(path, "problem, population or seed")
+
+
+def read_checkpoint(path: Path, problem: DesignProblem, fingerprint: list[Any] | None = None
+                    ) -> tuple[list[Any], list[int], DesignEvaluation, list[DesignEvaluation]]:
     """The fingerprint, generation sizes, start and evaluations a checkpoint holds, read as
     data only (JSON, and an ``.npz`` loaded with ``allow_pickle=False``); ``ValueError``
     naming the file and what is wrong for anything else, and
-    :class:`~hexamodel.errors.CheckpointMismatch` (``differs`` ``"objectives"``, the saved
-    and the given names) for a run of other objectives than ``problem``'s, before its arrays
-    are read (a checkpoint written before the head named them: their shapes are checked)."""
+    :class:`~hexamodel.errors.CheckpointMismatch`, before its arrays are read, for a run of
+    other objectives than ``problem``'s (``differs`` ``"objectives"``, the saved and the given
+    names; a checkpoint written before the head named them: their shapes are checked) or,
+    with ``fingerprint`` (``[problem, population, seed]``), of another run
+    (:func:`_check_run`)."""
     def refuse(file: Path, why: str) -> ValueError:
         return ValueError(f"resume: {file} is not a design checkpoint: {why}")
 
@@ -96,6 +112,8 @@ def read_checkpoint(path: Path, problem: DesignProblem
             raise refuse(path, "'objectives' must be a list of names")
         if tuple(saved) != tuple(problem.objectives):
             raise CheckpointMismatch(path, "objectives", tuple(saved), tuple(problem.objectives))
+    if fingerprint is not None:
+        _check_run(path, head["fingerprint"], fingerprint)
     sizes, errors, start_head = head["generation_sizes"], head["errors"], head["start"]
     if not all(type(size) is int and size > 0 for size in sizes):
         raise refuse(path, "'generation_sizes' must be positive integers")

@@ -13,7 +13,6 @@ import numpy as np
 from hexamodel.analysis.design.checkpoint import CHECKPOINT, read_checkpoint, write_checkpoint
 from hexamodel.analysis.design.problem import DesignEvaluation, DesignProblem
 from hexamodel.analysis.design.results import DesignResult, pareto_front
-from hexamodel.errors import CheckpointMismatch
 
 Progress = Callable[[float], None]
 
@@ -40,8 +39,9 @@ def check_resume(problem: DesignProblem, population: int, seed: int,
                  checkpoint: str | PathLike) -> None:
     """Refuse, before any evaluation, to resume the run saved in ``checkpoint`` (a directory)
     with another problem, population or seed (:class:`~hexamodel.errors.CheckpointMismatch`;
-    for other objectives its ``differs`` is ``"objectives"``, with the saved and the given
-    names), or a checkpoint that is missing or does not parse (``ValueError`` naming the
+    for other objectives, another population or another seed of the same problem its
+    ``differs`` is ``"objectives"``, ``"population"`` or ``"seed"``, with the saved and the
+    given values), or a checkpoint that is missing or does not parse (``ValueError`` naming the
     file), as :func:`optimise` with ``resume`` would. Reads the checkpoint, evaluates
     nothing."""
     _read_resumable(problem, [problem.fingerprint(), int(population), int(seed)],
@@ -53,9 +53,7 @@ def _read_resumable(problem: DesignProblem, fingerprint: list[Any], path: Path |
     ``fingerprint``'s."""
     if path is None or not path.is_file():
         raise ValueError(f"resume: no checkpoint {path} to resume from")
-    saved, *rest = read_checkpoint(path, problem)
-    if saved != fingerprint:
-        raise CheckpointMismatch(path, "problem, population or seed")
+    _, *rest = read_checkpoint(path, problem, fingerprint)
     return rest
 
 
