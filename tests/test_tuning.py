@@ -190,12 +190,17 @@ def test_a_resumed_run_ends_where_the_uninterrupted_one_does(flights, client, tm
         assert a.objective == b.objective
     np.testing.assert_array_equal(whole.best.x, resumed.best.x)
 
-    with pytest.raises(CheckpointMismatch, match="another problem") as refused:
-        tuning.optimise(problem, cluster.SerialEvaluator(problem),
-                        tuning.SearchOptions(trials=10, seed=8, batch=4, startup=4),
-                        storage=tmp_path / "cut", resume=True)
-    assert refused.value.path.parent == tmp_path / "cut"
-    assert refused.value.differs == "problem, seed or batch"
+    # another seed or batch of the same problem: named, with both values
+    for other, differs, saved, given in ((dict(seed=8), "seed", 7, 8),
+                                         (dict(batch=2), "batch", 4, 2)):
+        with pytest.raises(CheckpointMismatch, match=f"with {differs}") as refused:
+            tuning.optimise(problem, cluster.SerialEvaluator(problem),
+                            tuning.SearchOptions(**dict(dict(trials=10, seed=7, batch=4,
+                                                             startup=4), **other)),
+                            storage=tmp_path / "cut", resume=True)
+        assert refused.value.path.parent == tmp_path / "cut"
+        assert (refused.value.differs, refused.value.saved, refused.value.given) == (
+            differs, (saved,), (given,))
     # A finished study resumed: nothing evaluated, and the progress says it is all done.
     calls = []
     again = tuning.optimise(problem, cluster.SerialEvaluator(problem), options,
@@ -205,8 +210,11 @@ def test_a_resumed_run_ends_where_the_uninterrupted_one_does(flights, client, tm
     assert len(again.history) == 10
     # The same check alone, before any evaluation: the study of these options, or refused.
     assert tuning.check_resume(problem, options, tmp_path / "cut").user_attrs["fingerprint"]
-    with pytest.raises(CheckpointMismatch, match="another problem"):
+    with pytest.raises(CheckpointMismatch, match=r"with batch \(4,\), not \(3,\)"):
         tuning.check_resume(problem, dataclasses.replace(options, batch=3), tmp_path / "cut")
+    with pytest.raises(CheckpointMismatch, match="another problem") as refused:  # one flight
+        tuning.check_resume(problem_for(short[:1]), options, tmp_path / "cut")
+    assert refused.value.saved is None
     with pytest.raises(ValueError, match="no study"):
         tuning.check_resume(problem, options, tmp_path / "none")
 
@@ -231,16 +239,23 @@ def test_the_command_line(flights, client, tmp_path, capsys):
     assert (out / "study.db").is_file()
     WashoutParameters.from_file(out / "tuned.toml")
 
-    # resumed with another seed: refused in the options' words, the run left as it was
-    assert main(["tune", "--motion", str(csv), "--trials", "4", "--batch", "3", "--scheduler",
-                 scheduler_address(client), "--seed", "3", "--axis-weight", "r=2", "--out",
-                 str(out), "--no-plot", "--resume"]) == 2
-    refused = capsys.readouterr()
-    assert refused.err.strip().splitlines()[-1] == (
-        f"hexamodel tune: error: --resume: {out} holds a run of another problem, seed or "
-        "batch: resume it with the options it was run with")
-    assert refused.out == ""  # before the run's header and the start's evaluation
-    assert json.loads((out / "comparison.json").read_text())["trials"] == 3
+    # resumed with another seed or batch: refused naming the option and both values; with
+    # another problem (another axis weight) in the options' words; the run left as it was
+    for changed, last in (
+            (["--seed", "3", "--batch", "3", "--axis-weight", "r=2"],
+             f"--resume: {out} holds a run with --seed 2, not 3: resume it with --seed 2"),
+            (["--seed", "2", "--batch", "2", "--axis-weight", "r=2"],
+             f"--resume: {out} holds a run with --batch 3, not 2: resume it with --batch 3"),
+            (["--seed", "2", "--batch", "3", "--axis-weight", "r=3"],
+             f"--resume: {out} holds a run of another problem, seed or batch: resume it with "
+             "the options it was run with")):
+        assert main(["tune", "--motion", str(csv), "--trials", "4", "--scheduler",
+                     scheduler_address(client), *changed, "--out", str(out), "--no-plot",
+                     "--resume"]) == 2
+        refused = capsys.readouterr()
+        assert refused.err.strip().splitlines()[-1] == f"hexamodel tune: error: {last}"
+        assert refused.out == ""  # before the run's header and the start's evaluation
+        assert json.loads((out / "comparison.json").read_text())["trials"] == 3
 
     assert main(["tune", "--out", str(out)]) == 2
     assert "give at least one training flight" in capsys.readouterr().err

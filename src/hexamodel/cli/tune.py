@@ -29,6 +29,8 @@ def _pairs(items: list[str] | None, option: str) -> dict[str, float]:
 
 #: The JSBSim flights' window, as the options' defaults (--run-in's: tuning.RUN_IN, later).
 WINDOW = {"start": 0.0, "duration": 60.0, "step": 0.01, "run_in": None}
+#: The search options a refused ``--resume`` can name (CheckpointMismatch.differs).
+RESUME_OPTIONS = {"seed": "--seed", "batch": "--batch"}
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -229,7 +231,7 @@ def run(args: argparse.Namespace) -> int:
                                        axis_weights=axis_weights, max_limited=args.max_limited,
                                        algorithm=args.algorithm, mpc=mpc)
         if args.resume:  # a study of another run is refused before the start's evaluation
-            with common.resume_in_options_words(args.out):
+            with common.resume_in_options_words(args.out, RESUME_OPTIONS):
                 tuning.check_resume(problem, options, stage)
         where = common.cluster_description(args)
         print(f"tune: {common.plural(len(variables), 'parameter')} "
@@ -250,7 +252,7 @@ def run(args: argparse.Namespace) -> int:
                 known = f"best {best:.4f}" if math.isfinite(best) else "none feasible yet"
                 bar(done / total if total else 1.0, f"{done}/{total} sets, {known}")
 
-            with common.resume_in_options_words(args.out):
+            with common.resume_in_options_words(args.out, RESUME_OPTIONS):
                 result = tuning.optimise(problem, evaluator, options, storage=stage,
                                          resume=args.resume, progress=progress)
         validation = tuning.held_out(result, held) if held else None

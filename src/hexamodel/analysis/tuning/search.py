@@ -59,15 +59,22 @@ def _record(trial: Any, evaluation: TuningEvaluation, named: bool) -> None:
     trial.set_user_attr("evaluation", evaluation.to_dict())
 
 
+#: The search options a run is resumed with as it was run (all but ``trials``: a run may be
+#: resumed to more trials), in the order its fingerprint holds them.
+RUN_OPTIONS = tuple(field.name for field in dataclasses.fields(SearchOptions))[1:]
+
+
 def _fingerprint(problem: TuningProblem, options: SearchOptions) -> list[Any]:
-    return [problem.fingerprint(), dataclasses.astuple(options)[1:]]
+    return [problem.fingerprint(), [getattr(options, name) for name in RUN_OPTIONS]]
 
 
 def check_resume(problem: TuningProblem, options: SearchOptions,
                  storage: str | PathLike) -> Any:
     """The optuna study in ``storage`` (``DIR/study.db``) if it is a run of ``problem`` with
     ``options`` (all but ``trials``), so that :func:`optimise` can resume it; else a
-    :class:`~hexamodel.errors.CheckpointMismatch` (or a ``ValueError`` without a study).
+    :class:`~hexamodel.errors.CheckpointMismatch` (for the same problem with another seed,
+    batch or startup its ``differs`` names that option, with the saved and the given value)
+    or a ``ValueError`` without a study.
     Reads the problem's flights, evaluates nothing."""
     import optuna
 
@@ -77,7 +84,14 @@ def check_resume(problem: TuningProblem, options: SearchOptions,
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = optuna.load_study(study_name=STUDY, storage=f"sqlite:///{path.resolve()}")
     expected = json.loads(json.dumps(_fingerprint(problem, options)))
-    if study.user_attrs.get("fingerprint") != expected:
+    saved = study.user_attrs.get("fingerprint")
+    if saved != expected:
+        if (isinstance(saved, list) and len(saved) == 2 and saved[0] == expected[0]
+                and isinstance(saved[1], list) and len(saved[1]) == len(expected[1])):
+            # the same problem: name the search option that differs, with both values
+            for name, old, new in zip(RUN_OPTIONS, saved[1], expected[1], strict=True):
+                if old != new:
+                    raise CheckpointMismatch(path, name, (old,), (new,))
         raise CheckpointMismatch(path, "problem, seed or batch")
     return study
 
