@@ -89,6 +89,16 @@ class CheckpointMismatch(ValueError):
             super().__init__(f"resume: {self.path} is of a run with {differs} {saved}, not "
                              f"{given}")
 
+    @classmethod
+    def of_options(cls, path, names, saved, given, otherwise: str) -> CheckpointMismatch:
+        """The refusal of a run of the same problem with other options: the first of
+        ``names`` whose ``saved`` and ``given`` values differ, with both (``otherwise`` as
+        ``differs`` where they are all the same)."""
+        for name, old, new in zip(names, saved, given, strict=True):
+            if old != new:
+                return cls(path, name, (old,), (new,))
+        return cls(path, otherwise)
+
 
 class FmuStepError(RuntimeError):
     """An FMU refused a communication step (``doStep`` returned discard, error or fatal).

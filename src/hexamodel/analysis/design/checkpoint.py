@@ -74,9 +74,8 @@ def _check_run(path: Path, saved: list[Any], given: list[Any]) -> None:
     if saved == given:
         return
     if len(saved) == len(given) == 3 and saved[0] == given[0]:
-        for name, old, new in zip(("population", "seed"), saved[1:], given[1:], strict=True):
-            if old != new:
-                raise CheckpointMismatch(path, name, (old,), (new,))
+        raise CheckpointMismatch.of_options(path, ("population", "seed"), saved[1:], given[1:],
+                                            "problem, population or seed")
     raise CheckpointMismatch(path, "problem, population or seed")
 
 

@@ -89,9 +89,8 @@ def check_resume(problem: TuningProblem, options: SearchOptions,
         if (isinstance(saved, list) and len(saved) == 2 and saved[0] == expected[0]
                 and isinstance(saved[1], list) and len(saved[1]) == len(expected[1])):
             # the same problem: name the search option that differs, with both values
-            for name, old, new in zip(RUN_OPTIONS, saved[1], expected[1], strict=True):
-                if old != new:
-                    raise CheckpointMismatch(path, name, (old,), (new,))
+            raise CheckpointMismatch.of_options(path, RUN_OPTIONS, saved[1], expected[1],
+                                                "problem, seed or batch")
         raise CheckpointMismatch(path, "problem, seed or batch")
     return study
 
