@@ -134,3 +134,38 @@ def test_the_pareto_figures_key_covers_no_panel(count):
     assert not box.overlaps(figure._suptitle.get_window_extent(renderer))
     inside = figure.bbox
     assert inside.x0 <= box.x0 and box.x1 <= inside.x1 and inside.y0 <= box.y0
+
+
+def test_the_cueing_figures_keys_cover_no_panel_and_no_title():
+    # A sine surge peaks where the keys used to sit (each panel's upper right, inside it):
+    # the flight model's f_x and the cue's pitch rate ran under them.
+    from hexamodel import MotionCueing
+    from hexamodel.cueing.perception import perceive
+    from hexamodel.plotting.cueing import cueing_figure
+
+    platform = Platform.default()
+    t = np.arange(2000) * 0.01
+    force = np.column_stack([np.sin(0.5 * t), 0 * t, -platform.gravity + 0 * t])
+    rate = np.zeros_like(force)
+    result = MotionCueing(platform, dt=0.01).run(force, rate)
+    pose = platform.neutral_pose + result.pose  # the command is relative to neutral
+    legs = platform.inverse_dynamics(pose, np.zeros_like(pose), np.zeros_like(pose))
+    lengths = platform.inverse_kinematics(pose)
+    limited = t > 15.0  # a stretch with the safety layer's band and its key
+    perceived = tuple(perceive(f, w, 0.01, platform.gravity) for f, w in (
+        (force, rate), (result.cue_specific_force, result.cue_angular_rate)))
+    figure = cueing_figure(t, force, rate, result.cue_specific_force, result.cue_angular_rate,
+                           legs, lengths, limited, platform, "sine surge", perceived)
+    figure.draw_without_rendering()
+    renderer = figure._get_renderer()
+    panels = figure.axes
+    keys = [axis.get_legend() for axis in panels]
+    assert all(key is not None for key in keys)  # six panels, six keys
+    assert _legend_texts(keys[3]) == ["safety layer acting"]
+    assert figure.get_suptitle() == "sine surge"
+    title = figure._suptitle.get_window_extent(renderer)
+    for key in keys:
+        box = key.get_window_extent(renderer)
+        assert not box.overlaps(title), _legend_texts(key)
+        for axis in panels:
+            assert not box.overlaps(axis.get_window_extent(renderer)), _legend_texts(key)

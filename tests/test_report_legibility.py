@@ -164,4 +164,4 @@ def test_the_cue_plot_names_the_six_legs_outside_their_panel(tmp_path, monkeypat
     box = legend.get_window_extent(renderer)
     for axis in figure.axes:
         assert not box.overlaps(axis.get_window_extent(renderer))
-    assert figure.axes[0].get_title() == "gentle"  # the flight's name
+    assert figure.get_suptitle() == "gentle"  # the flight's name

@@ -26,8 +26,9 @@ def plot_cueing(path, time, aircraft_force, aircraft_rate, cue_force, cue_rate, 
 def cueing_figure(time, aircraft_force, aircraft_rate, cue_force, cue_rate, leg_force,
                   leg_length, limited, platform, title="", perceived=None):
     """A matplotlib Figure: specific force and body rates (flight model vs cue), leg forces
-    (a key naming the legs above them) and lengths against their limits, and where the
-    safety layer acted.
+    and lengths against their limits, and where the safety layer acted. Each panel's key
+    sits in a row just above it, outside every panel's data (it covers no curve); the title
+    (``title``) above them all.
 
     Parameters
     ----------
@@ -49,7 +50,7 @@ def cueing_figure(time, aircraft_force, aircraft_rate, cue_force, cue_rate, leg_
     actuator = platform.actuator
     colours = ("tab:blue", "tab:orange", "tab:green")
     rows = 4 if perceived is None else 6
-    figure = new_figure(figsize=(11, 12 if perceived is None else 17))
+    figure = new_figure(figsize=(11, 12 if perceived is None else 17), layout="constrained")
     axes = figure.subplots(rows, 1, sharex=True)
     rest = np.array([0.0, 0.0, -platform.gravity])
     for i, axis in enumerate("xyz"):
@@ -87,7 +88,7 @@ def cueing_figure(time, aircraft_force, aircraft_rate, cue_force, cue_rate, leg_
     if limited.any():
         axes[3].fill_between(time, actuator.min_length, actuator.max_length, where=limited,
                              color="red", alpha=0.15, label="safety layer acting")
-        axes[3].legend(loc="upper right", fontsize=8)
+        _key_above(axes[3])
     axes[3].set_ylabel("leg length [m]\n(stroke dotted)")
     if perceived is not None:
         flight, cue = perceived
@@ -103,18 +104,19 @@ def cueing_figure(time, aircraft_force, aircraft_rate, cue_force, cue_rate, leg_
                          label=f"cue {axis}")
         axes[4].set_ylabel("perceived specific force\n(otoliths) [m/s²]")
         axes[5].set_ylabel("perceived rate\n(canals) [°/s]")
-        axes[4].legend(ncol=3, fontsize=8, loc="upper right")
-        axes[5].legend(ncol=3, fontsize=8, loc="upper right")
     axes[-1].set_xlabel("time [s]")
-    for ax in axes[:2]:
-        ax.legend(ncol=3, fontsize=8, loc="upper right")
     for ax in axes:
         ax.grid(alpha=0.3)
+        if ax is not axes[3]:
+            _key_above(ax)
     if title:
-        axes[0].set_title(title)
-    # the legs' key in a row just above their panel, outside it (it covers no curve); the
-    # lengths below share the colours
-    axes[2].legend(ncol=7, fontsize=8, loc="lower center", bbox_to_anchor=(0.5, 1.0),
-                   frameon=False, borderaxespad=0.2)
-    figure.tight_layout()
+        figure.suptitle(title)
     return figure
+
+
+def _key_above(axis) -> None:
+    """The panel's key in one row just above it, outside its data area (the legs' key also
+    serves the lengths below, which share the colours)."""
+    handles, labels = axis.get_legend_handles_labels()
+    axis.legend(handles, labels, ncol=len(labels), fontsize=8, loc="lower center",
+                bbox_to_anchor=(0.5, 1.0), frameon=False, borderaxespad=0.2)
