@@ -10,6 +10,7 @@ import dataclasses
 import json
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -238,6 +239,12 @@ def test_the_command_line(flights, client, tmp_path, capsys):
     assert data["trials"] == 3 and data["axis_weights"]["r"] == 2.0
     assert (out / "study.db").is_file()
     WashoutParameters.from_file(out / "tuned.toml")
+    # every path the command names is there: no flights/ line for aircraft-motion files
+    # (nothing is flown, no folder is written; it named one that did not exist)
+    named = dict(line.split(": ", 1) for line in text.splitlines()
+                 if line.split(": ", 1)[-1].startswith(str(out)))
+    assert {"tuned", "json", "text", "csv", "study"} <= set(named) and "flights" not in named
+    assert all(Path(path).exists() for path in named.values()), named
 
     # resumed with another seed or batch: refused naming the option and both values; with
     # another problem (another axis weight) in the options' words; the run left as it was

@@ -45,7 +45,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "leg inside its stroke, speed and force limits. optuna's TPE, seeded; each parameter "
         "set is evaluated on a local Dask cluster (--workers) or a running scheduler "
         "(--scheduler). Writes DIR/tuned.toml, DIR/comparison.json, .txt and .csv, "
-        "DIR/convergence.png, DIR/flights/*.csv (the flights, flown once) and DIR/study.db "
+        "DIR/convergence.png, DIR/flights/*.csv (the JSBSim flights, flown once) and DIR/study.db "
         "(every trial; --resume continues it). Needs the 'tune' extra.",
     )
     add_config_argument(parser)
@@ -257,8 +257,11 @@ def run(args: argparse.Namespace) -> int:
                                          resume=args.resume, progress=progress)
         validation = tuning.held_out(result, held) if held else None
         paths = result.save(stage, validation, plot=not args.no_plot)
+        if cache.is_dir():  # JSBSim flights flown (aircraft-motion files are only read)
+            paths["flights"] = cache
+        paths["study"] = stage / tuning.STUDY_FILE
     print(result.to_text(validation))
-    for kind, path in {**paths, "flights": cache, "study": stage / tuning.STUDY_FILE}.items():
+    for kind, path in paths.items():
         print(f"{kind}: {args.out / path.relative_to(stage)}")
     return 0
 
