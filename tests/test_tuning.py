@@ -485,6 +485,12 @@ def test_the_mpc_variables_are_named_after_its_parameters(tmp_path):
     path.write_text(mpc_toml(changed))
     expected = dataclasses.replace(changed, budget=MpcParameters().budget)
     assert tuning.read_mpc_parameters(path) == expected
+    # How the MPC runs is the reader's: the tuning's uncompiled set, read by cue or the OMCT
+    # over their compiled base, runs compiled (it carried compiled = false, which doubled
+    # cue's CPU a sample against the real-time budget).
+    assert not changed.compiled and "compiled" not in path.read_text()
+    assert tuning.read_mpc_parameters(path, MpcParameters(compiled=True)) == \
+        dataclasses.replace(expected, compiled=True)
 
 
 def test_an_mpc_that_always_falls_back_is_the_classical_washout_and_limited():

@@ -137,12 +137,18 @@ def read_mpc_parameters(path: str | PathLike, base: MpcParameters | None = None
         raise ValueError(f"{path}: {error}") from None
 
 
+#: ``MpcParameters`` fields that say how the MPC runs, not what it does: left out of a
+#: tuning's ``mpc.toml``, so that the reader's own choice holds (``cue`` and ``omct`` run it
+#: compiled; the tuning's evaluations do not compile, each set being a new problem).
+MPC_HOW = ("compiled",)
+
+
 def mpc_toml(mpc: MpcParameters) -> str:
     """``mpc`` as an ``[mpc]`` TOML table (:func:`read_mpc_parameters` reads it back); a
     field that is ``None`` (no budget: deterministic) is left out, so it reads back as the
-    default."""
+    default, and so are :data:`MPC_HOW`'s, which keep the reader's ``base``."""
     values = {f"mpc.{item.name}": getattr(mpc, item.name) for item in dataclasses.fields(mpc)
-              if getattr(mpc, item.name) is not None}
+              if getattr(mpc, item.name) is not None and item.name not in MPC_HOW}
     return ("# hexamodel MPC cueing parameters (hexamodel.cueing.mpc.MpcParameters)\n"
             + files.dumps(values))
 
