@@ -102,3 +102,30 @@ def test_every_dotted_name_in_the_text_exists(page):
     missing = sorted({name for name in DOTTED.findall(page.read_text(encoding="utf-8"))
                       if not resolves(name)})
     assert not missing, f"{page.relative_to(ROOT)} names what does not exist: {missing}"
+
+
+#: The pages that show a command's whole synopsis (a fenced block of ``hexamodel NAME [...``).
+SYNOPSES = {"omct": "omct.md", "gui": "gui.md"}
+
+
+@pytest.mark.parametrize("command", sorted(SYNOPSES))
+def test_a_commands_synopsis_names_every_option_and_choice(command):
+    # omct's left out --mpc and gui's --mpc and --prediction extrapolate, which both take
+    import argparse
+
+    from hexamodel.cli import build_parser
+
+    (sub,) = [a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction)]
+    actions = [a for a in sub.choices[command]._actions if a.option_strings != ["-h", "--help"]]
+    text = (ROOT / "docs" / SYNOPSES[command]).read_text(encoding="utf-8")
+    blocks = [m.group(0) for m in FENCED.finditer(text)
+              if re.search(rf"^hexamodel {command} \[", m.group(0), re.MULTILINE)]
+    assert blocks, f"no synopsis of {command} in {SYNOPSES[command]}"
+    synopsis = " ".join(" ".join(blocks).split())
+    shown = set(re.findall(r"--[a-z][a-z-]*", synopsis))
+    assert shown == {a.option_strings[-1] for a in actions}
+    for action in actions:
+        if action.choices:
+            option = action.option_strings[-1]
+            (listed,) = re.findall(rf"{option} ([a-z|]+)", synopsis)
+            assert listed.split("|") == list(action.choices), option
