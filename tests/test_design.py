@@ -375,13 +375,15 @@ def test_resume_through_the_command(dask_client, tmp_path, capsys):
         assert stdout == ""  # refused before the header 'design: 6 variables ...'
         assert sorted((p.name, p.read_bytes()) for p in out.iterdir()) == before
         assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # no RUN.partial left
-    # another problem (one more manoeuvre) cannot say which part differs
+    # another problem (one more manoeuvre) cannot say which part differs, only which
+    # options make the problem (it said "another problem, population or seed" alone)
     status, stdout, err = in_process(capsys, *options[:2], "pedal_turn,hover_sequence",
                                      *options[3:], "--generations", "2", "--resume")
     assert status == 2
     assert err.strip().splitlines() == [
-        f"hexamodel design: error: --resume: {out} holds a run of another problem, population "
-        "or seed: resume it with the options it was run with"]
+        f"hexamodel design: error: --resume: {out} holds a run of another problem (--config, "
+        "--variables, --manoeuvres or --sample-rate), population or seed: resume it with the "
+        "options it was run with"]
     assert stdout == ""
     assert sorted((p.name, p.read_bytes()) for p in out.iterdir()) == before
 

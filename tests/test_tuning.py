@@ -254,8 +254,10 @@ def test_the_command_line(flights, client, tmp_path, capsys):
             (["--seed", "2", "--batch", "2", "--axis-weight", "r=2"],
              f"--resume: {out} holds a run with --batch 3, not 2: resume it with --batch 3"),
             (["--seed", "2", "--batch", "3", "--axis-weight", "r=3"],
-             f"--resume: {out} holds a run of another problem, seed or batch: resume it with "
-             "the options it was run with")):
+             f"--resume: {out} holds a run of another problem (--config, --variables, "
+             "--algorithm, --budget, the training flights and their window, --weight, "
+             "--axis-weight or --max-limited), seed or batch: resume it with the options it "
+             "was run with")):
         assert main(["tune", "--motion", str(csv), "--trials", "4", "--scheduler",
                      scheduler_address(client), *changed, "--out", str(out), "--no-plot",
                      "--resume"]) == 2

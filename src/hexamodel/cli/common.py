@@ -440,12 +440,14 @@ def add_output_arguments(parser: argparse.ArgumentParser, resume: str | None = N
 
 
 @contextlib.contextmanager
-def resume_in_options_words(out: Path, options: dict[str, str] | None = None
-                            ) -> Iterator[None]:
+def resume_in_options_words(out: Path, options: dict[str, str] | None = None,
+                            problem: str | None = None) -> Iterator[None]:
     """A search's refusal to resume a checkpoint of another run
     (:class:`~hexamodel.errors.CheckpointMismatch`: the library's parameter and its staging
     path) in the command's words:
-    ``--resume: DIR holds a run of another problem, ...``; where the refusal knows the
+    ``--resume: DIR holds a run of another problem, ...``, the problem's options in
+    parentheses where ``problem`` names them (the checkpoint holds one hash of the problem,
+    so the command can say only which options make it); where the refusal knows the
     parameter that differs and ``options`` maps it to the command's option (``{"objectives":
     "--objectives"}``), that option with the run's values and the ones given, comma-separated
     as the option takes them."""
@@ -457,7 +459,10 @@ def resume_in_options_words(out: Path, options: dict[str, str] | None = None
             saved, given = (",".join(map(str, values)) for values in (error.saved, error.given))
             raise ValueError(f"--resume: {out} holds a run with {option} {saved}, not {given}: "
                              f"resume it with {option} {saved}") from None
-        raise ValueError(f"--resume: {out} holds a run of another {error.differs}: resume it "
+        differs = error.differs
+        if problem is not None and differs.startswith("problem"):
+            differs = f"problem ({problem}){differs[len('problem'):]}"
+        raise ValueError(f"--resume: {out} holds a run of another {differs}: resume it "
                          f"with the options it was run with") from None
 
 

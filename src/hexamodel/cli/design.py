@@ -14,6 +14,8 @@ DEFAULT_OBJECTIVES = "peak_force,workspace_volume"
 #: The parameters a refused ``--resume`` can name (CheckpointMismatch.differs) as options.
 RESUME_OPTIONS = {"objectives": "--objectives", "population": "--population",
                   "seed": "--seed"}
+#: The options that make the problem a checkpoint holds as one hash (a refused --resume).
+RESUME_PROBLEM = "--config, --variables, --manoeuvres or --sample-rate"
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -89,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
         problem = design.DesignProblem(platform, variables, objectives, motions)
     if args.resume:  # a checkpoint of another run is refused before the header
         saved = stage if (stage / design.CHECKPOINT).is_file() else args.out  # or finished
-        with common.resume_in_options_words(args.out, RESUME_OPTIONS):
+        with common.resume_in_options_words(args.out, RESUME_OPTIONS, RESUME_PROBLEM):
             design.check_resume(problem, args.population, args.seed, saved)
     print(f"design: {common.plural(len(variables), 'variable')} ({', '.join(problem.names)}), "
           f"objectives {', '.join(objectives)}, {common.plural(len(specs), 'manoeuvre')}, "
@@ -100,7 +102,7 @@ def run(args: argparse.Namespace) -> int:
     # before it, and a finished run resumed with nothing left to do starts none.
     evaluator = common.LazyEvaluator(args, lambda client: cluster.DaskEvaluator(client, problem))
     with outputs, evaluator, ProgressBar(f"design {args.population} x {args.generations}") as bar, \
-            common.resume_in_options_words(args.out, RESUME_OPTIONS):
+            common.resume_in_options_words(args.out, RESUME_OPTIONS, RESUME_PROBLEM):
         result = design.optimise(problem, evaluator, generations=args.generations,
                                  population=args.population, seed=args.seed,
                                  checkpoint=stage, resume=args.resume, progress=bar)

@@ -31,6 +31,9 @@ def _pairs(items: list[str] | None, option: str) -> dict[str, float]:
 WINDOW = {"start": 0.0, "duration": 60.0, "step": 0.01, "run_in": None}
 #: The search options a refused ``--resume`` can name (CheckpointMismatch.differs).
 RESUME_OPTIONS = {"seed": "--seed", "batch": "--batch"}
+#: The options that make the problem a study holds as one hash (a refused --resume).
+RESUME_PROBLEM = ("--config, --variables, --algorithm, --budget, the training flights and "
+                  "their window, --weight, --axis-weight or --max-limited")
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -231,7 +234,7 @@ def run(args: argparse.Namespace) -> int:
                                        axis_weights=axis_weights, max_limited=args.max_limited,
                                        algorithm=args.algorithm, mpc=mpc)
         if args.resume:  # a study of another run is refused before the start's evaluation
-            with common.resume_in_options_words(args.out, RESUME_OPTIONS):
+            with common.resume_in_options_words(args.out, RESUME_OPTIONS, RESUME_PROBLEM):
                 tuning.check_resume(problem, options, stage)
         where = common.cluster_description(args)
         print(f"tune: {common.plural(len(variables), 'parameter')} "
@@ -252,7 +255,7 @@ def run(args: argparse.Namespace) -> int:
                 known = f"best {best:.4f}" if math.isfinite(best) else "none feasible yet"
                 bar(done / total if total else 1.0, f"{done}/{total} sets, {known}")
 
-            with common.resume_in_options_words(args.out, RESUME_OPTIONS):
+            with common.resume_in_options_words(args.out, RESUME_OPTIONS, RESUME_PROBLEM):
                 result = tuning.optimise(problem, evaluator, options, storage=stage,
                                          resume=args.resume, progress=progress)
         validation = tuning.held_out(result, held) if held else None
