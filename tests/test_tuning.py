@@ -10,6 +10,7 @@ import dataclasses
 import json
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -238,6 +239,12 @@ def test_the_command_line(flights, client, tmp_path, capsys):
     assert data["trials"] == 3 and data["axis_weights"]["r"] == 2.0
     assert (out / "study.db").is_file()
     WashoutParameters.from_file(out / "tuned.toml")
+    # every path the command names is there: no flights/ line for aircraft-motion files
+    # (nothing is flown, no folder is written; it named one that did not exist)
+    named = dict(line.split(": ", 1) for line in text.splitlines()
+                 if line.split(": ", 1)[-1].startswith(str(out)))
+    assert {"tuned", "json", "text", "csv", "study"} <= set(named) and "flights" not in named
+    assert all(Path(path).exists() for path in named.values()), named
 
     # resumed with another seed or batch: refused naming the option and both values; with
     # another problem (another axis weight) in the options' words; the run left as it was
@@ -247,8 +254,10 @@ def test_the_command_line(flights, client, tmp_path, capsys):
             (["--seed", "2", "--batch", "2", "--axis-weight", "r=2"],
              f"--resume: {out} holds a run with --batch 3, not 2: resume it with --batch 3"),
             (["--seed", "2", "--batch", "3", "--axis-weight", "r=3"],
-             f"--resume: {out} holds a run of another problem, seed or batch: resume it with "
-             "the options it was run with")):
+             f"--resume: {out} holds a run of another problem (--config, --variables, "
+             "--algorithm, --budget, the training flights and their window, --weight, "
+             "--axis-weight or --max-limited), seed or batch: resume it with the options it "
+             "was run with")):
         assert main(["tune", "--motion", str(csv), "--trials", "4", "--scheduler",
                      scheduler_address(client), *changed, "--out", str(out), "--no-plot",
                      "--resume"]) == 2
@@ -478,6 +487,12 @@ def test_the_mpc_variables_are_named_after_its_parameters(tmp_path):
     path.write_text(mpc_toml(changed))
     expected = dataclasses.replace(changed, budget=MpcParameters().budget)
     assert tuning.read_mpc_parameters(path) == expected
+    # How the MPC runs is the reader's: the tuning's uncompiled set, read by cue or the OMCT
+    # over their compiled base, runs compiled (it carried compiled = false, which doubled
+    # cue's CPU a sample against the real-time budget).
+    assert not changed.compiled and "compiled" not in path.read_text()
+    assert tuning.read_mpc_parameters(path, MpcParameters(compiled=True)) == \
+        dataclasses.replace(expected, compiled=True)
 
 
 def test_an_mpc_that_always_falls_back_is_the_classical_washout_and_limited():

@@ -31,6 +31,9 @@ def _pairs(items: list[str] | None, option: str) -> dict[str, float]:
 WINDOW = {"start": 0.0, "duration": 60.0, "step": 0.01, "run_in": None}
 #: The search options a refused ``--resume`` can name (CheckpointMismatch.differs).
 RESUME_OPTIONS = {"seed": "--seed", "batch": "--batch"}
+#: The options that make the problem a study holds as one hash (a refused --resume).
+RESUME_PROBLEM = ("--config, --variables, --algorithm, --budget, the training flights and "
+                  "their window, --weight, --axis-weight or --max-limited")
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -45,7 +48,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "leg inside its stroke, speed and force limits. optuna's TPE, seeded; each parameter "
         "set is evaluated on a local Dask cluster (--workers) or a running scheduler "
         "(--scheduler). Writes DIR/tuned.toml, DIR/comparison.json, .txt and .csv, "
-        "DIR/convergence.png, DIR/flights/*.csv (the flights, flown once) and DIR/study.db "
+        "DIR/convergence.png, DIR/flights/*.csv (the JSBSim flights, flown once) and DIR/study.db "
         "(every trial; --resume continues it). Needs the 'tune' extra.",
     )
     add_config_argument(parser)
@@ -231,7 +234,7 @@ def run(args: argparse.Namespace) -> int:
                                        axis_weights=axis_weights, max_limited=args.max_limited,
                                        algorithm=args.algorithm, mpc=mpc)
         if args.resume:  # a study of another run is refused before the start's evaluation
-            with common.resume_in_options_words(args.out, RESUME_OPTIONS):
+            with common.resume_in_options_words(args.out, RESUME_OPTIONS, RESUME_PROBLEM):
                 tuning.check_resume(problem, options, stage)
         where = common.cluster_description(args)
         print(f"tune: {common.plural(len(variables), 'parameter')} "
@@ -252,13 +255,16 @@ def run(args: argparse.Namespace) -> int:
                 known = f"best {best:.4f}" if math.isfinite(best) else "none feasible yet"
                 bar(done / total if total else 1.0, f"{done}/{total} sets, {known}")
 
-            with common.resume_in_options_words(args.out, RESUME_OPTIONS):
+            with common.resume_in_options_words(args.out, RESUME_OPTIONS, RESUME_PROBLEM):
                 result = tuning.optimise(problem, evaluator, options, storage=stage,
                                          resume=args.resume, progress=progress)
         validation = tuning.held_out(result, held) if held else None
         paths = result.save(stage, validation, plot=not args.no_plot)
+        if cache.is_dir():  # JSBSim flights flown (aircraft-motion files are only read)
+            paths["flights"] = cache
+        paths["study"] = stage / tuning.STUDY_FILE
     print(result.to_text(validation))
-    for kind, path in {**paths, "flights": cache, "study": stage / tuning.STUDY_FILE}.items():
+    for kind, path in paths.items():
         print(f"{kind}: {args.out / path.relative_to(stage)}")
     return 0
 
