@@ -618,3 +618,29 @@ def test_cue_and_omct_take_the_mpcs_parameters_from_a_file(tmp_path, monkeypatch
     # classical washout's
     assert heave_gain("--algorithm", "mpc", "--mpc", str(tmp_path / "never.toml")) \
         != pytest.approx(heave_gain(), abs=0.01)
+
+
+def test_the_omct_json_says_what_it_was_run_with(tmp_path, capsys):
+    """omct --json (and omct.json) holds the run's inputs: the files given and the
+    parameters as used, so that two runs with different --mpc files are told apart."""
+    import json
+
+    from hexamodel.cli import main
+
+    (tmp_path / "jerk.toml").write_text("[mpc]\nweight_jerk = 1.5\nbudget = 0.0\n")
+
+    def inputs(*options):
+        assert main(["omct", "--workers", "1", "--chain", "commanded", "--tests", "6",
+                     "--frequencies", "8", "--json", *options]) == 0
+        return json.loads(capsys.readouterr().out)["inputs"]
+
+    classical = inputs()
+    assert (classical["config"], classical["mpc_file"], classical["mpc"]) == (None, None, None)
+    assert (classical["tests"], classical["frequencies"], classical["scale"]) == ([6], [8], 1.0)
+    assert classical["washout"]["gain_x"] == WashoutParameters().gain_x
+    mpc = inputs("--algorithm", "mpc", "--mpc", str(tmp_path / "jerk.toml"))
+    assert mpc["mpc_file"] == str(tmp_path / "jerk.toml")
+    assert mpc["mpc"]["weight_jerk"] == 1.5  # from the file
+    assert mpc["mpc"]["budget"] is None  # as run: the OMCT takes every solve
+    assert mpc["mpc"]["compiled"] is True
+    assert mpc["mpc"]["weight_force"] == list(MpcParameters().weight_force)  # a default

@@ -7,6 +7,7 @@ import contextlib
 import csv
 import html
 import json
+import math
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -264,6 +265,32 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def run_inputs(args: argparse.Namespace, parameters, options) -> dict:
+    """What the OMCT was run with, for its JSON (``"inputs"``): the files given (None: the
+    built-in default), the amplitudes' scale, the tests and frequencies asked for (None: all),
+    and the washout's and, for the MPC, the MPC's parameters as used, so that two runs with
+    different files can be told apart and either run again."""
+    import dataclasses
+
+    def plain(value):  # JSON: a tuple as a list, a non-finite number as null
+        if isinstance(value, tuple):
+            return [plain(item) for item in value]
+        return None if isinstance(value, float) and not math.isfinite(value) else value
+
+    def fields(instance) -> dict:
+        return {item.name: plain(getattr(instance, item.name))
+                for item in dataclasses.fields(instance)}
+
+    return {"config": None if args.config is None else str(args.config),
+            "mpc_file": None if args.mpc is None else str(args.mpc),
+            "amplitudes": None if args.amplitudes is None else str(args.amplitudes),
+            "scale": float(args.scale),
+            "tests": None if args.tests is None else list(args.tests),
+            "frequencies": None if args.frequencies is None else list(args.frequencies),
+            "washout": fields(parameters),
+            "mpc": None if options.mpc is None else fields(options.mpc)}
+
+
 def report_omct(args: argparse.Namespace, platform, parameters, amplitudes, regions, options,
                 frequencies, report: Path | None, png: Path | None = None) -> None:
     """Run the OMCT, print it, write the report into ``report`` and the Bode plots to
@@ -276,7 +303,7 @@ def report_omct(args: argparse.Namespace, platform, parameters, amplitudes, regi
         result = omct.run_omct(platform, parameters, amplitudes, options, workers=workers,
                                progress=bar, frequencies=frequencies, mapper=mapper,
                                tests=None if args.tests is None else tuple(args.tests))
-    data = result.to_dict()
+    data = dict(result.to_dict(), inputs=run_inputs(args, parameters, options))
     if args.json:
         print(json.dumps(data))
     else:
