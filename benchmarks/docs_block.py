@@ -7,6 +7,7 @@ lead's re-run on a quiet machine is one command, and the page says which one mad
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 
@@ -22,8 +23,13 @@ def _split(page: Path, name: str) -> tuple[str, str, str, str]:
 
 
 def check_block(page: Path, name: str) -> None:
-    """Fail before any work if ``page`` has no block ``name`` (nothing half written)."""
-    _split(page, name)
+    """Fail before any work if ``page`` has no block ``name`` (nothing half written): one
+    line naming ``--docs`` and what is missing, exit status 2, no traceback."""
+    try:
+        _split(page, name)
+    except (OSError, ValueError) as error:
+        print(f"--docs: {error}", file=sys.stderr)
+        raise SystemExit(2) from None
 
 
 def replace_block(page: Path, name: str, text: str) -> None:
