@@ -26,18 +26,29 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from docs_block import check_block, write_blocks  # noqa: E402
-from mpc_flights import HELD_OUT, OTHER_AIRCRAFT, window  # noqa: E402
+from mpc_flights import HELD_OUT, OTHER_AIRCRAFT, STEP, window  # noqa: E402
 
-from hexamodel import Platform  # noqa: E402
+from hexamodel import AircraftMotion, Platform  # noqa: E402
+from hexamodel.analysis.tuning.flights import RUN_IN, Flight, fly_window  # noqa: E402
 from hexamodel.cueing.perception import AXES, PerceptionParameters, perceive  # noqa: E402
 
 BLOCK = "mpc_training_content"
 LENGTH = 60.0
 
 
-def content(platform: Platform, variant, start: float, duration: float, cache: Path):
+def cut(whole: AircraftMotion, name: str, start: float, duration: float) -> Flight:
+    """The window ``[start, start + duration]`` of a flight flown from 0, with its run-in,
+    as :func:`mpc_flights.window` cuts it from a flight flown to the window's end (the
+    same samples: JSBSim's flight does not depend on how long it goes on)."""
+    half = 0.5 * STEP
+    keep = ((whole.time >= start - RUN_IN - half)
+            & (whole.time <= start + duration + half))
+    return Flight(name, AircraftMotion(whole.time[keep], whole.specific_force[keep],
+                                       whole.angular_rate[keep]), start=start)
+
+
+def content(platform: Platform, flown: Flight):
     """Per axis: RMS of the aircraft's perceived signal over the window / the threshold."""
-    flown = window(variant, start, duration, cache)
     motion = flown.motion
     perception = PerceptionParameters()
     perceived = perceive(motion.specific_force, motion.angular_rate, motion.step,
@@ -65,8 +76,13 @@ def main() -> None:
     windows += [(*flight, "held out") for flight in HELD_OUT + OTHER_AIRCRAFT]
     lines = ["| window | may choose the defaults | " + " | ".join(AXES) + " |",
              "|---|---|" + "---:|" * len(AXES)]
+    # each allowed variant flown once, to --end, and cut (not once per window's end)
+    whole = {variant: fly_window(f"ah1s_flight_test:{variant}", 0.0, args.end, STEP,
+                                 args.cache) for variant in (1, 2)}
     for name, variant, start, duration, use in windows:
-        ratio = content(platform, variant, float(start), duration, args.cache)
+        flown = (cut(whole[variant], name, float(start), duration) if use != "held out"
+                 else window(variant, start, duration, args.cache))
+        ratio = content(platform, flown)
         lines.append(f"| {name} | {use} | " + " | ".join(f"{x:.2f}" for x in ratio) + " |")
         print(lines[-1], flush=True)
     text = "\n".join(lines) + ("\n\nRMS of the aircraft's perceived signal over the window, "
