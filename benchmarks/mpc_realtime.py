@@ -11,8 +11,10 @@ condition, pooled over its runs: the median, 99th and 99.9th percentile and the 
 the per-sample solve time (linearisation and QP, the time the budget limits), the mean wall
 time of a whole sample (``run`` divided by the samples: classical washout, reference,
 linearisation, QP, safety layer, cues, perception), the samples over the budget, the
-fallback fraction and the worst run's, and the highest load average at a run's start; and
-the CPU time of a whole sample (``time.process_time``: what it costs whatever the load). The
+fallback fraction and the worst run's, the highest load average at a run's start, and the
+largest share of the machine's CPU time a hypervisor stole during a run (``/proc/stat``'s
+``steal``: the VM's stalls, which no code on it can prevent; n/a off Linux); and the CPU
+time of a whole sample (``time.process_time``: what it costs whatever the load). The
 MPC's own BLAS calls run on one thread (``MpcCueing.run`` limits it). ``--docs PAGE.md``
 writes the table between the page's ``<!-- begin: mpc_realtime -->`` and
 ``<!-- end: mpc_realtime -->`` lines.
@@ -33,7 +35,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from docs_block import check_block, write_blocks  # noqa: E402
 from mpc_flights import flight  # noqa: E402
-from timing import busy_core  # noqa: E402
+from timing import busy_core, cpu_ticks, stolen_share  # noqa: E402
 
 from hexamodel import Platform  # noqa: E402
 from hexamodel.cueing.mpc import MpcCueing, MpcParameters  # noqa: E402
@@ -48,11 +50,12 @@ def measure(platform, motion, solver: str) -> dict:
     cueing.run(motion.specific_force[:200], motion.angular_rate[:200])  # warm caches
     cueing.reset()
     load = os.getloadavg()[0]
-    begin, cpu = time.perf_counter(), time.process_time()
+    ticks, begin, cpu = cpu_ticks(), time.perf_counter(), time.process_time()
     result = cueing.run(motion.specific_force, motion.angular_rate)
     wall = (time.perf_counter() - begin) / motion.time.size
     cpu = (time.process_time() - cpu) / motion.time.size
-    return {"load": load, "solve": result.solve_time * 1e3, "sample": wall * 1e3,
+    return {"load": load, "stolen": stolen_share(ticks, cpu_ticks()),
+            "solve": result.solve_time * 1e3, "sample": wall * 1e3,
             "cpu": cpu * 1e3, "fallback": np.asarray(result.fallback, dtype=bool),
             "budget": cueing.mpc.budget * 1e3}
 
@@ -69,14 +72,20 @@ def pooled(solver: str, runs: list[dict]) -> dict:
             "max": float(solve.max()), "sample": float(np.mean([r["sample"] for r in runs])),
             "cpu": float(np.mean([r["cpu"] for r in runs])),
             "over": int(np.sum(solve > budget)), "fallback": float(np.mean(fallback)),
-            "worst": max(float(np.mean(run["fallback"])) for run in runs)}
+            "worst": max(float(np.mean(run["fallback"])) for run in runs),
+            "stolen": float(np.max([run["stolen"] for run in runs]))}  # NaN: unknown
+
+
+def percent(share: float) -> str:
+    """A share as a percentage with one decimal, n/a where unknown (NaN)."""
+    return "n/a" if np.isnan(share) else f"{100 * share:.1f} %"
 
 
 def table(rows) -> str:
     lines = ["| condition | solver | runs | load average | samples | median [ms] | 99th [ms] | "
              "99.9th [ms] | max [ms] | whole sample, mean [ms] | whole sample, CPU [ms] | "
-             "over budget | fallback | fallback, worst run |",
-             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "over budget | fallback | fallback, worst run | CPU time stolen, worst run |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for row in rows:
         lines.append(f"| {row['condition']} | {row['solver']} | {row['runs']} | "
                      f"{row['load']:.1f} | "
@@ -84,7 +93,7 @@ def table(rows) -> str:
                      f"{row['p999']:.2f} | {row['max']:.2f} | {row['sample']:.2f} | "
                      f"{row['cpu']:.2f} | "
                      f"{row['over']} | {100 * row['fallback']:.2f} % | "
-                     f"{100 * row['worst']:.2f} % |")
+                     f"{100 * row['worst']:.2f} % | {percent(row['stolen'])} |")
     return "\n".join(lines)
 
 

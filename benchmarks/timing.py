@@ -33,6 +33,28 @@ def busy_core(active: bool = True, settle: float = 0.0) -> Iterator[None]:
         busy.wait()
 
 
+def cpu_ticks() -> tuple[int, int] | None:
+    """The machine's CPU time so far, all cores, in clock ticks: ``(stolen, total)``, where
+    ``stolen`` is the time a hypervisor ran something else while this VM had work (the
+    ``steal`` field of ``/proc/stat``); None where there is no ``/proc/stat`` (not Linux).
+    Two readings' difference is the share of a span that was stolen: stalls no code causes."""
+    try:
+        with open("/proc/stat", encoding="ascii") as stat:
+            fields = [int(value) for value in stat.readline().split()[1:]]
+    except OSError:
+        return None
+    # user nice system idle iowait irq softirq steal [guest guest_nice: inside user/nice]
+    return fields[7], sum(fields[:8])
+
+
+def stolen_share(before: tuple[int, int] | None, after: tuple[int, int] | None) -> float:
+    """Share of the machine's CPU time stolen between two :func:`cpu_ticks` readings (NaN
+    where either is None or no time passed)."""
+    if before is None or after is None or after[1] <= before[1]:
+        return float("nan")
+    return (after[0] - before[0]) / (after[1] - before[1])
+
+
 def best_time(function: Callable[[], object], repeats: int = 3) -> float:
     """Best wall time of ``repeats`` calls of ``function`` [s]: the least disturbed run."""
     best = float("inf")
