@@ -2,8 +2,8 @@
 
 ``PYTHONPATH=src python benchmarks/mpc_choose_defaults.py --cache DIR [--rounds 2]
 [--axis-penalty 3] [--heave-gain 0.3 --heave-penalty 3] [--start key=value ...]
-[--fields ...] [--log FILE]`` cues the AH-1S flight test's training windows
-(:data:`mpc_flights.TRAINING`: variants 1 and 2, 110-170 s, the windows the classical tuning
+[--fields ...] [--tolerance 0.001] [--log FILE]`` cues the AH-1S flight test's training
+windows (:data:`mpc_flights.TRAINING`: variants 1 and 2, 110-170 s, the windows the classical tuning
 of ``docs/tuning.md`` trains on; variants 3 and 4 and the lift-off are never looked at here)
 with :class:`~hexamodel.cueing.mpc.MpcCueing` (compiled, ``budget=None``) and minimises
 
@@ -15,11 +15,12 @@ with :class:`~hexamodel.cueing.mpc.MpcCueing` (compiled, ``budget=None``) and mi
   frequencies 1-6.3 rad/s (a requirement of the design, not a flight: 0 leaves it out),
 
 by changing one :class:`MpcParameters` field (or one component of a per-axis field) at a time
-by the factors below, keeping a change only if it lowers the objective with no safety-layer
-activity, no fallback and every leg within its limits. Two trials run at once, on a local
-Dask cluster. Prints each trial (objective, the windows' totals and heave errors ``f_z``, the
-heave gains) and the best parameters (a Python dict) and, with ``--log``, appends them to a
-file. The windows are judged after their run-in, as ``mpc_scores.py`` judges them.
+by the factors below, keeping a change only if it lowers the objective (by more than
+``--tolerance``, default 0) with no safety-layer activity, no fallback and every leg within
+its limits. Two trials run at once, on a local Dask cluster. Prints each trial (objective,
+the windows' totals and heave errors ``f_z``, the heave gains) and the best parameters (a
+Python dict) and, with ``--log``, appends them to a file. The windows are judged after their
+run-in, as ``mpc_scores.py`` judges them.
 """
 
 from __future__ import annotations
@@ -142,6 +143,10 @@ def main() -> None:
                         help="the OMCT heave gain asked for at 1-6.3 rad/s (0: not judged)")
     parser.add_argument("--heave-penalty", type=float, default=3.0,
                         help="times the heave gain's shortfall, added to the objective")
+    parser.add_argument("--tolerance", type=float, default=0.0,
+                        help="keep a change only if it lowers the objective by more than "
+                        "this (0: any decrease; a larger one leaves the directions the "
+                        "training flights cannot tell apart at their defaults)")
     parser.add_argument("--fields", nargs="*", help="search only these (default: all)")
     parser.add_argument("--start", nargs="*", default=[], metavar="KEY=VALUE",
                         help="starting values (Python literals) instead of the defaults")
@@ -203,7 +208,7 @@ def main() -> None:
                 for trial, futures in trials:
                     value, ok, detail = outcome(futures)
                     mark = ""
-                    if ok and value < objective:
+                    if ok and value < objective - args.tolerance:
                         objective, best, mark = value, trial, "  <- kept"
                     name = field.partition(".")[0]
                     say(f"round {round_ + 1} {name}={trial[name]!r}: {value:.4f}"
