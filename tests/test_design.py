@@ -168,15 +168,19 @@ def test_resumed_run_ends_where_an_uninterrupted_one_does(tmp_path):
                         checkpoint=tmp_path / "b", resume=True)
     assert (refused.value.differs, refused.value.saved, refused.value.given) == ("seed", (5,), (6,))
     # the same verdicts before any evaluation (the command's check ahead of its header),
-    # naming the one that differs
+    # naming every one that differs (both: it named the population alone)
     design.check_resume(p, 6, 5, tmp_path / "b")
-    for population, seed, differs, saved, given in ((6, 6, "seed", (5,), (6,)),
-                                                    (8, 5, "population", (6,), (8,)),
-                                                    (8, 6, "population", (6,), (8,))):
+    for population, seed, differences in ((6, 6, {"seed": ((5,), (6,))}),
+                                          (8, 5, {"population": ((6,), (8,))}),
+                                          (8, 6, {"population": ((6,), (8,)),
+                                                  "seed": ((5,), (6,))})):
         with pytest.raises(CheckpointMismatch) as refused:
             design.check_resume(p, population, seed, tmp_path / "b")
-        assert (refused.value.differs, refused.value.saved, refused.value.given) == (
-            differs, saved, given)
+        assert refused.value.differences == differences
+        assert refused.value.differs == " and ".join(differences)
+        one = list(differences.values())[0] if len(differences) == 1 else (None, None)
+        assert (refused.value.saved, refused.value.given) == one
+    assert str(refused.value).endswith("with population (6,), not (8,), and seed (5,), not (6,)")
     # another problem (here: other design variables) cannot say which of its parts differs
     other = problem(variables=design.default_variables(Platform.default())[:-1])
     with pytest.raises(CheckpointMismatch, match="another problem, population or seed") \
@@ -365,13 +369,18 @@ def test_resume_through_the_command(dask_client, tmp_path, capsys):
     assert status == 0, err
     assert "over 2 generations" in stdout
     before = sorted((p.name, p.read_bytes()) for p in out.iterdir())
-    for option, given, saved in (("--seed", "9", "2"), ("--population", "6", "4")):
+    for changed, named, again in (
+            (["--seed", "9"], "--seed 2, not 9", "--seed 2"),
+            (["--population", "6"], "--population 4, not 6", "--population 4"),
+            # both: each named (it named --population alone)
+            (["--seed", "9", "--population", "6"],
+             "--population 4, not 6, and --seed 2, not 9", "--population 4 --seed 2")):
         status, stdout, err = in_process(capsys, *options, "--generations", "2", "--resume",
-                                         option, given)
+                                         *changed)
         assert status == 2
-        assert err.strip().splitlines() == [  # one line naming the option and both values
-            f"hexamodel design: error: --resume: {out} holds a run with {option} {saved}, not "
-            f"{given}: resume it with {option} {saved}"]
+        assert err.strip().splitlines() == [  # one line naming the options and both values
+            f"hexamodel design: error: --resume: {out} holds a run with {named}: resume it "
+            f"with {again}"]
         assert stdout == ""  # refused before the header 'design: 6 variables ...'
         assert sorted((p.name, p.read_bytes()) for p in out.iterdir()) == before
         assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # no RUN.partial left

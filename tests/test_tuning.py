@@ -211,8 +211,17 @@ def test_a_resumed_run_ends_where_the_uninterrupted_one_does(flights, client, tm
     assert len(again.history) == 10
     # The same check alone, before any evaluation: the study of these options, or refused.
     assert tuning.check_resume(problem, options, tmp_path / "cut").user_attrs["fingerprint"]
-    with pytest.raises(CheckpointMismatch, match=r"with batch \(4,\), not \(3,\)"):
+    with pytest.raises(CheckpointMismatch, match=r"with batch \(4,\), not \(3,\)$"):
         tuning.check_resume(problem, dataclasses.replace(options, batch=3), tmp_path / "cut")
+    # several: every one named, with both values (it named the seed alone)
+    with pytest.raises(CheckpointMismatch, match=r"with seed \(7,\), not \(9,\), batch "
+                       r"\(4,\), not \(3,\), and startup \(4,\), not \(2,\)$") as refused:
+        tuning.check_resume(problem, dataclasses.replace(options, seed=9, batch=3, startup=2),
+                            tmp_path / "cut")
+    assert refused.value.differences == {"seed": ((7,), (9,)), "batch": ((4,), (3,)),
+                                         "startup": ((4,), (2,))}
+    assert refused.value.differs == "seed, batch and startup"
+    assert refused.value.saved is refused.value.given is None
     with pytest.raises(CheckpointMismatch, match="another problem") as refused:  # one flight
         tuning.check_resume(problem_for(short[:1]), options, tmp_path / "cut")
     assert refused.value.saved is None
@@ -253,6 +262,9 @@ def test_the_command_line(flights, client, tmp_path, capsys):
              f"--resume: {out} holds a run with --seed 2, not 3: resume it with --seed 2"),
             (["--seed", "2", "--batch", "2", "--axis-weight", "r=2"],
              f"--resume: {out} holds a run with --batch 3, not 2: resume it with --batch 3"),
+            (["--seed", "3", "--batch", "2", "--axis-weight", "r=2"],  # both (it named --seed)
+             f"--resume: {out} holds a run with --seed 2, not 3, and --batch 3, not 2: resume "
+             "it with --seed 2 --batch 3"),
             (["--seed", "2", "--batch", "3", "--axis-weight", "r=3"],
              f"--resume: {out} holds a run of another problem (--config, --variables, "
              "--algorithm, --budget, the training flights and their window, --weight, "

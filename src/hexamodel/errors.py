@@ -68,36 +68,58 @@ class CheckpointMismatch(ValueError):
     path : pathlib.Path
         The checkpoint (a tuning's study, a design's checkpoint file).
     differs : str
-        What may differ, in the search's words (``"problem, seed or batch"``), or the one
-        parameter known to differ (``"objectives"``, ``"population"``, ``"seed"``) where
-        ``saved`` and ``given`` say how.
+        What may differ, in the search's words (``"problem, seed or batch"``), or the
+        parameters known to differ (``"objectives"``, ``"seed"``, ``"population and seed"``)
+        where ``differences`` says how.
+    differences : dict of str to (tuple, tuple)
+        Each parameter known to differ, in the search's order: the checkpoint's value and the
+        one given (empty where the checkpoint records only a fingerprint).
     saved, given : tuple or None
-        The checkpoint's value of that parameter and the one given (None where the checkpoint
-        records only a fingerprint).
+        Where one parameter is known to differ, its value in the checkpoint and the one given;
+        else None (none known, or several: ``differences`` holds them).
     """
 
     def __init__(self, path, differs: str, saved: tuple | None = None,
-                 given: tuple | None = None):
+                 given: tuple | None = None, *,
+                 differences: dict[str, tuple[tuple, tuple]] | None = None):
         from pathlib import Path
 
         self.path = Path(path)
-        self.differs = differs
-        self.saved, self.given = saved, given
-        if saved is None:
+        if differences is None:
+            differences = {} if saved is None else {differs: (tuple(saved), tuple(given))}
+        self.differences = {name: (tuple(old), tuple(new))
+                            for name, (old, new) in differences.items()}
+        self.differs = _and(list(self.differences)) if self.differences else differs
+        if len(self.differences) == 1:
+            ((self.saved, self.given),) = self.differences.values()
+        else:
+            self.saved = self.given = None
+        if not self.differences:
             super().__init__(f"resume: {self.path} is of another {differs}")
         else:
-            super().__init__(f"resume: {self.path} is of a run with {differs} {saved}, not "
-                             f"{given}")
+            super().__init__(f"resume: {self.path} is of a run with " + _each_with_both(
+                {name: (str(old), str(new)) for name, (old, new) in self.differences.items()}))
 
     @classmethod
     def of_options(cls, path, names, saved, given, otherwise: str) -> CheckpointMismatch:
-        """The refusal of a run of the same problem with other options: the first of
+        """The refusal of a run of the same problem with other options: every one of
         ``names`` whose ``saved`` and ``given`` values differ, with both (``otherwise`` as
         ``differs`` where they are all the same)."""
-        for name, old, new in zip(names, saved, given, strict=True):
-            if old != new:
-                return cls(path, name, (old,), (new,))
-        return cls(path, otherwise)
+        differences = {name: ((old,), (new,))
+                       for name, old, new in zip(names, saved, given, strict=True) if old != new}
+        return cls(path, otherwise, differences=differences)
+
+
+def _and(items: list[str]) -> str:
+    """``"a"``, ``"a and b"``, ``"a, b and c"``."""
+    return items[0] if len(items) == 1 else f"{', '.join(items[:-1])} and {items[-1]}"
+
+
+def _each_with_both(values: dict[str, tuple[str, str]]) -> str:
+    """Parameters with their saved and given values, in words: ``"seed 5, not 6"``;
+    ``"population 6, not 8, and seed 5, not 6"`` (each value's comma stays its own)."""
+    parts = [f"{name} {old}, not {new}" for name, (old, new) in values.items()]
+    return parts[0] if len(parts) == 1 else f"{', '.join(parts[:-1])}, and {parts[-1]}"
 
 
 class FmuStepError(RuntimeError):

@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from hexamodel._validate import plural  # noqa: F401 (the commands' plural: common.plural)
-from hexamodel.errors import CheckpointMismatch, UnknownTrajectory
+from hexamodel.errors import CheckpointMismatch, UnknownTrajectory, _each_with_both
 
 if TYPE_CHECKING:
     from hexamodel.model.platform import Platform
@@ -448,17 +448,18 @@ def resume_in_options_words(out: Path, options: dict[str, str] | None = None,
     ``--resume: DIR holds a run of another problem, ...``, the problem's options in
     parentheses where ``problem`` names them (the checkpoint holds one hash of the problem,
     so the command can say only which options make it); where the refusal knows the
-    parameter that differs and ``options`` maps it to the command's option (``{"objectives":
-    "--objectives"}``), that option with the run's values and the ones given, comma-separated
-    as the option takes them."""
+    parameters that differ and ``options`` maps each to the command's option (``{"objectives":
+    "--objectives"}``), every one of those options with the run's values and the ones given,
+    comma-separated as the option takes them, in one line."""
     try:
         yield
     except CheckpointMismatch as error:
-        option = (options or {}).get(error.differs)
-        if option is not None and error.saved is not None:
-            saved, given = (",".join(map(str, values)) for values in (error.saved, error.given))
-            raise ValueError(f"--resume: {out} holds a run with {option} {saved}, not {given}: "
-                             f"resume it with {option} {saved}") from None
+        named = {(options or {}).get(name): tuple(",".join(map(str, values)) for values in both)
+                 for name, both in error.differences.items()}
+        if named and None not in named:
+            again = " ".join(f"{option} {saved}" for option, (saved, _) in named.items())
+            raise ValueError(f"--resume: {out} holds a run with {_each_with_both(named)}: "
+                             f"resume it with {again}") from None
         differs = error.differs
         if problem is not None and differs.startswith("problem"):
             differs = f"problem ({problem}){differs[len('problem'):]}"

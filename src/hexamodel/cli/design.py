@@ -11,7 +11,7 @@ from hexamodel.cli.common import add_config_argument, load_config
 from hexamodel.cli.progress import ProgressBar
 
 DEFAULT_OBJECTIVES = "peak_force,workspace_volume"
-#: The parameters a refused ``--resume`` can name (CheckpointMismatch.differs) as options.
+#: The parameters a refused ``--resume`` can name (CheckpointMismatch.differences) as options.
 RESUME_OPTIONS = {"objectives": "--objectives", "population": "--population",
                   "seed": "--seed"}
 #: The options that make the problem a checkpoint holds as one hash (a refused --resume).

@@ -29,7 +29,7 @@ def _pairs(items: list[str] | None, option: str) -> dict[str, float]:
 
 #: The JSBSim flights' window, as the options' defaults (--run-in's: tuning.RUN_IN, later).
 WINDOW = {"start": 0.0, "duration": 60.0, "step": 0.01, "run_in": None}
-#: The search options a refused ``--resume`` can name (CheckpointMismatch.differs).
+#: The search options a refused ``--resume`` can name (CheckpointMismatch.differences).
 RESUME_OPTIONS = {"seed": "--seed", "batch": "--batch"}
 #: The options that make the problem a study holds as one hash (a refused --resume).
 RESUME_PROBLEM = ("--config, --variables, --algorithm, --budget, the training flights and "

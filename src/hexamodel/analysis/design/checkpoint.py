@@ -69,8 +69,8 @@ def write_checkpoint(path: Path, fingerprint: list[Any], sizes: Sequence[int],
 def _check_run(path: Path, saved: list[Any], given: list[Any]) -> None:
     """Refuse a checkpoint whose run fingerprint ``[problem, population, seed]`` is not the
     one given (:class:`~hexamodel.errors.CheckpointMismatch`): for the same problem naming
-    the population or seed that differs, with both values; else "problem, population or
-    seed" (a problem's fingerprint is a hash, which cannot say what differs)."""
+    the population, the seed or both, whichever differ, with both values; else "problem,
+    population or seed" (a problem's fingerprint is a hash, which cannot say what differs)."""
     if saved == given:
         return
     if len(saved) == len(given) == 3 and saved[0] == given[0]:

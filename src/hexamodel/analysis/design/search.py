@@ -39,11 +39,11 @@ def check_resume(problem: DesignProblem, population: int, seed: int,
                  checkpoint: str | PathLike) -> None:
     """Refuse, before any evaluation, to resume the run saved in ``checkpoint`` (a directory)
     with another problem, population or seed (:class:`~hexamodel.errors.CheckpointMismatch`;
-    for other objectives, another population or another seed of the same problem its
-    ``differs`` is ``"objectives"``, ``"population"`` or ``"seed"``, with the saved and the
-    given values), or a checkpoint that is missing or does not parse (``ValueError`` naming the
-    file), as :func:`optimise` with ``resume`` would. Reads the checkpoint, evaluates
-    nothing."""
+    for other objectives, or another population or seed of the same problem, its
+    ``differences`` names ``"objectives"``, or ``"population"``, ``"seed"`` or both, with the
+    saved and the given values), or a checkpoint that is missing or does not parse
+    (``ValueError`` naming the file), as :func:`optimise` with ``resume`` would. Reads the
+    checkpoint, evaluates nothing."""
     _read_resumable(problem, [problem.fingerprint(), int(population), int(seed)],
                     Path(checkpoint) / CHECKPOINT)
 

@@ -73,7 +73,8 @@ def check_resume(problem: TuningProblem, options: SearchOptions,
     """The optuna study in ``storage`` (``DIR/study.db``) if it is a run of ``problem`` with
     ``options`` (all but ``trials``), so that :func:`optimise` can resume it; else a
     :class:`~hexamodel.errors.CheckpointMismatch` (for the same problem with another seed,
-    batch or startup its ``differs`` names that option, with the saved and the given value)
+    batch or startup its ``differences`` names every option that differs, with the saved and
+    the given value)
     or a ``ValueError`` without a study.
     Reads the problem's flights, evaluates nothing."""
     import optuna
@@ -88,7 +89,7 @@ def check_resume(problem: TuningProblem, options: SearchOptions,
     if saved != expected:
         if (isinstance(saved, list) and len(saved) == 2 and saved[0] == expected[0]
                 and isinstance(saved[1], list) and len(saved[1]) == len(expected[1])):
-            # the same problem: name the search option that differs, with both values
+            # the same problem: name every search option that differs, with both values
             raise CheckpointMismatch.of_options(path, RUN_OPTIONS, saved[1], expected[1],
                                                 "problem, seed or batch")
         raise CheckpointMismatch(path, "problem, seed or batch")
