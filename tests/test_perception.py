@@ -102,6 +102,9 @@ def test_normalised_errors_are_rms_over_the_larger_of_rms_and_threshold():
     expected = {axis: (0.5 if i % 2 == 0 else 0.1) for i, axis in enumerate(AXES)}
     for axis in AXES:
         assert score.normalised[axis] == pytest.approx(expected[axis], rel=1e-12)
+        # a plain float, also where the threshold is the larger (it was np.float64 there,
+        # which the tuning's comparison.csv wrote as "np.float64(...)")
+        assert type(score.normalised[axis]) is float, axis
     assert score.total == pytest.approx(np.mean(list(expected.values())), rel=1e-12)
 
 

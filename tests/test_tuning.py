@@ -282,6 +282,53 @@ def test_the_command_line(flights, client, tmp_path, capsys):
     assert "give at least one training flight" in capsys.readouterr().err
 
 
+def test_a_refused_resume_is_all_it_says_and_a_finished_one_says_nothing_is_left(client,
+                                                                                   tmp_path):
+    """Through the command in a subprocess, on 5 s of an AH-1S variant (every variant's
+    flight: the command notes it on stderr): --resume with another seed is one line and
+    nothing else (the note came first); resumed with the trials it holds, the header and the
+    bar say that nothing is left to do, and every file of the run stays as it was, byte for
+    byte (comparison.csv had np.float64(...) for some values, written as plain floats by the
+    resumed run)."""
+    from cli_support import hexamodel
+    from dask_support import scheduler_address
+
+    out = tmp_path / "run"
+    options = ["tune", "--jsbsim", "ah1s_flight_test:2", "--start", "0", "--duration", "5",
+               "--trials", "2", "--batch", "2", "--scheduler", scheduler_address(client),
+               "--out", out, "--no-plot"]
+    first = hexamodel(*options, cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    assert "hexamodel tune: note: --jsbsim ah1s_flight_test:2" in first.stderr
+
+    def files():
+        return sorted((str(p.relative_to(out)), p.read_bytes()) for p in out.rglob("*")
+                      if p.is_file())
+
+    before = files()
+    rows = (out / "comparison.csv").read_text().splitlines()[1:]
+    assert rows and all(math.isfinite(float(cell)) or cell == "nan"
+                        for row in rows for cell in row.split(",")[3:])
+
+    refused = hexamodel(*options, "--resume", "--seed", "5", cwd=tmp_path)
+    assert refused.returncode == 2
+    assert refused.stderr.splitlines() == [
+        f"hexamodel tune: error: --resume: {out} holds a run with --seed 1, not 5: resume it "
+        "with --seed 1"]
+    assert refused.stdout == ""
+    assert files() == before
+
+    again = hexamodel(*options, "--resume", cwd=tmp_path)
+    assert again.returncode == 0, again.stderr
+    header = again.stdout.splitlines()[0]
+    assert header.endswith(f"seed 1: nothing left to do, {out} holds 2 trials (--trials 2); "
+                           "the results are written again from them"), header
+    assert "in batches of" not in header  # no cluster is started
+    assert "tune 2 trials [" in again.stderr and "nothing left to do, best " in again.stderr
+    assert "2 trials (2 feasible), seed 1" in again.stdout
+    assert files() == before
+
+
 def test_free_parameters_are_validated(tmp_path):
     with pytest.raises(ValueError, match="washout.pilot_z.*not a washout parameter"):
         TuningVariable("washout.pilot_z", 0.0, 1.0)

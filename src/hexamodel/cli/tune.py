@@ -221,7 +221,6 @@ def run(args: argparse.Namespace) -> int:
     weights = _pairs(args.weight, "--weight")
     axis_weights = _pairs(args.axis_weight, "--axis-weight")
     check_problem(args, platform, start, variables, weights, axis_weights, mpc)
-    _note_variants(args)  # everything checked: the work begins
     with outputs:
         cache = stage / "flights"
         window = {"start": args.start, "duration": args.duration, "step": args.step,
@@ -233,15 +232,25 @@ def run(args: argparse.Namespace) -> int:
         problem = tuning.TuningProblem(platform, start, variables, flights,
                                        axis_weights=axis_weights, max_limited=args.max_limited,
                                        algorithm=args.algorithm, mpc=mpc)
+        done = 0
         if args.resume:  # a study of another run is refused before the start's evaluation
             with common.resume_in_options_words(args.out, RESUME_OPTIONS, RESUME_PROBLEM):
-                tuning.check_resume(problem, options, stage)
-        where = common.cluster_description(args)
+                done = tuning.trials_done(tuning.check_resume(problem, options, stage))
+        # everything checked (a study of another run is one line, nothing before it): the
+        # work begins
+        _note_variants(args)
+        if args.resume and done >= options.trials:  # evaluates none, starts no cluster
+            plan = (f"seed {options.seed}: nothing left to do, {args.out} holds "
+                    f"{common.plural(done, 'trial')} (--trials {options.trials}); the results "
+                    "are written again from them")
+        else:
+            plan = (f"{common.plural(options.trials, 'trial')}"
+                    f"{f' ({done} done)' if args.resume else ''} in batches of "
+                    f"{options.batch} on {common.cluster_description(args)}, seed "
+                    f"{options.seed}")
         print(f"tune: {common.plural(len(variables), 'parameter')} "
               f"({', '.join(problem.names)}), {common.plural(len(flights), 'flight')} "
-              f"({', '.join(f.name for f in flights)}), "
-              f"{common.plural(options.trials, 'trial')} in batches of {options.batch} on "
-              f"{where}, seed {options.seed}")
+              f"({', '.join(f.name for f in flights)}), {plan}")
         print(f"tune: evaluating the start ({args.algorithm}) on "
               f"{common.plural(len(flights), 'flight')}")
         problem.prepare()
@@ -253,7 +262,8 @@ def run(args: argparse.Namespace) -> int:
                                     eta=True) as bar:
             def progress(done: int, total: int, best: float) -> None:
                 known = f"best {best:.4f}" if math.isfinite(best) else "none feasible yet"
-                bar(done / total if total else 1.0, f"{done}/{total} sets, {known}")
+                bar(done / total if total else 1.0,
+                    f"{done}/{total} sets, {known}" if total else f"nothing left to do, {known}")
 
             with common.resume_in_options_words(args.out, RESUME_OPTIONS, RESUME_PROBLEM):
                 result = tuning.optimise(problem, evaluator, options, storage=stage,

@@ -300,7 +300,9 @@ def score_cues(aircraft: Perceived, cue: Perceived, dt: float,
         axes[name] = AxisScore(rms, _correlation(ai, ci, thresholds[i]),
                                _delay(ai, ci, dt, max_delay, thresholds[i]),
                                float(np.count_nonzero(false) * dt))
-        normalised[name] = rms / max(float(np.sqrt(np.mean(ai**2))), thresholds[i])
+        # (a Python float either way: a numpy threshold was written into comparison.csv
+        # as np.float64(...))
+        normalised[name] = rms / max(float(np.sqrt(np.mean(ai**2))), float(thresholds[i]))
     return CueScore(float(np.mean(list(normalised.values()))), axes, normalised)
 
 

@@ -65,12 +65,12 @@ from hexamodel.analysis.tuning.parameters import (
 )
 from hexamodel.analysis.tuning.problem import TuningProblem
 from hexamodel.analysis.tuning.results import held_out
-from hexamodel.analysis.tuning.search import STUDY_FILE, check_resume, optimise
+from hexamodel.analysis.tuning.search import STUDY_FILE, check_resume, optimise, trials_done
 from hexamodel.analysis.tuning.variables import default_variables, read_variables
 
 __all__ = [
     "ALGORITHMS", "DEFAULT_BOUNDS", "MPC_BOUNDS", "MPC_FIXED", "RUN_IN", "STUDY_FILE",
     "TUNABLE", "Flight", "SearchOptions", "TuningProblem", "check_resume", "default_variables",
     "held_out", "load_flights", "optimise", "parse_jsbsim", "read_mpc_parameters",
-    "read_variables", "require",
+    "read_variables", "require", "trials_done",
 ]

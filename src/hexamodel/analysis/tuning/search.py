@@ -96,6 +96,16 @@ def check_resume(problem: TuningProblem, options: SearchOptions,
     return study
 
 
+def trials_done(study: Any) -> int:
+    """The trials of an optuna ``study`` (:func:`check_resume`'s) that are told, complete or
+    failed: those :func:`optimise` does not evaluate again. A study holding
+    ``options.trials`` or more has nothing left to do."""
+    import optuna
+
+    states = optuna.trial.TrialState
+    return sum(t.state in (states.COMPLETE, states.FAIL) for t in study.get_trials(deepcopy=False))
+
+
 def optimise(problem: TuningProblem, evaluator: Callable[..., list[TuningEvaluation]],
              options: SearchOptions | None = None, storage: str | PathLike | None = None,
              resume: bool = False, progress: Progress | None = None) -> TuningResult:
@@ -164,9 +174,7 @@ def optimise(problem: TuningProblem, evaluator: Callable[..., list[TuningEvaluat
     def asked() -> int:
         return sum(t.state != states.WAITING for t in study.get_trials(deepcopy=False))
 
-    completed = sum(t.state in (states.COMPLETE, states.FAIL)
-                    for t in study.get_trials(deepcopy=False))
-    total = max(options.trials - completed, 0)
+    total = max(options.trials - trials_done(study), 0)
     done = [0]
     records = {t.number: TuningEvaluation.from_dict(t.user_attrs["evaluation"])
                for t in study.get_trials(deepcopy=False) if "evaluation" in t.user_attrs
