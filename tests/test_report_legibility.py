@@ -101,6 +101,11 @@ def test_a_wrapped_phase_breaks_the_line_instead_of_crossing_the_plot():
 
 
 def test_the_key_covers_no_plot_and_every_point_lies_inside_its_axes(figure):
+    assert_legible(figure)
+
+
+def assert_legible(figure):
+    """The key covers no axes, and every point lies inside its axes (marker and all)."""
     renderer = figure._get_renderer()
     (key,) = figure.legends
     box = key.get_window_extent(renderer)
@@ -121,6 +126,35 @@ def test_the_key_covers_no_plot_and_every_point_lies_inside_its_axes(figure):
                 assert np.all(points[:, 0] + half <= frame.x1 + 1e-6)
                 assert np.all(points[:, 1] - half >= frame.y0 - 1e-6), axis.get_title()
                 assert np.all(points[:, 1] + half <= frame.y1 + 1e-6), axis.get_title()
+
+
+@pytest.mark.parametrize("tests", [(1,), (2, 4, 7), (9, 10)])
+def test_the_figure_draws_only_the_tests_run(tests):
+    """--tests a subset: a panel per test run, in order, none empty (it drew all ten, nine
+    empty for one test), legible, and a figure of that many rows (about 3.5 in a row; the
+    ten tests' is 19 in high)."""
+    pytest.importorskip("matplotlib")
+    from hexamodel.plotting.omct import omct_comparison_figure, omct_figure, panel_title
+
+    some = run_omct(Platform.default(), WashoutParameters(),
+                    options=OmctOptions(chain="commanded"), workers=1, frequencies=(8, 11),
+                    tests=tests)
+    for figure in (omct_figure(some), omct_comparison_figure({"a": some, "b": some})):
+        figure.draw_without_rendering()
+        drawn = pairs(figure)
+        assert [gain.get_title() for gain, _ in drawn] == [
+            panel_title(TESTS[n - 1]) for n in tests]
+        for (gain_axis, phase_axis), n in zip(drawn, tests, strict=True):
+            np.testing.assert_array_equal(gain_axis.get_lines()[0].get_ydata(),
+                                          some.gain[n - 1, [8, 11]])
+            assert len(phase_axis.get_lines()[0].get_ydata()) >= 2
+        assert_legible(figure)
+        rows = -(-len(tests) // 2)
+        assert figure.get_figheight() == pytest.approx(1.425 + 3.515 * rows)
+        # the ω label under the last panel of each column, and only there
+        labelled = [phase.get_xlabel() == "ω [rad/s]" for _, phase in drawn]
+        assert labelled == [i % rows == rows - 1 or i == len(tests) - 1
+                            for i in range(len(tests))]
 
 
 def test_gain_units_put_compound_units_in_parentheses():

@@ -40,8 +40,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         help="run only these frequency indices 0 .. 11 (omega = "
                         "10**(0.2 K - 1) rad/s); the others are left empty (default: all twelve)")
     parser.add_argument("--tests", type=int, nargs="+", metavar="N",
-                        help="run only these tests 1 .. 10; the others are left empty (default: "
-                        "all ten)")
+                        help="run only these tests 1 .. 10; the others are left empty, and out "
+                        "of the table and the plots (default: all ten)")
     parser.add_argument("--scale", type=float, default=1.0, metavar="FACTOR",
                         help="multiply every input amplitude by this factor (default: 1)")
     parser.add_argument("--amplitudes", type=Path, metavar="FILE.csv",

@@ -1,5 +1,5 @@
-"""Bode plots of an OMCT (:func:`hexamodel.cueing.omct.run_omct`): gain and phase per test,
-fidelity regions where known, limited points marked.
+"""Bode plots of an OMCT (:func:`hexamodel.cueing.omct.run_omct`): gain and phase per test run
+(a test left out draws no panel), fidelity regions where known, limited points marked.
 
 The phase is drawn as the result, the table and the files give it, wrapped to (−180°, 180°]
 (the line is broken where it wraps, not drawn across the plot); the figure's legend says so.
@@ -71,16 +71,54 @@ def gain_limits(values: np.ndarray) -> tuple[float, float]:
     return 10.0 ** (low - margin), 10.0 ** (high + margin)
 
 
-def _axes(figure, count: int):
-    """``count`` pairs (gain axis, phase axis), five rows of two columns of tests."""
-    grid = figure.add_gridspec(10, 2, hspace=0.45, wspace=0.18)
+#: Inches of a row of tests (gain and phase), and of the margins above (title and key) and
+#: below the rows: all ten tests are a 14 x 19 in figure.
+ROW_INCHES, TOP_INCHES, BOTTOM_INCHES = 3.515, 0.855, 0.57
+
+
+def tests_run(results) -> list[int]:
+    """Indices of the tests any of ``results`` ran at some frequency (every test where none
+    ran any): the tests a figure draws, a test left out (``--tests``) drawing no panel."""
+    ran = [i for i in range(len(results[0].tests))
+           if any(np.isfinite(result.gain[i]).any() for result in results)]
+    return ran or list(range(len(results[0].tests)))
+
+
+def _layout(count: int):
+    """A figure for ``count`` tests in two columns (one for one test), five rows for ten:
+    the figure, its rows and its columns."""
+    columns = 1 if count == 1 else 2
+    rows = -(-count // columns)
+    height = TOP_INCHES + BOTTOM_INCHES + ROW_INCHES * rows
+    figure = new_figure(figsize=(14 if columns == 2 else 8, height))
+    return figure, rows, columns
+
+
+def _axes(figure, count: int, rows: int, columns: int):
+    """``count`` pairs (gain axis, phase axis), ``rows`` rows of ``columns`` columns of tests,
+    column by column."""
+    grid = figure.add_gridspec(2 * rows, columns, hspace=0.45, wspace=0.18)
     pairs = []
     for i in range(count):
-        row, column = (i % 5) * 2, i // 5
+        row, column = (i % rows) * 2, i // rows
         gain_axis = figure.add_subplot(grid[row, column])
         phase_axis = figure.add_subplot(grid[row + 1, column], sharex=gain_axis)
         pairs.append((gain_axis, phase_axis))
     return pairs
+
+
+def _last_row(i: int, count: int, rows: int) -> bool:
+    """Whether the ``i``-th of ``count`` panels is the last of its column."""
+    return i % rows == rows - 1 or i == count - 1
+
+
+def _frame(figure, title: str) -> None:
+    """The title, the room for the key above the rows and the margins (the same inches for
+    any size: those of the ten tests' figure)."""
+    width, height = figure.get_size_inches()
+    figure.suptitle(title, y=1.0 - 0.057 / height)
+    figure.subplots_adjust(top=1.0 - TOP_INCHES / height, bottom=BOTTOM_INCHES / height,
+                           left=0.98 / width, right=1.0 - 0.28 / width)
 
 
 def _draw(gain_axis, phase_axis, omega, gain, phase, limited, colour: str, mark: str):
@@ -113,7 +151,7 @@ def _finish(gain_axis, phase_axis, test, gains, last_row: bool) -> None:
 def _key(figure, handles, labels) -> None:
     """The key above the plots, in one row (it covers none of them)."""
     figure.legend(handles, labels, loc="upper center", ncol=len(handles), fontsize=9,
-                  bbox_to_anchor=(0.5, 0.983), frameon=False)
+                  bbox_to_anchor=(0.5, 1.0 - 0.323 / figure.get_figheight()), frameon=False)
 
 
 def _limited_handle(axis, colour: str = "red"):
@@ -122,7 +160,8 @@ def _limited_handle(axis, colour: str = "red"):
 
 
 def omct_figure(result, regions=None, title: str = ""):
-    """A matplotlib Figure: for each of the ten tests, gain (log-log) and phase.
+    """A matplotlib Figure: for each test run (all ten, or those of ``--tests``), gain
+    (log-log) and phase.
 
     Parameters
     ----------
@@ -131,11 +170,13 @@ def omct_figure(result, regions=None, title: str = ""):
         Drawn as shaded bands where both bounds of a point are given, as lines where one is.
     title : str
     """
-    figure = new_figure(figsize=(14, 19))
+    shown = tests_run([result])
+    figure, rows, columns = _layout(len(shown))
     w = result.frequencies
     handles, labels = [], []
-    for i, (test, (gain_axis, phase_axis)) in enumerate(
-            zip(result.tests, _axes(figure, len(result.tests)), strict=True)):
+    for n, (i, (gain_axis, phase_axis)) in enumerate(
+            zip(shown, _axes(figure, len(shown), rows, columns), strict=True)):
+        test = result.tests[i]
         ran = np.isfinite(result.gain[i]) & np.isfinite(result.phase_deg[i])
         gain, phase, limited = result.gain[i][ran], result.phase_deg[i][ran], \
             result.limited[i][ran]
@@ -146,7 +187,7 @@ def omct_figure(result, regions=None, title: str = ""):
         if limited.any() and len(handles) == 1:
             handles.append(_limited_handle(gain_axis))
             labels.append("a limit acted")
-        shown = [gain]
+        drawn = [gain]
         if regions is not None:
             for axis, low, high in ((gain_axis, regions.gain_min[i], regions.gain_max[i]),
                                     (phase_axis, regions.phase_min_deg[i],
@@ -163,19 +204,19 @@ def omct_figure(result, regions=None, title: str = ""):
                     if np.isfinite(bound).any():
                         axis.plot(w, bound, "--", color="tab:green", lw=1)
                         if axis is gain_axis:
-                            shown.append(bound)
-        _finish(gain_axis, phase_axis, test, np.concatenate(shown), last_row=i % 5 == 4)
-    figure.suptitle(title or f"OMCT, {result.chain} chain", y=0.997)
+                            drawn.append(bound)
+        _finish(gain_axis, phase_axis, test, np.concatenate(drawn),
+                last_row=_last_row(n, len(shown), rows))
+    _frame(figure, title or f"OMCT, {result.chain} chain")
     _key(figure, handles, labels)
-    figure.subplots_adjust(top=0.955, bottom=0.03, left=0.07, right=0.98)
     return figure
 
 
 def omct_comparison_figure(results: dict, title: str = ""):
     """A matplotlib Figure overlaying several OMCTs (e.g. two cueing algorithms on one
-    platform): for each of the ten tests, gain (log-log) and phase, one colour per result,
-    limited points marked with a cross of its colour; frequencies a result did not run are
-    left out.
+    platform): for each test run (by any of them), gain (log-log) and phase, one colour per
+    result, limited points marked with a cross of its colour; frequencies a result did not
+    run are left out.
 
     Parameters
     ----------
@@ -183,12 +224,14 @@ def omct_comparison_figure(results: dict, title: str = ""):
         Label to result, drawn in this order.
     title : str
     """
-    figure = new_figure(figsize=(14, 19))
     colours = ("tab:blue", "tab:orange", "tab:green", "tab:purple")
     first = next(iter(results.values()))
+    shown = tests_run(list(results.values()))
+    figure, rows, columns = _layout(len(shown))
     handles, labels = {}, {}
-    for i, (test, (gain_axis, phase_axis)) in enumerate(
-            zip(first.tests, _axes(figure, len(first.tests)), strict=True)):
+    for n_test, (i, (gain_axis, phase_axis)) in enumerate(
+            zip(shown, _axes(figure, len(shown), rows, columns), strict=True)):
+        test = first.tests[i]
         gains = []
         for n, (label, result) in enumerate(results.items()):
             colour = colours[n % len(colours)]
@@ -203,9 +246,9 @@ def omct_comparison_figure(results: dict, title: str = ""):
             if limited.any():
                 handles.setdefault(f"{label}!", _limited_handle(gain_axis, colour))
                 labels.setdefault(f"{label}!", f"{label}: a limit acted")
-        _finish(gain_axis, phase_axis, test, np.concatenate(gains), last_row=i % 5 == 4)
-    figure.suptitle((title or "OMCT") + f"; {PHASE_CONVENTION}", y=0.997)
+        _finish(gain_axis, phase_axis, test, np.concatenate(gains),
+                last_row=_last_row(n_test, len(shown), rows))
+    _frame(figure, (title or "OMCT") + f"; {PHASE_CONVENTION}")
     order = [key for label in results for key in (label, f"{label}!") if key in handles]
     _key(figure, [handles[k] for k in order], [labels[k] for k in order])
-    figure.subplots_adjust(top=0.955, bottom=0.03, left=0.07, right=0.98)
     return figure
