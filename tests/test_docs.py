@@ -1,5 +1,6 @@
 """The README stays short, and no relative link of the README or the docs pages is dangling."""
 
+import argparse
 import re
 from pathlib import Path
 
@@ -104,28 +105,62 @@ def test_every_dotted_name_in_the_text_exists(page):
     assert not missing, f"{page.relative_to(ROOT)} names what does not exist: {missing}"
 
 
-#: The pages that show a command's whole synopsis (a fenced block of ``hexamodel NAME [...``).
-SYNOPSES = {"omct": "omct.md", "gui": "gui.md"}
+#: A line of a synopsis: ``hexamodel [...``, ``hexamodel NAME [...`` or ``hexamodel NAME --...``
+#: (another form of the command); the lines after it, to the next, are its own.
+SYNOPSIS_LINE = re.compile(r"^hexamodel(?: ([a-z][a-z-]*))?(?= [\[(-])")
 
 
-@pytest.mark.parametrize("command", sorted(SYNOPSES))
-def test_a_commands_synopsis_names_every_option_and_choice(command):
-    # omct's left out --mpc and gui's --mpc and --prediction extrapolate, which both take
-    import argparse
+def synopses(page: Path) -> dict[str, str]:
+    """Per command (``""`` for ``hexamodel`` itself), its synopsis in the fenced blocks of
+    ``page`` that hold one (a line ``hexamodel [NAME] [...``), on one line."""
+    found: dict[str, list[str]] = {}
+    for block in FENCED.finditer(page.read_text(encoding="utf-8")):
+        lines = block.group(0).splitlines()[1:-1]
+        if not any(re.match(r"^hexamodel(?: [a-z][a-z-]*)? \[", line) for line in lines):
+            continue
+        current = None
+        for line in lines:
+            match = SYNOPSIS_LINE.match(line)
+            if match:
+                current = match.group(1) or ""
+                found.setdefault(current, [])
+            if current is not None:
+                found[current].append(line)
+    return {command: " ".join(" ".join(lines).split()) for command, lines in found.items()}
 
+
+def _parsers() -> dict[str, argparse.ArgumentParser]:
+    """``hexamodel``'s parser (as ``""``) and each command's, by name."""
     from hexamodel.cli import build_parser
 
-    (sub,) = [a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction)]
-    actions = [a for a in sub.choices[command]._actions if a.option_strings != ["-h", "--help"]]
-    text = (ROOT / "docs" / SYNOPSES[command]).read_text(encoding="utf-8")
-    blocks = [m.group(0) for m in FENCED.finditer(text)
-              if re.search(rf"^hexamodel {command} \[", m.group(0), re.MULTILINE)]
-    assert blocks, f"no synopsis of {command} in {SYNOPSES[command]}"
-    synopsis = " ".join(" ".join(blocks).split())
+    parser = build_parser()
+    (sub,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    return {"": parser, **sub.choices}
+
+
+#: The pages that show commands' whole synopses: docs/cli.md every command's (it left out
+#: demo --fmu, workspace --points, gui --tab and more), some pages their command's.
+SYNOPSES = {"cli.md": tuple(_parsers()), "omct.md": ("omct",), "gui.md": ("gui",)}
+
+
+def test_cli_md_has_a_synopsis_of_every_command():
+    assert sorted(synopses(ROOT / "docs" / "cli.md")) == sorted(_parsers())
+
+
+@pytest.mark.parametrize(("page", "command"), [(page, command)
+                                               for page, commands in SYNOPSES.items()
+                                               for command in commands])
+def test_a_commands_synopsis_names_every_option_and_choice(page, command):
+    # omct's left out --mpc and gui's --mpc and --prediction extrapolate, which both take
+    actions = [a for a in _parsers()[command]._actions
+               if a.option_strings and a.option_strings != ["-h", "--help"]]
+    synopsis = synopses(ROOT / "docs" / page).get(command)
+    assert synopsis, f"no synopsis of hexamodel {command} in {page}"
     shown = set(re.findall(r"--[a-z][a-z-]*", synopsis))
-    assert shown == {a.option_strings[-1] for a in actions}
+    assert shown == {o for a in actions for o in a.option_strings if o.startswith("--")}, (
+        synopsis)
     for action in actions:
         if action.choices:
             option = action.option_strings[-1]
-            (listed,) = re.findall(rf"{option} ([a-z|]+)", synopsis)
+            (listed,) = re.findall(rf"{option} ([a-z0-9|]+)", synopsis)
             assert listed.split("|") == list(action.choices), option
