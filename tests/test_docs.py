@@ -29,6 +29,29 @@ def test_readme_has_at_most_200_lines():
     assert len(lines) <= 200, f"README.md has {len(lines)} lines; move text into docs/"
 
 
+def test_the_readme_states_the_tests_as_a_round_hundred_it_does_not_overstate():
+    """"over N tests", N a multiple of a hundred, and at least N collected: a number that
+    does not rot as tests are added (it said "about 1670", true for one session)."""
+    import os
+    import subprocess
+    import sys
+
+    text = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
+    (stated,) = re.findall(r"over (\d[\d ]*\d) tests", text)
+    count = int(stated.replace(" ", ""))
+    assert count % 100 == 0 and stated == f"{count // 1000} {count % 1000:03d}", stated
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
+        [str(ROOT / "src"), str(ROOT / "gui"), *filter(None, [os.environ.get("PYTHONPATH")])])}
+    run = subprocess.run([sys.executable, "-m", "pytest", "--collect-only", "-q", "-rs",
+                          "-n", "0", "-p", "no:cacheprovider"], cwd=ROOT, env=env,
+                         capture_output=True, text=True, timeout=300)
+    last = run.stdout.strip().splitlines()[-1]
+    if "SKIPPED" in run.stdout or "error" in last:  # a module skipped (an extra missing)
+        pytest.skip(f"the suite did not collect whole here: {last}")
+    (collected,) = re.findall(r"^(\d+) tests? collected", last)
+    assert int(collected) >= count, (last, stated)
+
+
 def test_the_pages_exist():
     names = {page.name for page in PAGES}
     for name in ("index.md", "conventions.md", "api.md", "fmu.md", "development.md"):
