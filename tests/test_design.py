@@ -368,7 +368,17 @@ def test_resume_through_the_command(dask_client, tmp_path, capsys):
     status, stdout, err = in_process(capsys, *options, "--generations", "2", "--resume")
     assert status == 0, err
     assert "over 2 generations" in stdout
+    assert stdout.splitlines()[0].endswith("4 designs x 2 generations (1 done) on "
+                                           f"{scheduler_address(dask_client)}")
     before = sorted((p.name, p.read_bytes()) for p in out.iterdir())
+    # resumed with no more generations than it holds: the header says so (it said "4 designs
+    # x 2 generations on ..."), and the run's files stay as they were, byte for byte
+    status, stdout, err = in_process(capsys, *options, "--generations", "2", "--resume")
+    assert status == 0, err
+    assert stdout.splitlines()[0].endswith(
+        f"4 designs: nothing left to do, {out} holds 2 generations (--generations 2); the "
+        "results are written again from them")
+    assert sorted((p.name, p.read_bytes()) for p in out.iterdir()) == before
     for changed, named, again in (
             (["--seed", "9"], "--seed 2, not 9", "--seed 2"),
             (["--population", "6"], "--population 4, not 6", "--population 4"),

@@ -89,15 +89,22 @@ def run(args: argparse.Namespace) -> int:
         motions = design.load_motions(specs, args.sample_rate)
     with common.naming("--objectives", "unknown objective", "needs a [drive] table"):
         problem = design.DesignProblem(platform, variables, objectives, motions)
+    done = 0
     if args.resume:  # a checkpoint of another run is refused before the header
         saved = stage if (stage / design.CHECKPOINT).is_file() else args.out  # or finished
         with common.resume_in_options_words(args.out, RESUME_OPTIONS, RESUME_PROBLEM):
-            design.check_resume(problem, args.population, args.seed, saved)
+            done = design.check_resume(problem, args.population, args.seed, saved)
+    if args.resume and done >= args.generations:  # evaluates none, starts no cluster
+        plan = (f": nothing left to do, {args.out} holds "
+                f"{common.plural(done, 'generation')} (--generations {args.generations}); the "
+                "results are written again from them")
+    else:
+        plan = (f" x {common.plural(args.generations, 'generation')}"
+                f"{f' ({done} done)' if args.resume else ''} on "
+                f"{common.cluster_description(args)}")
     print(f"design: {common.plural(len(variables), 'variable')} ({', '.join(problem.names)}), "
           f"objectives {', '.join(objectives)}, {common.plural(len(specs), 'manoeuvre')}, "
-          f"{common.plural(args.population, 'design')} x "
-          f"{common.plural(args.generations, 'generation')} on "
-          f"{common.cluster_description(args)}")
+          f"{common.plural(args.population, 'design')}{plan}")
     # The cluster starts with the first evaluation: a checkpoint that does not fit is refused
     # before it, and a finished run resumed with nothing left to do starts none.
     evaluator = common.LazyEvaluator(args, lambda client: cluster.DaskEvaluator(client, problem))

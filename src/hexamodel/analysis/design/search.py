@@ -36,16 +36,19 @@ def latin_hypercube(problem: DesignProblem, size: int, seed: int) -> np.ndarray:
 
 
 def check_resume(problem: DesignProblem, population: int, seed: int,
-                 checkpoint: str | PathLike) -> None:
-    """Refuse, before any evaluation, to resume the run saved in ``checkpoint`` (a directory)
+                 checkpoint: str | PathLike) -> int:
+    """The generations saved in ``checkpoint`` (a directory), if :func:`optimise` can resume
+    them with these arguments (one asked for no more has nothing left to do). Refuse, before
+    any evaluation, to resume the run saved there
     with another problem, population or seed (:class:`~hexamodel.errors.CheckpointMismatch`;
     for other objectives, or another population or seed of the same problem, its
     ``differences`` names ``"objectives"``, or ``"population"``, ``"seed"`` or both, with the
     saved and the given values), or a checkpoint that is missing or does not parse
     (``ValueError`` naming the file), as :func:`optimise` with ``resume`` would. Reads the
     checkpoint, evaluates nothing."""
-    _read_resumable(problem, [problem.fingerprint(), int(population), int(seed)],
-                    Path(checkpoint) / CHECKPOINT)
+    sizes, _, _ = _read_resumable(problem, [problem.fingerprint(), int(population), int(seed)],
+                                  Path(checkpoint) / CHECKPOINT)
+    return len(sizes)
 
 
 def _read_resumable(problem: DesignProblem, fingerprint: list[Any], path: Path | None):
