@@ -73,7 +73,8 @@ def check_resume(problem: TuningProblem, options: SearchOptions,
     """The optuna study in ``storage`` (``DIR/study.db``) if it is a run of ``problem`` with
     ``options`` (all but ``trials``), so that :func:`optimise` can resume it; else a
     :class:`~hexamodel.errors.CheckpointMismatch` (for the same problem with another seed,
-    batch or startup its ``differs`` names that option, with the saved and the given value)
+    batch or startup its ``differences`` names every option that differs, with the saved and
+    the given value)
     or a ``ValueError`` without a study.
     Reads the problem's flights, evaluates nothing."""
     import optuna
@@ -88,11 +89,21 @@ def check_resume(problem: TuningProblem, options: SearchOptions,
     if saved != expected:
         if (isinstance(saved, list) and len(saved) == 2 and saved[0] == expected[0]
                 and isinstance(saved[1], list) and len(saved[1]) == len(expected[1])):
-            # the same problem: name the search option that differs, with both values
+            # the same problem: name every search option that differs, with both values
             raise CheckpointMismatch.of_options(path, RUN_OPTIONS, saved[1], expected[1],
                                                 "problem, seed or batch")
         raise CheckpointMismatch(path, "problem, seed or batch")
     return study
+
+
+def trials_done(study: Any) -> int:
+    """The trials of an optuna ``study`` (:func:`check_resume`'s) that are told, complete or
+    failed: those :func:`optimise` does not evaluate again. A study holding
+    ``options.trials`` or more has nothing left to do."""
+    import optuna
+
+    states = optuna.trial.TrialState
+    return sum(t.state in (states.COMPLETE, states.FAIL) for t in study.get_trials(deepcopy=False))
 
 
 def optimise(problem: TuningProblem, evaluator: Callable[..., list[TuningEvaluation]],
@@ -163,9 +174,7 @@ def optimise(problem: TuningProblem, evaluator: Callable[..., list[TuningEvaluat
     def asked() -> int:
         return sum(t.state != states.WAITING for t in study.get_trials(deepcopy=False))
 
-    completed = sum(t.state in (states.COMPLETE, states.FAIL)
-                    for t in study.get_trials(deepcopy=False))
-    total = max(options.trials - completed, 0)
+    total = max(options.trials - trials_done(study), 0)
     done = [0]
     records = {t.number: TuningEvaluation.from_dict(t.user_attrs["evaluation"])
                for t in study.get_trials(deepcopy=False) if "evaluation" in t.user_attrs
