@@ -344,7 +344,7 @@ def test_a_fallback_continues_the_plan_and_blends_instead_of_jumping(platform, c
         """Largest finite-difference acceleration of the commanded velocity [m/s², rad/s²]."""
         return np.abs(np.diff(result.velocity, axis=0) / DT).max(axis=0)
 
-    capped = {"max_iterations": 8, "fallback_hold": 0.03}
+    capped = {"max_iterations": 16, "fallback_hold": 0.03}
     blended = make(platform, cache, FULL, fallback_blend=0.2, **capped).run(force, rate)
     switched = make(platform, cache, FULL, **dict(capped, fallback_hold=0.0),
                     fallback_blend=0.0).run(force, rate)

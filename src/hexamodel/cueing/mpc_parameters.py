@@ -70,9 +70,9 @@ class MpcParameters:
         ``"decay"``'s (and ``"extrapolate"``'s) time constants for the specific force
         (x, y, z) and the angular rate (p, q, r) [s], > 0: how long a deviation from rest is
         expected to last (the defaults expect a vertical force to pass within half a second,
-        the angular rates to last some 6 s and the surge and sway forces 16-18 s: a heave
-        onset is cued, not held against the stroke, and a sustained surge or sway force is
-        held by tilt).
+        the angular rates to last some 6 s, the surge force 16 s and the sway force 54 s: a
+        heave onset is cued, not held against the stroke, and a sustained surge or sway
+        force is held by tilt).
     extrapolation_time_force, extrapolation_time_rate : float or 3 floats
         ``"extrapolate"``'s ``T_e`` for the specific force (x, y, z) and the angular rate
         (p, q, r) [s], >= 0: how long the current rate of change of a deviation is expected
@@ -180,7 +180,7 @@ class MpcParameters:
     horizon: int = 12
     step: float = 0.15
     prediction: str = "decay"
-    prediction_time_force: float | tuple[float, float, float] = (16.2, 18.0, 0.5)
+    prediction_time_force: float | tuple[float, float, float] = (16.2, 54.0, 0.5)
     prediction_time_rate: float | tuple[float, float, float] = 6.0
     extrapolation_time_force: float | tuple[float, float, float] = (3.0, 1.0, 0.3)
     extrapolation_time_rate: float | tuple[float, float, float] = (0.3, 3.0, 0.3)
@@ -190,8 +190,8 @@ class MpcParameters:
     physical_share: float = 0.8
     scale_force: float | tuple[float, float, float] = 1.0
     scale_rate: float | tuple[float, float, float] = 1.0
-    weight_force: float | tuple[float, float, float] = (27.0, 2.7, 1.0)
-    weight_rate: float | tuple[float, float, float] = (180.0, 20.0, 600.0)
+    weight_force: float | tuple[float, float, float] = (27.0, 24.3, 1.0)
+    weight_rate: float | tuple[float, float, float] = (180.0, 20.0, 1800.0)
     weight_position: float | tuple[float, float, float] = 0.6
     weight_velocity: float | tuple[float, float, float] = 0.45
     weight_attitude: float | tuple[float, float, float] = (0.0, 0.0, 0.6)

@@ -20,17 +20,17 @@ DEFAULT_BOUNDS: dict[str, tuple[float, float]] = {
 #: is (scaling every weight alike changes nothing: the others are relative to it); the
 #: attitude's roll and pitch weights stay 0 (the cab free to tilt).
 MPC_BOUNDS: dict[str, tuple[float, float]] = {
-    "mpc.weight_force[1]": (0.1, 10.0),
+    "mpc.weight_force[1]": (1.0, 100.0),
     "mpc.weight_force[2]": (0.1, 10.0),
     "mpc.weight_rate[0]": (20.0, 2000.0),
     "mpc.weight_rate[1]": (2.0, 200.0),
-    "mpc.weight_rate[2]": (60.0, 6000.0),
+    "mpc.weight_rate[2]": (180.0, 18000.0),
     "mpc.weight_position": (0.06, 6.0),
     "mpc.weight_velocity": (0.015, 1.5),
     "mpc.weight_attitude[2]": (0.06, 6.0),
     "mpc.weight_angular_velocity": (0.015, 1.5),
     "mpc.weight_jerk": (0.01, 1.0),
-    "mpc.prediction_time_force": (0.15, 20.0),
+    "mpc.prediction_time_force": (0.15, 60.0),
     "mpc.prediction_time_rate": (0.5, 30.0),
     "mpc.onset_time_force[2]": (0.25, 8.0),
     "mpc.scale_force": (0.5, 1.0),
