@@ -508,6 +508,13 @@ def check_scheduler(address: str) -> None:
         raise ValueError(f"--scheduler: expected an address tcp://HOST:PORT, got {address!r}")
 
 
+def nothing_left(out: Path, done: int, unit: str, option: str, asked: int) -> str:
+    """The header's words for a ``--resume`` whose checkpoint in ``out`` already holds
+    ``done`` of the ``asked`` units (``unit``; ``option`` asks for them): nothing is evaluated."""
+    return (f"nothing left to do, {out} holds {plural(done, unit)} ({option} {asked}); the "
+            "results are written again from them")
+
+
 def cluster_description(args: argparse.Namespace) -> str:
     """Where the evaluations run, for the command's first line: the scheduler's address or
     ``a local cluster of N workers``."""

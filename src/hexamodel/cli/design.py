@@ -95,9 +95,8 @@ def run(args: argparse.Namespace) -> int:
         with common.resume_in_options_words(args.out, RESUME_OPTIONS, RESUME_PROBLEM):
             done = design.check_resume(problem, args.population, args.seed, saved)
     if args.resume and done >= args.generations:  # evaluates none, starts no cluster
-        plan = (f": nothing left to do, {args.out} holds "
-                f"{common.plural(done, 'generation')} (--generations {args.generations}); the "
-                "results are written again from them")
+        plan = ": " + common.nothing_left(args.out, done, "generation", "--generations",
+                                          args.generations)
     else:
         plan = (f" x {common.plural(args.generations, 'generation')}"
                 f"{f' ({done} done)' if args.resume else ''} on "

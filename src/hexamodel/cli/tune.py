@@ -240,9 +240,8 @@ def run(args: argparse.Namespace) -> int:
         # work begins
         _note_variants(args)
         if args.resume and done >= options.trials:  # evaluates none, starts no cluster
-            plan = (f"seed {options.seed}: nothing left to do, {args.out} holds "
-                    f"{common.plural(done, 'trial')} (--trials {options.trials}); the results "
-                    "are written again from them")
+            plan = f"seed {options.seed}: " + common.nothing_left(
+                args.out, done, "trial", "--trials", options.trials)
         else:
             plan = (f"{common.plural(options.trials, 'trial')}"
                     f"{f' ({done} done)' if args.resume else ''} in batches of "
