@@ -152,6 +152,8 @@ def main() -> None:
                         help="starting values (Python literals) instead of the defaults")
     parser.add_argument("--log", type=Path, help="append the trials and the best set here")
     args = parser.parse_args()
+    if not args.tolerance >= 0:  # NaN too
+        parser.error(f"--tolerance must be at least 0, got {args.tolerance}")
     from hexamodel.cueing.mpc import MpcParameters
 
     def say(text: str) -> None:
