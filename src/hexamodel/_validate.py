@@ -1,6 +1,7 @@
 """Small checks shared by the parameter dataclasses; each names the parameter it refuses.
 A data file's header checked against the columns it may have (:func:`header_columns`), for
-every CSV reader of the core. And the reports' counts with their nouns (:func:`plural`)."""
+every CSV reader of the core. And the reports' counts with their nouns (:func:`plural`) and
+lists in words (:func:`and_list`, :func:`each_with_both`)."""
 
 from __future__ import annotations
 
@@ -60,6 +61,18 @@ def plural(count: int, word: str, many: str | None = None) -> str:
     """``1 flight``, ``2 flights`` (``many``: the plural where it is not ``word + 's'``): the
     reports' counts (the command line's too)."""
     return f"{count} {word if count == 1 else (many or word + 's')}"
+
+
+def and_list(items: list[str]) -> str:
+    """``"a"``, ``"a and b"``, ``"a, b and c"``."""
+    return items[0] if len(items) == 1 else f"{', '.join(items[:-1])} and {items[-1]}"
+
+
+def each_with_both(values: dict[str, tuple[str, str]]) -> str:
+    """Parameters with their saved and given values, in words: ``"seed 5, not 6"``;
+    ``"population 6, not 8, and seed 5, not 6"`` (each value's comma stays its own)."""
+    parts = [f"{name} {old}, not {new}" for name, (old, new) in values.items()]
+    return parts[0] if len(parts) == 1 else f"{', '.join(parts[:-1])}, and {parts[-1]}"
 
 
 def header_columns(where: str, columns: list[str], known, required,

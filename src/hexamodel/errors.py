@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from hexamodel._validate import and_list, each_with_both
+
 
 class ConvergenceError(RuntimeError):
     """An iterative solver did not converge for some samples.
@@ -89,7 +91,7 @@ class CheckpointMismatch(ValueError):
             differences = {} if saved is None else {differs: (tuple(saved), tuple(given))}
         self.differences = {name: (tuple(old), tuple(new))
                             for name, (old, new) in differences.items()}
-        self.differs = _and(list(self.differences)) if self.differences else differs
+        self.differs = and_list(list(self.differences)) if self.differences else differs
         if len(self.differences) == 1:
             ((self.saved, self.given),) = self.differences.values()
         else:
@@ -97,7 +99,7 @@ class CheckpointMismatch(ValueError):
         if not self.differences:
             super().__init__(f"resume: {self.path} is of another {differs}")
         else:
-            super().__init__(f"resume: {self.path} is of a run with " + _each_with_both(
+            super().__init__(f"resume: {self.path} is of a run with " + each_with_both(
                 {name: (str(old), str(new)) for name, (old, new) in self.differences.items()}))
 
     @classmethod
@@ -108,18 +110,6 @@ class CheckpointMismatch(ValueError):
         differences = {name: ((old,), (new,))
                        for name, old, new in zip(names, saved, given, strict=True) if old != new}
         return cls(path, otherwise, differences=differences)
-
-
-def _and(items: list[str]) -> str:
-    """``"a"``, ``"a and b"``, ``"a, b and c"``."""
-    return items[0] if len(items) == 1 else f"{', '.join(items[:-1])} and {items[-1]}"
-
-
-def _each_with_both(values: dict[str, tuple[str, str]]) -> str:
-    """Parameters with their saved and given values, in words: ``"seed 5, not 6"``;
-    ``"population 6, not 8, and seed 5, not 6"`` (each value's comma stays its own)."""
-    parts = [f"{name} {old}, not {new}" for name, (old, new) in values.items()]
-    return parts[0] if len(parts) == 1 else f"{', '.join(parts[:-1])}, and {parts[-1]}"
 
 
 class FmuStepError(RuntimeError):

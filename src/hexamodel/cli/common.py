@@ -22,8 +22,11 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from hexamodel._validate import plural  # noqa: F401 (the commands' plural: common.plural)
-from hexamodel.errors import CheckpointMismatch, UnknownTrajectory, _each_with_both
+from hexamodel._validate import (
+    each_with_both,
+    plural,  # noqa: F401 (the commands' plural: common.plural)
+)
+from hexamodel.errors import CheckpointMismatch, UnknownTrajectory
 
 if TYPE_CHECKING:
     from hexamodel.model.platform import Platform
@@ -458,7 +461,7 @@ def resume_in_options_words(out: Path, options: dict[str, str] | None = None,
                  for name, both in error.differences.items()}
         if named and None not in named:
             again = " ".join(f"{option} {saved}" for option, (saved, _) in named.items())
-            raise ValueError(f"--resume: {out} holds a run with {_each_with_both(named)}: "
+            raise ValueError(f"--resume: {out} holds a run with {each_with_both(named)}: "
                              f"resume it with {again}") from None
         differs = error.differs
         if problem is not None and differs.startswith("problem"):
