@@ -329,6 +329,90 @@ def test_a_refused_resume_is_all_it_says_and_a_finished_one_says_nothing_is_left
     assert files() == before
 
 
+def test_a_study_is_checked_without_its_flights_first(tmp_path):
+    """check_resume(samples=False) takes stand-in flights of the same names and weights (what
+    the command has before it reads or flies any): a study of another problem or other
+    options is refused on them; the flights' samples are checked only with the flights."""
+    flight = tuning.Flight("turn", cut(synthetic_flight(), 0.0, 2.0))
+    problem = problem_for([flight])
+    options = tuning.SearchOptions(trials=2, batch=2, seed=3)
+    tuning.optimise(problem, cluster.SerialEvaluator(problem), options, storage=tmp_path,
+                    origin={"window": 5})
+    still = AircraftMotion(np.array([0.0, 0.01]), np.zeros((2, 3)), np.zeros((2, 3)))
+    stand_in = problem_for([tuning.Flight("turn", still)])
+    assert tuning.check_resume(stand_in, options, tmp_path, samples=False, origin={"window": 5})
+    assert tuning.check_resume(stand_in, options, tmp_path, samples=False)  # none given
+    with pytest.raises(CheckpointMismatch, match="another problem"):   # its samples differ
+        tuning.check_resume(stand_in, options, tmp_path)
+    for other in (problem_for([tuning.Flight("turn", still, weight=2.0)]),
+                  problem_for([tuning.Flight("bank", still)]),
+                  dataclasses.replace(stand_in, axis_weights={"r": 2.0})):
+        with pytest.raises(CheckpointMismatch, match="another problem"):
+            tuning.check_resume(other, options, tmp_path, samples=False)
+    with pytest.raises(CheckpointMismatch, match="another problem"):
+        tuning.check_resume(stand_in, options, tmp_path, samples=False, origin={"window": 6})
+    with pytest.raises(CheckpointMismatch) as refused:
+        tuning.check_resume(stand_in, dataclasses.replace(options, seed=4), tmp_path,
+                            samples=False)
+    assert refused.value.differences == {"seed": ((3,), (4,))}
+
+
+def test_a_resume_of_another_problem_is_refused_before_any_flight_is_read(client, tmp_path):
+    """Through the command in a subprocess: --resume with another option is refused in one
+    line before any flight is had. Here the run's aircraft-motion file no longer holds a
+    flight: it was read first, and its error was all the user was told. With the options
+    the run was run with, the file is read and its flight checked against the study's
+    (another of the same name is refused); a study written before the problem was kept
+    apart from its flights resumes as before, and keeps it from then on."""
+    import sqlite3
+
+    import optuna
+    from cli_support import hexamodel
+    from dask_support import scheduler_address
+
+    from hexamodel.io.aircraft_files import write_aircraft_motion
+
+    csv = tmp_path / "turn.csv"
+    write_aircraft_motion(csv, cut(synthetic_flight(), 0.0, 5.0))
+    real = csv.read_bytes()
+    out = tmp_path / "run"
+    options = ["tune", "--motion", csv, "--trials", "2", "--batch", "2", "--scheduler",
+               scheduler_address(client), "--out", out, "--no-plot"]
+    first = hexamodel(*options, cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    problem = (f"hexamodel tune: error: --resume: {out} holds a run of another problem "
+               "(--config, --variables, --algorithm, --budget, the training flights and their "
+               "window, --weight, --axis-weight or --max-limited), seed or batch: resume it "
+               "with the options it was run with")
+    csv.write_text("this file no longer holds a flight\n")
+    for changed, line in (
+            (["--axis-weight", "r=2"], problem), (["--weight", "turn=2"], problem),
+            (["--seed", "5"], f"hexamodel tune: error: --resume: {out} holds a run with "
+                              "--seed 1, not 5: resume it with --seed 1")):
+        refused = hexamodel(*options, "--resume", *changed, cwd=tmp_path)
+        assert refused.returncode == 2
+        assert refused.stderr.splitlines() == [line]
+        assert refused.stdout == ""
+    same = hexamodel(*options, "--resume", cwd=tmp_path)   # the file is read, and refused
+    assert same.returncode == 2 and "unknown column" in same.stderr, same.stderr
+    other = cut(synthetic_flight(), 0.0, 5.0)
+    write_aircraft_motion(csv, AircraftMotion(other.time, other.specific_force,
+                                              2.0 * other.angular_rate))
+    refused = hexamodel(*options, "--resume", cwd=tmp_path)
+    assert refused.returncode == 2
+    assert refused.stderr.splitlines() == [problem] and refused.stdout == ""
+
+    csv.write_bytes(real)
+    study = out / "study.db"
+    with sqlite3.connect(study) as db:   # as the studies written before were
+        assert db.execute("DELETE FROM study_user_attributes WHERE key = 'setup'").rowcount == 1
+    again = hexamodel(*options, "--resume", cwd=tmp_path)
+    assert again.returncode == 0, again.stderr
+    assert "nothing left to do" in again.stdout.splitlines()[0]
+    kept = optuna.load_study(study_name="tune", storage=f"sqlite:///{study}").user_attrs
+    assert {"fingerprint", "setup"} <= set(kept)
+
+
 def test_free_parameters_are_validated(tmp_path):
     with pytest.raises(ValueError, match="washout.pilot_z.*not a washout parameter"):
         TuningVariable("washout.pilot_z", 0.0, 1.0)

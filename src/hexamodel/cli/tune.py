@@ -157,10 +157,10 @@ def check_flights(args: argparse.Namespace) -> None:
 
 def check_problem(args: argparse.Namespace, platform, start, variables,
                   weights: dict[str, float], axis_weights: dict[str, float],
-                  mpc=None) -> None:
+                  mpc=None):
     """The tuning problem's own checks (free parameters, weights, axes, --max-limited) on
     stand-in flights of the names given, so a mistake is refused before anything is
-    flown."""
+    flown; returns that problem (its study can be checked with it: ``samples=False``)."""
     import numpy as np
 
     from hexamodel.analysis import tuning
@@ -191,8 +191,9 @@ def check_problem(args: argparse.Namespace, platform, start, variables,
         raise ValueError(f"--max-limited must be a fraction in [0, 1], got {args.max_limited:g}")
     still = AircraftMotion(np.array([0.0, args.step]), np.zeros((2, 3)), np.zeros((2, 3)))
     stand_ins = tuple(tuning.Flight(name, still, weights.get(name, 1.0)) for name in names)
-    tuning.TuningProblem(platform, start, variables, stand_ins, axis_weights=axis_weights,
-                         max_limited=args.max_limited, algorithm=args.algorithm, mpc=mpc)
+    return tuning.TuningProblem(platform, start, variables, stand_ins,
+                                axis_weights=axis_weights, max_limited=args.max_limited,
+                                algorithm=args.algorithm, mpc=mpc)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -220,12 +221,18 @@ def run(args: argparse.Namespace) -> int:
                  else tuning.read_variables(args.variables))
     weights = _pairs(args.weight, "--weight")
     axis_weights = _pairs(args.axis_weight, "--axis-weight")
-    check_problem(args, platform, start, variables, weights, axis_weights, mpc)
+    named = check_problem(args, platform, start, variables, weights, axis_weights, mpc)
     with outputs:
         cache = stage / "flights"
         window = {"start": args.start, "duration": args.duration, "step": args.step,
-                  "cache": cache,
                   "run_in": tuning.RUN_IN if args.run_in is None else args.run_in}
+        # where the JSBSim flights come from, kept in the study (the files' flights are
+        # known by their names, and then by their samples)
+        origin = {"jsbsim window": dict(window)} if args.jsbsim else None
+        if args.resume:  # a study of another problem or options: refused before any flight
+            with common.resume_in_options_words(args.out, RESUME_OPTIONS, RESUME_PROBLEM):
+                tuning.check_resume(named, options, stage, samples=False, origin=origin)
+        window["cache"] = cache
         flights = tuning.load_flights(args.jsbsim, args.motion, weights=weights, **window)
         held = (tuning.load_flights(args.held_out, args.held_out_motion, **window)
                 if args.held_out or args.held_out_motion else ())
@@ -235,7 +242,8 @@ def run(args: argparse.Namespace) -> int:
         done = 0
         if args.resume:  # a study of another run is refused before the start's evaluation
             with common.resume_in_options_words(args.out, RESUME_OPTIONS, RESUME_PROBLEM):
-                done = tuning.trials_done(tuning.check_resume(problem, options, stage))
+                done = tuning.trials_done(tuning.check_resume(problem, options, stage,
+                                                              origin=origin))
         # everything checked (a study of another run is one line, nothing before it): the
         # work begins
         _note_variants(args)
@@ -266,7 +274,8 @@ def run(args: argparse.Namespace) -> int:
 
             with common.resume_in_options_words(args.out, RESUME_OPTIONS, RESUME_PROBLEM):
                 result = tuning.optimise(problem, evaluator, options, storage=stage,
-                                         resume=args.resume, progress=progress)
+                                         resume=args.resume, progress=progress,
+                                         origin=origin)
         validation = tuning.held_out(result, held) if held else None
         paths = result.save(stage, validation, plot=not args.no_plot)
         if cache.is_dir():  # JSBSim flights flown (aircraft-motion files are only read)

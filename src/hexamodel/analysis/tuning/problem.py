@@ -276,11 +276,19 @@ class TuningProblem(cluster.BoundedProblem):
                                     False, str(error))
         return self._judge(x, scores, self.allowed_limited)
 
-    def fingerprint(self) -> str:
-        """A hash of everything that defines the problem (to check a study against)."""
-        flights = [(f.name, f.weight, f.start, hashlib.sha256(np.ascontiguousarray(np.hstack(
-            [f.motion.time[:, None], f.motion.specific_force, f.motion.angular_rate]))
-            .tobytes()).hexdigest()) for f in self.flights]
+    def fingerprint(self, samples: bool = True) -> str:
+        """A hash of everything that defines the problem (to check a study against).
+
+        With ``samples=False`` the flights count by their names and weights alone (not their
+        samples nor their windows' starts): stand-ins of the same names and weights give the
+        same hash, so a study of another problem can be told before any flight is had."""
+        if not samples:
+            flights = ["names and weights", *((f.name, f.weight) for f in self.flights)]
+        else:
+            flights = [(f.name, f.weight, f.start, hashlib.sha256(np.ascontiguousarray(
+                np.hstack([f.motion.time[:, None], f.motion.specific_force,
+                           f.motion.angular_rate])).tobytes()).hexdigest())
+                       for f in self.flights]
         text = json.dumps([
             {k: (v if isinstance(v, int | float | str | bool) else repr(v))
              for k, v in self.platform.parameters().items()},

@@ -68,15 +68,41 @@ def _fingerprint(problem: TuningProblem, options: SearchOptions) -> list[Any]:
     return [problem.fingerprint(), [getattr(options, name) for name in RUN_OPTIONS]]
 
 
+def _setup(problem: TuningProblem, options: SearchOptions, origin: Any) -> list[Any]:
+    """What a study is checked against before its flights are had: the problem without the
+    flights' samples, the run's options and the flights' ``origin``."""
+    return json.loads(json.dumps([problem.fingerprint(samples=False),
+                                  [getattr(options, name) for name in RUN_OPTIONS], origin]))
+
+
+def _refuse(path: Path, saved: Any, expected: list[Any]) -> None:
+    """Refuse a study whose ``saved`` [problem, options, ...] is not ``expected``: for the
+    same problem naming every search option that differs, with both values."""
+    if (isinstance(saved, list) and len(saved) >= 2 and saved[0] == expected[0]
+            and isinstance(saved[1], list) and len(saved[1]) == len(expected[1])
+            and saved[1] != expected[1]):
+        raise CheckpointMismatch.of_options(path, RUN_OPTIONS, saved[1], expected[1],
+                                            "problem, seed or batch")
+    raise CheckpointMismatch(path, "problem, seed or batch")
+
+
 def check_resume(problem: TuningProblem, options: SearchOptions,
-                 storage: str | PathLike) -> Any:
+                 storage: str | PathLike, *, samples: bool = True, origin: Any = None) -> Any:
     """The optuna study in ``storage`` (``DIR/study.db``) if it is a run of ``problem`` with
     ``options`` (all but ``trials``), so that :func:`optimise` can resume it; else a
     :class:`~hexamodel.errors.CheckpointMismatch` (for the same problem with another seed,
     batch or startup its ``differences`` names every option that differs, with the saved and
     the given value)
     or a ``ValueError`` without a study.
-    Reads the problem's flights, evaluates nothing."""
+    Reads the problem's flights, evaluates nothing.
+
+    With ``samples=False`` it checks all but the flights' samples and windows, so the
+    problem's flights may be stand-ins of the same names and weights (no flight need be had
+    yet): a study of another problem or options is refused at no cost, and the one that
+    passes is checked again with the flights. ``origin``, JSON-able, says where the flights
+    come from (the command gives their window): a study written with another is refused
+    (where both give one). A study that holds no such record (written before it was kept)
+    is checked with the samples alone."""
     import optuna
 
     path = Path(storage) / STUDY_FILE
@@ -84,15 +110,17 @@ def check_resume(problem: TuningProblem, options: SearchOptions,
         raise ValueError(f"resume: no study {path} to resume")
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = optuna.load_study(study_name=STUDY, storage=f"sqlite:///{path.resolve()}")
+    setup = _setup(problem, options, origin)
+    saved = study.user_attrs.get("setup")  # none in a study written before it was kept
+    if saved is not None and (saved[:2] != setup[:2] or (
+            saved[2:] != [None] and origin is not None and saved[2:] != setup[2:])):
+        _refuse(path, saved, setup)
+    if not samples:
+        return study
     expected = json.loads(json.dumps(_fingerprint(problem, options)))
     saved = study.user_attrs.get("fingerprint")
     if saved != expected:
-        if (isinstance(saved, list) and len(saved) == 2 and saved[0] == expected[0]
-                and isinstance(saved[1], list) and len(saved[1]) == len(expected[1])):
-            # the same problem: name every search option that differs, with both values
-            raise CheckpointMismatch.of_options(path, RUN_OPTIONS, saved[1], expected[1],
-                                                "problem, seed or batch")
-        raise CheckpointMismatch(path, "problem, seed or batch")
+        _refuse(path, saved, expected)
     return study
 
 
@@ -108,7 +136,8 @@ def trials_done(study: Any) -> int:
 
 def optimise(problem: TuningProblem, evaluator: Callable[..., list[TuningEvaluation]],
              options: SearchOptions | None = None, storage: str | PathLike | None = None,
-             resume: bool = False, progress: Progress | None = None) -> TuningResult:
+             resume: bool = False, progress: Progress | None = None,
+             origin: Any = None) -> TuningResult:
     """Tune: optuna's TPE over the free parameters, seeded and resumable.
 
     Parameters
@@ -129,6 +158,10 @@ def optimise(problem: TuningProblem, evaluator: Callable[..., list[TuningEvaluat
     progress : callable, optional
         ``progress(done, total, best)`` after each evaluation of this call, and again when
         a batch has been told (``best`` counts a batch's sets from then on).
+    origin : JSON-able, optional
+        Where the flights come from (the command gives their window), kept in the study
+        beside the problem without its flights' samples, so that :func:`check_resume` with
+        ``samples=False`` refuses a study of another problem before any flight is had.
 
     Notes
     -----
@@ -157,16 +190,17 @@ def optimise(problem: TuningProblem, evaluator: Callable[..., list[TuningEvaluat
         store = f"sqlite:///{path.resolve()}"
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     if resume:  # before the start is evaluated: a study that does not fit costs nothing
-        study = check_resume(problem, options, storage)
+        study = check_resume(problem, options, storage, origin=origin)
     problem.prepare()
-    fingerprint = _fingerprint(problem, options)
     if not resume:
         study = optuna.create_study(study_name=STUDY, storage=store, direction="minimize")
-        study.set_user_attr("fingerprint", fingerprint)
+        study.set_user_attr("fingerprint", _fingerprint(problem, options))
         bounds = problem.bounds
         if np.all((problem.start_x >= bounds[:, 0]) & (problem.start_x <= bounds[:, 1])):
             study.enqueue_trial(dict(zip(problem.names, map(float, problem.start_x),
                                          strict=True)))
+    if not resume or "setup" not in study.user_attrs:  # (an older study: kept from now on)
+        study.set_user_attr("setup", _setup(problem, options, origin))
     distributions = {v.name: optuna.distributions.FloatDistribution(v.low, v.high, log=v.log)
                      for v in problem.variables}
     states = optuna.trial.TrialState
