@@ -358,6 +358,7 @@ def test_command_on_a_cluster_and_the_designs_recheck(dask_client, tmp_path, cap
 
 
 def test_resume_through_the_command(dask_client, tmp_path, capsys):
+    from cli_support import hexamodel
     from dask_support import scheduler_address
 
     out = tmp_path / "run"
@@ -372,12 +373,14 @@ def test_resume_through_the_command(dask_client, tmp_path, capsys):
                                            f"{scheduler_address(dask_client)}")
     before = sorted((p.name, p.read_bytes()) for p in out.iterdir())
     # resumed with no more generations than it holds: the header says so (it said "4 designs
-    # x 2 generations on ..."), and the run's files stay as they were, byte for byte
-    status, stdout, err = in_process(capsys, *options, "--generations", "2", "--resume")
-    assert status == 0, err
-    assert stdout.splitlines()[0].endswith(
+    # x 2 generations on ..."), and so does its bar, as tune's does (it was a bare "100%"),
+    # and the run's files stay as they were, byte for byte (the command in a subprocess)
+    finished = hexamodel(*options, "--generations", "2", "--resume", cwd=tmp_path)
+    assert finished.returncode == 0, finished.stderr
+    assert finished.stdout.splitlines()[0].endswith(
         f"4 designs: nothing left to do, {out} holds 2 generations (--generations 2); the "
         "results are written again from them")
+    assert finished.stderr.splitlines() == [f"design 4 x 2 [{'#' * 30}] 100%  nothing left to do"]
     assert sorted((p.name, p.read_bytes()) for p in out.iterdir()) == before
     for changed, named, again in (
             (["--seed", "9"], "--seed 2, not 9", "--seed 2"),

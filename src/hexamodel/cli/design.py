@@ -94,7 +94,8 @@ def run(args: argparse.Namespace) -> int:
         saved = stage if (stage / design.CHECKPOINT).is_file() else args.out  # or finished
         with common.resume_in_options_words(args.out, RESUME_OPTIONS, RESUME_PROBLEM):
             done = design.check_resume(problem, args.population, args.seed, saved)
-    if args.resume and done >= args.generations:  # evaluates none, starts no cluster
+    finished = args.resume and done >= args.generations
+    if finished:  # evaluates none, starts no cluster
         plan = ": " + common.nothing_left(args.out, done, "generation", "--generations",
                                           args.generations)
     else:
@@ -111,7 +112,9 @@ def run(args: argparse.Namespace) -> int:
             common.resume_in_options_words(args.out, RESUME_OPTIONS, RESUME_PROBLEM):
         result = design.optimise(problem, evaluator, generations=args.generations,
                                  population=args.population, seed=args.seed,
-                                 checkpoint=stage, resume=args.resume, progress=bar)
+                                 checkpoint=stage, resume=args.resume,
+                                 progress=lambda fraction: bar(
+                                     fraction, "nothing left to do" if finished else ""))
         paths = result.save(stage, plot=not args.no_plot)
     print(result.to_text())
     for kind, path in paths.items():
