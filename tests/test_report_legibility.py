@@ -157,6 +157,30 @@ def test_the_figure_draws_only_the_tests_run(tests):
                             for i in range(len(tests))]
 
 
+def test_the_omega_axis_spans_the_omcts_frequencies_whatever_was_run(figure):
+    """One frequency run (1 rad/s) is a point on the OMCT's ω axis, 0.1 to 15.8 rad/s with a
+    margin of less than a step (0.2 decades) each side, in both figures (matplotlib scaled
+    the axis to 0.1-10 rad/s around the point, the last frequencies off the plot); three
+    run, the same axis."""
+    pytest.importorskip("matplotlib")
+    from hexamodel.plotting.omct import omct_comparison_figure, omct_figure
+
+    one = run_omct(Platform.default(), WashoutParameters(),
+                   options=OmctOptions(chain="commanded"), workers=1, frequencies=(5,),
+                   tests=(1, 4))
+    limits = set()
+    for drawn in (omct_figure(one), omct_comparison_figure({"a": one, "b": one}), figure):
+        drawn.draw_without_rendering()
+        for axis in drawn.axes:
+            low, high = axis.get_xlim()
+            assert FREQUENCIES[0] / 10**0.2 < low < FREQUENCIES[0], axis.get_title()
+            assert FREQUENCIES[-1] < high < FREQUENCIES[-1] * 10**0.2, axis.get_title()
+            limits.add((low, high))
+        if drawn is not figure:
+            assert_legible(drawn)
+    assert len(limits) == 1
+
+
 def test_gain_units_put_compound_units_in_parentheses():
     from hexamodel.plotting.omct import gain_unit
 

@@ -4,13 +4,15 @@
 The phase is drawn as the result, the table and the files give it, wrapped to (−180°, 180°]
 (the line is broken where it wraps, not drawn across the plot); the figure's legend says so.
 The key sits above the plots, so it covers no point, and each gain axis is scaled to hold all
-of its points with a margin.
+of its points with a margin. The ω axis spans the OMCT's twelve frequencies whatever was run
+(one frequency run is a point on that axis, not the middle of a range of its own).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from hexamodel.cueing.omct.definition import FREQUENCIES
 from hexamodel.plotting.base import new_figure
 
 _LABELS = {"phi": "φ", "theta": "θ", "psi": "ψ", "f_x": "f_x", "f_y": "f_y", "f_z": "f_z"}
@@ -19,6 +21,9 @@ _UNITS = {"rad": "rad", "m/s2": "m/s²"}
 PHASE_CONVENTION = "phase wrapped to (−180°, 180°], as in the table"
 #: Margin around a gain axis's points, in decades (at least), so no marker sits on the edge.
 GAIN_MARGIN_DECADES = 0.12
+#: Margin of the ω axis beyond the first and the last OMCT frequency, in decades (half the
+#: step between two of them).
+OMEGA_MARGIN_DECADES = 0.1
 
 
 def gain_unit(test) -> str:
@@ -69,6 +74,13 @@ def gain_limits(values: np.ndarray) -> tuple[float, float]:
     low, high = np.log10(values.min()), np.log10(values.max())
     margin = max(GAIN_MARGIN_DECADES, 0.08 * (high - low))
     return 10.0 ** (low - margin), 10.0 ** (high + margin)
+
+
+def omega_limits() -> tuple[float, float]:
+    """The ω axis's limits [rad/s]: the OMCT's frequencies (:data:`FREQUENCIES`, all twelve,
+    whichever were run) with a margin of :data:`OMEGA_MARGIN_DECADES`."""
+    margin = 10.0 ** OMEGA_MARGIN_DECADES
+    return FREQUENCIES[0] / margin, FREQUENCIES[-1] * margin
 
 
 #: Inches of a row of tests (gain and phase), and of the margins above (title and key) and
@@ -136,6 +148,7 @@ def _draw(gain_axis, phase_axis, omega, gain, phase, limited, colour: str, mark:
 
 def _finish(gain_axis, phase_axis, test, gains, last_row: bool) -> None:
     gain_axis.set_ylim(*gain_limits(gains))
+    gain_axis.set_xlim(*omega_limits())  # (the phase axis shares it)
     gain_axis.set_ylabel(f"gain [{gain_unit(test)}]", fontsize=8)
     phase_axis.set_ylim(-195, 195)
     phase_axis.set_yticks([-180, -90, 0, 90, 180])
