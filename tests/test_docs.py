@@ -187,3 +187,32 @@ def test_a_commands_synopsis_names_every_option_and_choice(page, command):
             option = action.option_strings[-1]
             (listed,) = re.findall(rf"{option} ([a-z0-9|]+)", synopsis)
             assert listed.split("|") == list(action.choices), option
+
+
+@pytest.mark.parametrize(("page", "command"), [(page, command)
+                                               for page, commands in SYNOPSES.items()
+                                               for command in commands])
+def test_an_option_shown_with_a_value_and_dots_takes_several_values_at_once(page, command):
+    # docs/cli.md showed tune's --weight FLIGHT=W ... and --axis-weight AXIS=W ..., and
+    # build-fmu's --platform linux64|win64 ..., which took one value each:
+    # --axis-weight p=3 q=2 gave "unrecognized arguments: q=2"
+    synopsis = synopses(ROOT / "docs" / page)[command]
+    dotted = set(re.findall(r"(--[a-z][a-z-]*) (?!\.\.\.)\S+ \.\.\.", synopsis))
+    several = {action.option_strings[-1] for action in _parsers()[command]._actions
+               if action.nargs in ("+", "*")}
+    assert dotted == several, synopsis
+
+
+def test_tunes_weights_and_build_fmus_platforms_take_several_values_and_repeat():
+    from hexamodel.cli import build_parser
+
+    parser = build_parser()
+    args = parser.parse_args(["tune", "--axis-weight", "p=3", "q=2", "--weight", "a=2",
+                              "--axis-weight", "r=1", "--weight", "b=1", "c=3",
+                              "--out", "run"])
+    assert args.axis_weight == ["p=3", "q=2", "r=1"]
+    assert args.weight == ["a=2", "b=1", "c=3"]
+    args = parser.parse_args(["build-fmu", "--platform", "linux64", "win64"])
+    assert args.platform == ["linux64", "win64"]
+    assert parser.parse_args(["build-fmu", "--platform", "win64", "--platform",
+                              "linux64"]).platform == ["win64", "linux64"]

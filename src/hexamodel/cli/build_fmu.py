@@ -38,9 +38,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         help="skip HexaPlatform.fmu (pythonfmu)")
     parser.add_argument("--no-standalone", dest="standalone", action="store_false",
                         help="skip the standalone C FMUs")
-    parser.add_argument("--platform", action="append", choices=("linux64", "win64"),
-                        help="standalone FMUs: platform to build (repeatable; default: every "
-                             "one whose compiler is found)")
+    parser.add_argument("--platform", action="extend", nargs="+", choices=("linux64", "win64"),
+                        help="standalone FMUs: platforms to build (one or more, repeatable; "
+                             "default: every one whose compiler is found)")
     parser.set_defaults(run=run)
 
 

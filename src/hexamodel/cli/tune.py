@@ -91,11 +91,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         f"{WINDOW['duration']:g})")
     parser.add_argument("--step", type=float, metavar="H",
                         help=f"JSBSim flights: sampling step [s] (default: {WINDOW['step']:g})")
-    parser.add_argument("--weight", action="append", metavar="FLIGHT=W",
+    # one or more after the option, and the option repeatable (docs/cli.md: FLIGHT=W ...)
+    parser.add_argument("--weight", action="extend", nargs="+", metavar="FLIGHT=W",
                         help="weight of a flight in the objective (default 1 each); the "
                         "flight as named: NAME[:VARIANT] or the CSV file's stem")
-    parser.add_argument("--axis-weight", action="append", metavar="AXIS=W",
-                        help="weight of an axis, f_x, f_y, f_z, p, q or r (default 1 each)")
+    parser.add_argument("--axis-weight", action="extend", nargs="+", metavar="AXIS=W",
+                        help="weight of an axis, f_x, f_y, f_z, p, q or r (default 1 each), "
+                        "e.g. --axis-weight p=3 q=2")
     parser.add_argument("--max-limited", type=float, metavar="FRACTION",
                         help="fraction of each flight's samples with limit activity allowed "
                         "(the safety layer acts or the MPC falls back; default: the start's "
