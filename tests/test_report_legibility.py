@@ -181,6 +181,33 @@ def test_the_omega_axis_spans_the_omcts_frequencies_whatever_was_run(figure):
     assert len(limits) == 1
 
 
+def test_a_gain_axis_around_one_point_labels_a_few_ticks_apart():
+    """One frequency run (3.98 rad/s): test 7's gain, 14.3, was drawn on 10.9-18.9 with a
+    label at each of 11, 12, ... 18 (x 10^1), which touched; test 1's (0.40) had two. Each
+    gain axis shows two labels at least, and its neighbours have a gap of a third of a
+    label's height."""
+    pytest.importorskip("matplotlib")
+    from hexamodel.plotting.omct import omct_figure
+
+    one = run_omct(Platform.default(), WashoutParameters(),
+                   options=OmctOptions(chain="commanded"), workers=1, frequencies=(8,),
+                   tests=(1, 7))
+    assert 11 < one.gain[6, 8] < 18
+    figure = omct_figure(one)
+    figure.draw_without_rendering()
+    renderer = figure._get_renderer()
+    for gain_axis, _ in pairs(figure):
+        low, high = gain_axis.get_ylim()
+        labels = [label for label in (gain_axis.yaxis.get_majorticklabels()
+                                      + gain_axis.yaxis.get_minorticklabels())
+                  if label.get_text() and low <= label.get_position()[1] <= high]
+        assert len(labels) >= 2, gain_axis.get_title()
+        boxes = sorted((label.get_window_extent(renderer) for label in labels),
+                       key=lambda box: box.y0)
+        for below, above in zip(boxes[:-1], boxes[1:], strict=True):
+            assert above.y0 - below.y1 >= below.height / 3, gain_axis.get_title()
+
+
 def test_gain_units_put_compound_units_in_parentheses():
     from hexamodel.plotting.omct import gain_unit
 

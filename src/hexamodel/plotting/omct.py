@@ -4,7 +4,8 @@
 The phase is drawn as the result, the table and the files give it, wrapped to (−180°, 180°]
 (the line is broken where it wraps, not drawn across the plot); the figure's legend says so.
 The key sits above the plots, so it covers no point, and each gain axis is scaled to hold all
-of its points with a margin. The ω axis spans the OMCT's twelve frequencies whatever was run
+of its points with a margin, over half a decade at least (so its tick labels are a legible
+few). The ω axis spans the OMCT's twelve frequencies whatever was run
 (one frequency run is a point on that axis, not the middle of a range of its own).
 """
 
@@ -21,6 +22,9 @@ _UNITS = {"rad": "rad", "m/s2": "m/s²"}
 PHASE_CONVENTION = "phase wrapped to (−180°, 180°], as in the table"
 #: Margin around a gain axis's points, in decades (at least), so no marker sits on the edge.
 GAIN_MARGIN_DECADES = 0.12
+#: The least span of a gain axis, in decades: over less than 0.4 matplotlib labels every
+#: minor tick, and between 11 and 18 (one frequency run, test 7's 14.3) those labels touched.
+GAIN_MIN_DECADES = 0.5
 #: Margin of the ω axis beyond the first and the last OMCT frequency, in decades (half the
 #: step between two of them).
 OMEGA_MARGIN_DECADES = 0.1
@@ -66,13 +70,14 @@ def unwrapped_steps(phase_deg: np.ndarray) -> np.ndarray:
 
 def gain_limits(values: np.ndarray) -> tuple[float, float]:
     """Log-axis limits holding every positive finite value of ``values`` with a margin of
-    at least :data:`GAIN_MARGIN_DECADES` (one decade around 1 when there is none)."""
+    at least :data:`GAIN_MARGIN_DECADES`, over at least :data:`GAIN_MIN_DECADES` (centred on
+    the values; one decade around 1 when there is none)."""
     values = np.asarray(values, dtype=float)
     values = values[np.isfinite(values) & (values > 0)]
     if not values.size:
         return 0.1, 10.0
     low, high = np.log10(values.min()), np.log10(values.max())
-    margin = max(GAIN_MARGIN_DECADES, 0.08 * (high - low))
+    margin = max(GAIN_MARGIN_DECADES, 0.08 * (high - low), (GAIN_MIN_DECADES - (high - low)) / 2)
     return 10.0 ** (low - margin), 10.0 ** (high + margin)
 
 
