@@ -8,7 +8,7 @@ import subprocess
 
 import numpy as np
 import pytest
-from cli_support import main_in_process
+from cli_support import ROOT, main_in_process
 
 from hexamodel import AircraftMotion, Platform, WashoutParameters
 from hexamodel.io.aircraft_files import read_aircraft_motion, write_aircraft_motion
@@ -124,11 +124,15 @@ def test_cue_keeps_the_legs_in_stroke_and_says_when_it_limited(tmp_path, hexamod
     commands = next(a for a in build_parser()._actions
                     if isinstance(a, argparse._SubParsersAction)).choices
     described = next(a.help for a in commands["cue"]._actions if "--out" in a.option_strings)
+    # and one docs/cueing.md names (it left out the speeds, the condition and the limits)
+    page = " ".join((ROOT / "docs" / "cueing.md").read_text(encoding="utf-8").split())
+    (on_page,) = re.findall(r"`--out` writes (.*?);", page)
     for name in rows[0]:
         group = name.split(".")[0]
         pattern = (re.sub(r"\[\d\]$", "[i]", name) if "[" in name
                    else f"{group}.*" if group in ("aircraft", "command", "cue") else name)
         assert pattern in described, (name, described)
+        assert f"`{pattern}`" in on_page, (name, on_page)
     limited = np.array([int(r["cueing.limited"]) for r in rows])
     lengths = np.array([[float(r[f"leg.length[{i}]"]) for i in range(1, 7)] for r in rows])
     assert 0 < limited.mean() < 1
