@@ -83,6 +83,28 @@ def test_one_sample_outside_the_limits_is_one_sample(platform):
         assert words in summary.to_text()
 
 
+def test_the_tables_columns_stay_aligned_past_100_s():
+    """A 120 s heave: peaks at 0 s, about 60 s and 120 s. Each table's rows are as long as
+    its header and have their '@' one above the other (times past 100 s, printed 5 wide,
+    pushed the rest of their row a character right: `cue --duration 180` printed so)."""
+    platform = Platform.default()
+    end = np.zeros(6)
+    end[2] = 0.2
+    trajectory = point_to_point(platform.neutral_pose, np.zeros(6), end, 120.0,
+                                sample_rate=10.0, hold=0.5)
+    summary = simulate(platform, trajectory).summary()
+    assert summary.max_length_time.min() > 100 and summary.min_length_time.max() < 10
+    lines = summary.to_text().splitlines()
+    short = simulate(platform, heave(platform, 0.1)).summary().to_text().splitlines()
+    for table, before in ((lines[0:7], short[0:7]), (lines[7:14], short[7:14])):  # legs, joints
+        assert len({len(row) for row in table[1:]}) == 1, "\n".join(table)
+        ats = {tuple(i for i, c in enumerate(row) if c == "@") for row in table[1:]}
+        assert len(ats) == 1, "\n".join(table)
+        # the header as much shorter than a row as on a short flight's table
+        assert len(table[1]) - len(table[0]) == len(before[1]) - len(before[0])
+        assert table[0].split() == before[0].split()
+
+
 def test_yaw_sweep_through_ninety_degrees_is_flagged_singular(platform):
     end = np.zeros(6)
     end[5] = 2.0

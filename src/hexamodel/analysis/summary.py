@@ -20,6 +20,14 @@ if TYPE_CHECKING:
     from hexamodel.model.platform import Platform
 
 
+def _time_width(least: int, *times: np.ndarray) -> int:
+    """The width of a table's times, ``@t.tts``: ``least`` characters, or those of the longest
+    time printed (``123.45`` past 100 s), so a column's ``@`` stay one above the other."""
+    finite = np.concatenate([np.asarray(t, dtype=float).ravel() for t in times])
+    finite = finite[np.isfinite(finite)]
+    return max([least, *(len(f"{t:.2f}") for t in finite)])
+
+
 @dataclass(frozen=True)
 class SimulationSummary:
     """Peaks and margins of a simulation (from :func:`summarize`); leg arrays have shape (6,).
@@ -97,29 +105,33 @@ class SimulationSummary:
         def margin(value: float) -> str:
             return f"{np.degrees(value):>8.2f}" if np.isfinite(value) else f"{'no limit':>8}"
 
-        lines = [f"{'leg':>3} {'base joint [deg]':>17} {'margin':>8} "
-                 f"{'platform joint [deg]':>21} {'margin':>8}"]
+        w = _time_width(6, self.base_joint_angle_time, self.platform_joint_angle_time)
+        lines = [f"{'leg':>3} {'base joint [deg]':>{w + 11}} {'margin':>8} "
+                 f"{'platform joint [deg]':>{w + 15}} {'margin':>8}"]
         for i in range(6):
             lines.append(
                 f"{i + 1:>3} {np.degrees(self.base_joint_angle[i]):>8.2f} "
-                f"@{self.base_joint_angle_time[i]:>6.2f}s {margin(self.base_joint_margin[i])} "
+                f"@{self.base_joint_angle_time[i]:>{w}.2f}s {margin(self.base_joint_margin[i])} "
                 f"{np.degrees(self.platform_joint_angle[i]):>12.2f} "
-                f"@{self.platform_joint_angle_time[i]:>6.2f}s "
+                f"@{self.platform_joint_angle_time[i]:>{w}.2f}s "
                 f"{margin(self.platform_joint_margin[i])}")
         return lines
 
     def to_text(self) -> str:
         """A table of the per-leg peaks and margins, and the conditioning (for printing)."""
-        lines = [f"{'leg':>3} {'min len [m]':>13} {'max len [m]':>13} {'margin [m]':>10} "
-                 f"{'|speed| [m/s]':>15} {'margin':>7} {'force [N]':>17} {'margin [N]':>10}"]
+        w = _time_width(5, self.min_length_time, self.max_length_time, self.peak_speed_time,
+                        self.peak_force_time)
+        lines = [f"{'leg':>3} {'min len [m]':>{w + 8}} {'max len [m]':>{w + 8}} "
+                 f"{'margin [m]':>10} {'|speed| [m/s]':>{w + 10}} {'margin':>7} "
+                 f"{'force [N]':>{w + 12}} {'margin [N]':>10}"]
         for i in range(6):
             lines.append(
-                f"{i + 1:>3} {self.min_length[i]:>6.3f} @{self.min_length_time[i]:>5.2f}s "
-                f"{self.max_length[i]:>6.3f} @{self.max_length_time[i]:>5.2f}s "
+                f"{i + 1:>3} {self.min_length[i]:>6.3f} @{self.min_length_time[i]:>{w}.2f}s "
+                f"{self.max_length[i]:>6.3f} @{self.max_length_time[i]:>{w}.2f}s "
                 f"{min(self.short_margin[i], self.long_margin[i]):>10.3f} "
-                f"{self.peak_speed[i]:>7.3f} @{self.peak_speed_time[i]:>5.2f}s "
+                f"{self.peak_speed[i]:>7.3f} @{self.peak_speed_time[i]:>{w}.2f}s "
                 f"{self.speed_margin[i]:>7.3f} "
-                f"{self.peak_force[i]:>9.0f} @{self.peak_force_time[i]:>5.2f}s "
+                f"{self.peak_force[i]:>9.0f} @{self.peak_force_time[i]:>{w}.2f}s "
                 f"{self.force_margin[i]:>10.0f}")
         lines += self._joint_lines()
         lines.append(f"condition number: max {self.max_condition:.3f} at "
