@@ -203,6 +203,21 @@ def test_an_option_shown_with_a_value_and_dots_takes_several_values_at_once(page
     assert dotted == several, synopsis
 
 
+
+@pytest.mark.parametrize(("page", "command"), [(page, command)
+                                               for page, commands in SYNOPSES.items()
+                                               for command in commands])
+def test_a_synopsis_gives_each_option_the_value_help_names(page, command):
+    # gui's --help read --aircraft FILE.csv|jsbsim:SCRIPT where the pages (and the help's
+    # own text) take jsbsim:SCRIPT[:VARIANT]; the pages read gui --config FILE.toml
+    synopsis = synopses(ROOT / "docs" / page)[command]
+    for action in _parsers()[command]._actions:
+        if action.option_strings and action.metavar is not None:
+            option, value = action.option_strings[-1], action.metavar
+            shown = f"{option} [{value}]" if action.nargs == "?" else f"{option} {value}"
+            # the whole value: followed by a space, a bracket or the end
+            assert re.search(re.escape(shown) + r"(?=[\s\])]|$)", synopsis), (shown, synopsis)
+
 def test_tunes_weights_and_build_fmus_platforms_take_several_values_and_repeat():
     from hexamodel.cli import build_parser
 

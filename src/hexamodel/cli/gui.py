@@ -27,7 +27,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         help="a built-in trajectory's name or a trajectory CSV (default: the default one)",
     )
     parser.add_argument(
-        "--aircraft", metavar="FILE.csv|jsbsim:SCRIPT",
+        "--aircraft", metavar="FILE.csv|jsbsim:SCRIPT[:VARIANT]",
         help="aircraft motion to cue: a flight CSV (t, f_x, f_y, f_z, p, q, r) or a JSBSim "
         "script, jsbsim:SCRIPT[:VARIANT] (e.g. jsbsim:ah1s_flight_test:3)",
     )
