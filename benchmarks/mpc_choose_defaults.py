@@ -1,11 +1,12 @@
 """How the MPC's default parameters were chosen: a coordinate search on the training flights.
 
 ``PYTHONPATH=src python benchmarks/mpc_choose_defaults.py --cache DIR [--rounds 2]
-[--axis-penalty 3] [--heave-gain 0.3 --heave-penalty 3] [--start key=value ...]
-[--fields ...] [--tolerance 0.001] [--log FILE]`` cues the AH-1S flight test's training
-windows (:data:`mpc_flights.TRAINING`: variants 1 and 2, 110-170 s, the windows the classical tuning
-of ``docs/tuning.md`` trains on; variants 3 and 4 and the lift-off are never looked at here)
-with :class:`~hexamodel.cueing.mpc.MpcCueing` (compiled, ``budget=None``) and minimises
+[--axis-penalty 3] [--heave-gain 0.3 --heave-penalty 3] [--steps-weight 1]
+[--start key=value ...] [--fields ...] [--tolerance 0.001] [--log FILE]`` cues the AH-1S
+flight test's training windows (:data:`mpc_flights.TRAINING`: variants 1 and 2, 110-170 s,
+the windows the classical tuning of ``docs/tuning.md`` trains on; variants 3 and 4 and the
+lift-off are never looked at here) with :class:`~hexamodel.cueing.mpc.MpcCueing`
+(compiled, ``budget=None``) and minimises
 
 - the sum of their perception-score totals,
 - plus ``--axis-penalty`` times each axis's excess over the default classical washout's
@@ -13,6 +14,9 @@ with :class:`~hexamodel.cueing.mpc.MpcCueing` (compiled, ``budget=None``) and mi
 - plus ``--heave-penalty`` times the shortfall of the OMCT's heave gain (test 6, ``f_z`` to
   ``f_z``, commanded chain, the shipped amplitudes) below ``--heave-gain`` at each of the
   frequencies 1-6.3 rad/s (a requirement of the design, not a flight: 0 leaves it out),
+- plus ``--steps-weight`` times the perception totals of the made-up steps of surge and sway
+  force of ``mpc_tilt_rate_rule.py`` (1 and 2 m/s², from rest, held here
+  :data:`STEP_SECONDS`; inputs of the design, not flights: 0, the default, leaves them out),
 
 by changing one :class:`MpcParameters` field (or one component of a per-axis field) at a time
 by the factors below, keeping a change only if it lowers the objective (by more than
@@ -35,6 +39,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from mpc_flights import TRAINING, judge, window  # noqa: E402
+from mpc_tilt_rate_rule import DT, step_totals  # noqa: E402
 
 from hexamodel.analysis.cluster import open_client  # noqa: E402
 
@@ -56,6 +61,8 @@ SEARCH = {
 }
 #: The OMCT's heave frequencies judged (indices of ``omct.FREQUENCIES``: 1 to 6.3 rad/s).
 HEAVE_FREQUENCIES = (5, 6, 7, 8, 9)
+#: How long the made-up steps are held [s] (from ``ONSET``): long enough to be sustained.
+STEP_SECONDS = 20.0
 
 
 def classical_axes(cache: str) -> list[dict]:
@@ -105,10 +112,24 @@ def heave_gains(overrides: dict) -> list[float]:
     return [float(result.gain[row, k]) for k in HEAVE_FREQUENCIES]
 
 
+def made_up_steps(overrides: dict) -> tuple[bool, list[float]]:
+    """The steps of ``mpc_tilt_rate_rule.STEPS`` cued with ``overrides``, each from rest and
+    perceived from rest: (no fallback and no safety layer, their perception totals)."""
+    from hexamodel import Platform
+    from hexamodel.cueing.mpc import MpcCueing, MpcParameters
+
+    mpc = MpcParameters(**dict(overrides, compiled=True, budget=None))
+    return step_totals(MpcCueing(Platform.default(), dt=DT, mpc=mpc), STEP_SECONDS)
+
+
 def objective_of(rows: list[dict], reference: list[dict] | None, penalty: float,
-                 gains: list[float] | None, target: float, heave_penalty: float) -> float:
-    """The sum of the totals, plus the axis and heave penalties (module docstring)."""
+                 gains: list[float] | None, target: float, heave_penalty: float,
+                 steps: list[float] | None = None, steps_weight: float = 0.0) -> float:
+    """The sum of the totals, plus the axis and heave penalties and the weighted made-up
+    steps' totals (module docstring)."""
     value = sum(r["total"] for r in rows)
+    if steps is not None:
+        value += steps_weight * sum(steps)
     if reference is not None:
         value += penalty * sum(max(0.0, r["axes"][a] - ref[a])
                                for r, ref in zip(rows, reference, strict=True) for a in ref)
@@ -143,6 +164,9 @@ def main() -> None:
                         help="the OMCT heave gain asked for at 1-6.3 rad/s (0: not judged)")
     parser.add_argument("--heave-penalty", type=float, default=3.0,
                         help="times the heave gain's shortfall, added to the objective")
+    parser.add_argument("--steps-weight", type=float, default=0.0,
+                        help="add this times the made-up surge and sway steps' perception "
+                        "totals to the objective (0: not judged)")
     parser.add_argument("--tolerance", type=float, default=0.0,
                         help="keep a change only if it lowers the objective by more than "
                         "this (0: any decrease; a larger one leaves the directions the "
@@ -154,6 +178,8 @@ def main() -> None:
     args = parser.parse_args()
     if not args.tolerance >= 0:  # NaN too
         parser.error(f"--tolerance must be at least 0, got {args.tolerance}")
+    if not args.steps_weight >= 0:  # NaN too
+        parser.error(f"--steps-weight must be at least 0, got {args.steps_weight}")
     from hexamodel.cueing.mpc import MpcParameters
 
     def say(text: str) -> None:
@@ -171,19 +197,27 @@ def main() -> None:
     judged = args.heave_gain > 0
     cache = str(args.cache)
 
+    stepped = args.steps_weight > 0
+
     def submit(pool, trial):
         return (pool.submit(flights, trial, cache),
-                pool.submit(heave_gains, trial) if judged else None)
+                pool.submit(heave_gains, trial) if judged else None,
+                pool.submit(made_up_steps, trial) if stepped else None)
 
     def outcome(futures):
         ok, rows = futures[0].result()
         gains = futures[1].result() if futures[1] is not None else None
+        steps = None
+        if futures[2] is not None:
+            steps_ok, steps = futures[2].result()
+            ok &= steps_ok
         value = objective_of(rows, reference, args.axis_penalty, gains, args.heave_gain,
-                             args.heave_penalty)
+                             args.heave_penalty, steps, args.steps_weight)
         totals = " + ".join(f"{r['total']:.4f}" for r in rows)
         vertical = " f_z " + " ".join(f"{r['axes']['f_z']:.3f}" for r in rows)
         heave = "" if gains is None else " heave " + " ".join(f"{g:.2f}" for g in gains)
-        return value, ok, f"{totals}{vertical}{heave}"
+        made_up = "" if steps is None else " steps " + " ".join(f"{s:.4f}" for s in steps)
+        return value, ok, f"{totals}{vertical}{heave}{made_up}"
 
     with open_client(workers=2) as pool:  # a local Dask cluster
         objective, ok, detail = outcome(submit(pool, best))

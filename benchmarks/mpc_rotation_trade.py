@@ -1,18 +1,20 @@
 """What the MPC's rotational cues cost and buy: the directions that trade tilt against rotation.
 
 ``PYTHONPATH=src python benchmarks/mpc_rotation_trade.py --tuned DIR [--cache DIR]
-[--docs PAGE.md]`` cues every window of ``mpc_flights`` (the training windows, the AH-1S
-held-out ones and the other aircraft's) with the default and the tuned classical washout and
-with the MPC's defaults changed in one direction at a time (:data:`TRADES`: heavier roll- and
-pitch-rate weights, a lower tilt-rate limit, lighter surge and sway weights, surge and sway
-scaled by half as the washout scales them) and prints, per cueing, the sum of the totals on
-each set of windows (against the tuned washout's on the held-out sets), the other aircraft's
-roll- and pitch-rate errors summed over their flights, and how many (window, axis) pairs are
-worse than the default washout's. The held-out flights are cued here, so nothing on this
-table may choose the defaults (issue #20 allows AH-1S variants 1 and 2 only): it shows what
-the targets not met would cost. One job per window on a local Dask cluster of two workers;
-``--docs PAGE.md`` writes the table between the page's ``<!-- begin: mpc_rotation_trade -->``
-and ``<!-- end: mpc_rotation_trade -->`` lines. The numbers do not depend on the load.
+[--variant LABEL FIELD=VALUE ...] [--docs PAGE.md]`` cues every window of ``mpc_flights``
+(the training windows, the AH-1S held-out ones and the other aircraft's) with the default and
+the tuned classical washout and with the MPC's defaults changed in one direction at a time
+(:data:`TRADES`: heavier roll- and pitch-rate weights, a lower tilt-rate limit, lighter surge
+and sway weights, surge and sway scaled by half as the washout scales them; with
+``--variant``, repeatable, one more row each) and prints, per cueing, the sum of the totals
+on each set of windows (against the tuned washout's on the held-out sets), the other
+aircraft's roll- and pitch-rate errors summed over their flights, the lift-off's
+perceived-``f_z`` correlation, and how many (window, axis) pairs are worse than the default
+washout's. The held-out flights are cued here, so nothing on this table may choose the
+defaults (issue #20 allows AH-1S variants 1 and 2 only): it shows what the targets not met
+would cost. One job per window on a local Dask cluster of two workers; ``--docs PAGE.md``
+writes the table between the page's ``<!-- begin: mpc_rotation_trade -->`` and
+``<!-- end: mpc_rotation_trade -->`` lines. The numbers do not depend on the load.
 """
 
 from __future__ import annotations
@@ -26,7 +28,16 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from docs_block import check_block, write_blocks  # noqa: E402
-from mpc_flights import HELD_OUT, OTHER_AIRCRAFT, TRAINING, add_window_options, window  # noqa: E402
+from mpc_flights import (  # noqa: E402
+    HELD_OUT,
+    OTHER_AIRCRAFT,
+    TRAINING,
+    add_variant_option,
+    add_window_options,
+    shown,
+    variants_of,
+    window,
+)
 from mpc_scores import cue_window, tune  # noqa: E402
 
 from hexamodel.analysis.cluster import open_client  # noqa: E402
@@ -57,21 +68,24 @@ SETS = (("training", TRAINING), ("AH-1S held out", HELD_OUT),
         ("other aircraft", OTHER_AIRCRAFT))
 
 
-def summary(rows: list[dict]) -> str:
-    """The table: per cueing, the sets' totals, the other aircraft's p and q, the pairs worse
-    than the default washout's."""
+LIFT_OFF = HELD_OUT[2][0]
+
+
+def summary(rows: list[dict], trades: dict[str, dict]) -> str:
+    """The table: per cueing, the sets' totals, the other aircraft's p and q, the lift-off's
+    perceived-``f_z`` correlation, the pairs worse than the default washout's."""
     def of(cueing: str, windows) -> list[dict]:
         names = [w[0] for w in windows]
         return sorted((r for r in rows if r["cueing"] == cueing and r["window"] in names),
                       key=lambda r: names.index(r["window"]))
 
     lines = ["| cueing | training | AH-1S held out (against tuned) | other aircraft "
-             "(against tuned) | other aircraft p | other aircraft q | pairs worse than the "
-             "default washout: AH-1S held out, other aircraft |",
-             "|---|---:|---:|---:|---:|---:|---:|"]
+             "(against tuned) | other aircraft p | other aircraft q | lift-off corr. f_z | "
+             "pairs worse than the default washout: AH-1S held out, other aircraft |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|"]
     tuned = {label: sum(r["total"] for r in of("classical, tuned", windows))
              for label, windows in SETS[1:]}
-    for cueing in CLASSICAL + tuple(TRADES):
+    for cueing in CLASSICAL + tuple(trades):
         cells = []
         for label, windows in SETS:
             total = sum(r["total"] for r in of(cueing, windows))
@@ -79,6 +93,8 @@ def summary(rows: list[dict]) -> str:
             cells.append(f"{total:.4f}{change}")
         other = of(cueing, OTHER_AIRCRAFT)
         cells += [f"{sum(r['axes'][a] for r in other):.3f}" for a in ("p", "q")]
+        lift_off = [r for r in rows if r["cueing"] == cueing and r["window"] == LIFT_OFF]
+        cells.append(shown(lift_off[0]["correlation"]["f_z"], ".2f"))
         worse = [sum(r["axes"][a] > d["axes"][a] + 1e-9
                      for r, d in zip(of(cueing, windows), of("classical, default", windows),
                                      strict=True) for a in AXES)
@@ -94,8 +110,10 @@ def summary(rows: list[dict]) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     add_window_options(parser)
+    add_variant_option(parser)
     parser.add_argument("--docs", type=Path, help="write the table into this page's block")
     args = parser.parse_args()
+    trades = dict(TRADES, **variants_of(args.variant))
     if args.docs is not None:
         check_block(args.docs, BLOCK)
     tuned = tune(args.tuned)
@@ -104,12 +122,12 @@ def main() -> None:
         window(variant, start, duration, args.cache)
     with open_client(workers=2) as pool:  # a local Dask cluster
         futures = [pool.submit(cue_window, scored, str(tuned), str(args.cache), None, None,
-                               CLASSICAL + tuple(TRADES), TRADES) for scored in windows]
+                               CLASSICAL + tuple(trades), trades) for scored in windows]
         rows = []
         for scored, future in zip(windows, futures, strict=True):
             rows += future.result()
             print(f"{scored[0]}: done", flush=True)
-    text = summary(rows)
+    text = summary(rows, trades)
     print("\n" + text)
     write_blocks(args.docs, {BLOCK: text})
 

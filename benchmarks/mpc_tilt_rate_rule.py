@@ -48,6 +48,28 @@ def step_response(weight: float, axis: int, amplitude: float) -> dict:
             "clean": not result.fallback.any() and not np.asarray(result.limited).any()}
 
 
+def step_totals(cueing, seconds: float) -> tuple[bool, list[float]]:
+    """The perception totals of :data:`STEPS` cued by ``cueing`` (``run``, ``reset``; at
+    :data:`DT`), each held ``seconds`` from :data:`ONSET`, from rest and perceived from rest:
+    (no fallback and no safety layer in any, the totals in :data:`STEPS` order)."""
+    from hexamodel.cueing.perception import perceive, score_cues
+
+    gravity = Platform.default().gravity
+    samples = ONSET + round(seconds / DT)
+    ok, totals = True, []
+    for _, axis, amplitude in STEPS:
+        force = np.tile([0.0, 0.0, -gravity], (samples, 1))
+        force[ONSET:, axis] = amplitude
+        rate = np.zeros((samples, 3))
+        cueing.reset()
+        result = cueing.run(force, rate)
+        ok &= (not np.asarray(getattr(result, "fallback", False)).any()
+               and not np.asarray(result.limited).any())
+        cue = perceive(result.cue_specific_force, result.cue_angular_rate, DT, gravity)
+        totals.append(score_cues(perceive(force, rate, DT, gravity), cue, DT).total)
+    return bool(ok), totals
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--weights", type=float, nargs="+",
