@@ -202,8 +202,9 @@ REFUSED = [
      "--weight: no flight other (flights: flight)"),
     (["tune", "--motion", "flight.csv", "--out", "full"], "--out: full exists and is not "
      "empty (and holds no run to resume): give --overwrite to replace it, or another folder"),
+    # tune's checkpoint is its study (docs/tuning.md, its other messages), named as such
     (["tune", "--motion", "flight.csv", "--out", "run", "--resume"],
-     "--resume: no checkpoint to continue"),
+     "--resume: no study to continue: neither run/study.db nor run.partial/study.db exists"),
     (["design", "--out", "full"], "--out: full exists and is not empty (and holds no run "
      "to resume): give --overwrite"),
     (["design", "--out", "run", "--generations", "0"], "--generations must be at least 1"),

@@ -327,7 +327,8 @@ class Outputs:
         return stage
 
     def folder(self, path: Path, option: str, overwrite: bool = False, resume: bool = False,
-               checkpoint: str | None = None, merge: bool = False) -> Path:
+               checkpoint: str | None = None, merge: bool = False,
+               resumed: str = "checkpoint") -> Path:
         """A result folder: returns the folder to write it in, beside ``path``.
 
         An existing, non-empty ``path`` is refused unless ``overwrite`` (it is replaced at the
@@ -335,7 +336,9 @@ class Outputs:
         resumable: it is written in ``PATH.partial``, kept after an error or an interrupt
         when it holds the checkpoint, and ``resume`` continues it, or a finished ``path``
         (copied there first). With ``merge`` the folder may hold other files (``dist``): the
-        new files replace their namesakes in it at the end, and the others stay.
+        new files replace their namesakes in it at the end, and the others stay. ``resumed``
+        is the command's word for what its checkpoint holds (tune's ``study``), in the
+        refusal of a ``resume`` that finds none.
         """
         path = self._claim(option, path)
         if path.exists() and not path.is_dir():
@@ -357,7 +360,7 @@ class Outputs:
         previous = None
         if resume and not interrupted:
             if not (path / checkpoint).is_file():
-                raise ValueError(f"--resume: no checkpoint to continue: neither "
+                raise ValueError(f"--resume: no {resumed} to continue: neither "
                                  f"{path / checkpoint} nor {stage / checkpoint} exists")
             previous = path
         if not (resume or overwrite):

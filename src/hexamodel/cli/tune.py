@@ -214,7 +214,7 @@ def run(args: argparse.Namespace) -> int:
     options = tuning.SearchOptions(trials=args.trials, seed=args.seed, batch=args.batch)
     outputs = common.Outputs("tune")
     stage = outputs.folder(args.out, "--out", overwrite=args.overwrite, resume=args.resume,
-                           checkpoint=tuning.STUDY_FILE)
+                           checkpoint=tuning.STUDY_FILE, resumed="study")
     platform = load_config(args)
     start = (WashoutParameters() if args.config is None
              else WashoutParameters.from_file(args.config))
