@@ -236,6 +236,11 @@ REFUSED = [
     (["omct", "--workers", "0"], "--workers must be at least 1"),
     (["omct", "--tests", "0", "3"], "--tests: numbers 1 to 10, got [0, 3]"),
     (["omct", "--frequencies", "12"], "--frequencies: indices 0 to 11, got [12]"),
+    # a repeated index or test ran once, without a word
+    (["omct", "--frequencies", "8", "8"], "--frequencies: 8 given more than once"),
+    (["omct", "--frequencies", "3", "8", "3", "8", "5"],
+     "--frequencies: 3, 8 given more than once"),
+    (["omct", "--tests", "2", "4", "2"], "--tests: 2 given more than once"),
     (["tune", "--motion", "flight.csv", "--out", "run", "--trials", "0"],
      "--trials must be at least 2"),
     (["tune", "--motion", "flight.csv", "--out", "run", "--trials", "1"],

@@ -247,6 +247,10 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--frequencies: indices 0 to 11, got {list(frequencies)}")
     if args.tests is not None and not set(args.tests) <= {test.number for test in omct.TESTS}:
         raise ValueError(f"--tests: numbers 1 to {len(omct.TESTS)}, got {args.tests}")
+    for option, given in (("--frequencies", args.frequencies), ("--tests", args.tests)):
+        repeated = sorted({value for value in given or () if given.count(value) > 1})
+        if repeated:  # each ran once, without a word
+            raise ValueError(f"{option}: {', '.join(map(str, repeated))} given more than once")
     report = None
     if args.out is not None:
         report = outputs.folder(args.out, "--out", overwrite=args.overwrite)
