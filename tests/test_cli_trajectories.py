@@ -107,6 +107,8 @@ def test_workspace_csv_and_png(hexamodel, tmp_path):
     run = hexamodel("workspace", "--orientation", "0,0,10", "--points", 20, "--out", out)
     assert run.returncode == 0, run.stderr
     assert "volume" in run.stdout and "100%" in run.stderr
+    # what it wrote, in cue's words (results: the CSV, plot: the picture)
+    assert run.stdout.splitlines()[-1] == f"results: {out}"
     points = np.loadtxt(out, delimiter=",", skiprows=1)
     assert out.read_text().splitlines()[0] == "x,y,z,condition"
     platform = Platform.default()
@@ -116,7 +118,9 @@ def test_workspace_csv_and_png(hexamodel, tmp_path):
     assert np.all((lengths >= 1.606) & (lengths <= 2.206))
     np.testing.assert_allclose(points[:, 3], platform.condition_number(poses), rtol=1e-6)
     png = tmp_path / "ws.png"
-    assert hexamodel("workspace", "--points", 16, "--out", png).returncode == 0
+    run = hexamodel("workspace", "--points", 16, "--out", png)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.splitlines()[-1] == f"plot: {png}"
     assert png.read_bytes()[:4] == b"\x89PNG"
     orientation = hexamodel("workspace", "--position", "0,0,0.1", "--points", 12, "--out",
                             tmp_path / "orientation.csv")

@@ -68,7 +68,8 @@ def run(args: argparse.Namespace) -> int:
         position = _triple(args.position, "--position")
     with outputs:
         write_workspace(args, platform, orientation, position, interference, out)
-    print(f"written: {args.out}")
+    # the house's words: cue's results (a CSV) and plot (a picture)
+    print(f"{'results' if suffix == '.csv' else 'plot'}: {args.out}")
     return 0
 
 
