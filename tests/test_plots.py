@@ -136,9 +136,9 @@ def test_the_pareto_figures_key_covers_no_panel(count):
     assert inside.x0 <= box.x0 and box.x1 <= inside.x1 and inside.y0 <= box.y0
 
 
-def test_the_cueing_figures_keys_cover_no_panel_and_no_title():
-    # A sine surge peaks where the keys used to sit (each panel's upper right, inside it):
-    # the flight model's f_x and the cue's pitch rate ran under them.
+def _sine_surge_figure(force_scale: float = 1.0, limited_from: float = 15.0):
+    """The cueing figure of a sine surge on the default platform, its leg forces scaled by
+    ``force_scale``, the safety layer acting after ``limited_from`` s."""
     from hexamodel import MotionCueing
     from hexamodel.cueing.perception import perceive
     from hexamodel.plotting.cueing import cueing_figure
@@ -151,17 +151,24 @@ def test_the_cueing_figures_keys_cover_no_panel_and_no_title():
     pose = platform.neutral_pose + result.pose  # the command is relative to neutral
     legs = platform.inverse_dynamics(pose, np.zeros_like(pose), np.zeros_like(pose))
     lengths = platform.inverse_kinematics(pose)
-    limited = t > 15.0  # a stretch with the safety layer's band and its key
     perceived = tuple(perceive(f, w, 0.01, platform.gravity) for f, w in (
         (force, rate), (result.cue_specific_force, result.cue_angular_rate)))
     figure = cueing_figure(t, force, rate, result.cue_specific_force, result.cue_angular_rate,
-                           legs, lengths, limited, platform, "sine surge", perceived)
+                           legs * force_scale, lengths, t > limited_from, platform,
+                           "sine surge", perceived)
     figure.draw_without_rendering()
+    return figure, platform, legs
+
+
+def test_the_cueing_figures_keys_cover_no_panel_and_no_title():
+    # A sine surge peaks where the keys used to sit (each panel's upper right, inside it):
+    # the flight model's f_x and the cue's pitch rate ran under them.
+    figure, _, _ = _sine_surge_figure()  # a stretch with the safety layer's band and its key
     renderer = figure._get_renderer()
     panels = figure.axes
     keys = [axis.get_legend() for axis in panels]
     assert all(key is not None for key in keys)  # six panels, six keys
-    assert _legend_texts(keys[3]) == ["safety layer acting"]
+    assert _legend_texts(keys[3]) == ["stroke limit", "safety layer acting"]
     assert figure.get_suptitle() == "sine surge"
     title = figure._suptitle.get_window_extent(renderer)
     for key in keys:
@@ -169,3 +176,27 @@ def test_the_cueing_figures_keys_cover_no_panel_and_no_title():
         assert not box.overlaps(title), _legend_texts(key)
         for axis in panels:
             assert not box.overlaps(axis.get_window_extent(renderer)), _legend_texts(key)
+
+
+@pytest.mark.parametrize("force_scale", [1.0, 6.0])
+def test_the_cueing_figures_limit_keys_name_lines_on_their_panels(force_scale):
+    # The force panel keyed a "force limit" whose line was off its scale (±20 kN over legs
+    # of about 3.5 kN), and the stroke lines the reader saw had no key. Scaled by 6 the legs
+    # peak near 21 kN, past the limit: its line is on the scale and keyed.
+    figure, platform, legs = _sine_surge_figure(force_scale, limited_from=np.inf)
+    actuator = platform.actuator
+    forces, lengths = figure.axes[2], figure.axes[3]
+    over = force_scale * np.abs(legs).max() > actuator.max_force
+    assert over == (force_scale > 1)  # the two cases are the two sides of the limit
+    assert _legend_texts(forces.get_legend())[-1:] == (["force limit"] if over else ["leg 6"])
+    assert _legend_texts(lengths.get_legend()) == ["stroke limit"]  # no band: no band's key
+    for panel in (forces, lengths):
+        bottom, top = panel.get_ylim()
+        dotted = [line for line in panel.get_lines() if line.get_linestyle() == ":"]
+        for line in dotted:  # every limit line drawn is on the panel's scale
+            assert all(bottom <= y <= top for y in line.get_ydata()), panel.get_ylabel()
+        keyed = [line for line in dotted if not line.get_label().startswith("_")]
+        assert len(keyed) == (1 if dotted else 0)
+    assert sorted(line.get_ydata()[0] for line in lengths.get_lines()
+                  if line.get_linestyle() == ":") == [actuator.min_length, actuator.max_length]
+    assert len([line for line in forces.get_lines() if line.get_linestyle() == ":"]) == over

@@ -244,8 +244,9 @@ def test_the_cue_plot_names_the_six_legs_outside_their_panel(tmp_path, monkeypat
     forces = figure.axes[2]
     assert forces.get_ylabel() == "leg force [kN]"
     legend = forces.get_legend()
+    # a gentle flight: the ±20 kN limit is off this panel's scale, so neither drawn nor keyed
     assert [text.get_text() for text in legend.get_texts()] == [
-        *(f"leg {i}" for i in range(1, 7)), "force limit"]
+        f"leg {i}" for i in range(1, 7)]
     box = legend.get_window_extent(renderer)
     for axis in figure.axes:
         assert not box.overlaps(axis.get_window_extent(renderer))

@@ -68,28 +68,31 @@ def cueing_figure(time, aircraft_force, aircraft_rate, cue_force, cue_rate, leg_
     for leg in range(6):
         axes[2].plot(time, leg_force[:, leg] / 1e3, lw=1, color=LEG_COLOURS[leg],
                      label=f"leg {leg + 1}")
-    for sign in (1, -1):
-        axes[2].axhline(sign * actuator.max_force / 1e3, color="red", ls=":", lw=1.2,
-                        label="force limit" if sign > 0 else None)
     axes[2].set_ylabel("leg force [kN]")
     low, high = float(np.min(leg_force)), float(np.max(leg_force))
     pad = max(0.5, 0.3 * (high - low) / 1e3)
     bottom, top = min(low / 1e3 - pad, 0.0), max(high / 1e3 + pad, 0.0)
     axes[2].set_ylim(bottom, top)
-    shown = bottom <= -actuator.max_force / 1e3 or top >= actuator.max_force / 1e3
+    # only the limit lines on this scale are drawn, and keyed (one off it had a key entry)
+    drawn = [value for value in (actuator.max_force / 1e3, -actuator.max_force / 1e3)
+             if bottom <= value <= top]
+    for value in drawn:
+        axes[2].axhline(value, color="red", ls=":", lw=1.2,
+                        label="force limit" if value == drawn[0] else None)
+    shown = bool(drawn)
     axes[2].annotate(f"limit ±{actuator.max_force / 1e3:.0f} kN"
                      + (" (dotted)" if shown else ", off this scale"), (0.01, 0.9),
                      xycoords="axes fraction", color="red")
     for leg in range(6):
         axes[3].plot(time, leg_length[:, leg], lw=1, color=LEG_COLOURS[leg])
-    for value in (actuator.min_length, actuator.max_length):
-        axes[3].axhline(value, color="red", ls=":", lw=1.2)
+    for value in (actuator.min_length, actuator.max_length):  # the panel's scale holds both
+        axes[3].axhline(value, color="red", ls=":", lw=1.2,
+                        label="stroke limit" if value == actuator.min_length else None)
     limited = np.asarray(limited, dtype=bool)
     if limited.any():
         axes[3].fill_between(time, actuator.min_length, actuator.max_length, where=limited,
                              color="red", alpha=0.15, label="safety layer acting")
-        _key_above(axes[3])
-    axes[3].set_ylabel("leg length [m]\n(stroke dotted)")
+    axes[3].set_ylabel("leg length [m]")
     if perceived is not None:
         flight, cue = perceived
         for i, axis in enumerate("xyz"):
@@ -107,8 +110,7 @@ def cueing_figure(time, aircraft_force, aircraft_rate, cue_force, cue_rate, leg_
     axes[-1].set_xlabel("time [s]")
     for ax in axes:
         ax.grid(alpha=0.3)
-        if ax is not axes[3]:
-            _key_above(ax)
+        _key_above(ax)
     if title:
         figure.suptitle(title)
     return figure
