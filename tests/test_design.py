@@ -382,6 +382,14 @@ def test_resume_through_the_command(dask_client, tmp_path, capsys):
         "results are written again from them")
     assert finished.stderr.splitlines() == [f"design 4 x 2 [{'#' * 30}] 100%  nothing left to do"]
     assert sorted((p.name, p.read_bytes()) for p in out.iterdir()) == before
+    # fewer generations asked than it holds: the bar names the 2 it holds (it said 4 x 1)
+    fewer = hexamodel(*options, "--generations", "1", "--resume", cwd=tmp_path)
+    assert fewer.returncode == 0, fewer.stderr
+    assert fewer.stdout.splitlines()[0].endswith(
+        f"4 designs: nothing left to do, {out} holds 2 generations (--generations 1); the "
+        "results are written again from them")
+    assert fewer.stderr.splitlines() == [f"design 4 x 2 [{'#' * 30}] 100%  nothing left to do"]
+    assert sorted((p.name, p.read_bytes()) for p in out.iterdir()) == before
     for changed, named, again in (
             (["--seed", "9"], "--seed 2, not 9", "--seed 2"),
             (["--population", "6"], "--population 4, not 6", "--population 4"),

@@ -108,7 +108,10 @@ def run(args: argparse.Namespace) -> int:
     # The cluster starts with the first evaluation: a checkpoint that does not fit is refused
     # before it, and a finished run resumed with nothing left to do starts none.
     evaluator = common.LazyEvaluator(args, lambda client: cluster.DaskEvaluator(client, problem))
-    with outputs, evaluator, ProgressBar(f"design {args.population} x {args.generations}") as bar, \
+    # the bar names the run's generations: those it will hold (a resume with fewer asked
+    # than done holds what was done)
+    label = f"design {args.population} x {max(done, args.generations)}"
+    with outputs, evaluator, ProgressBar(label) as bar, \
             common.resume_in_options_words(args.out, RESUME_OPTIONS, RESUME_PROBLEM):
         result = design.optimise(problem, evaluator, generations=args.generations,
                                  population=args.population, seed=args.seed,
