@@ -61,7 +61,8 @@ SEARCH = {
 }
 #: The OMCT's heave frequencies judged (indices of ``omct.FREQUENCIES``: 1 to 6.3 rad/s).
 HEAVE_FREQUENCIES = (5, 6, 7, 8, 9)
-#: How long the made-up steps are held [s] (from ``ONSET``): long enough to be sustained.
+#: How long the made-up steps are held [s] (from ``mpc_tilt_rate_rule.ONSET``): long
+#: enough to be sustained.
 STEP_SECONDS = 20.0
 
 
