@@ -188,7 +188,13 @@ def test_the_cueing_figures_limit_keys_name_lines_on_their_panels(force_scale):
     forces, lengths = figure.axes[2], figure.axes[3]
     over = force_scale * np.abs(legs).max() > actuator.max_force
     assert over == (force_scale > 1)  # the two cases are the two sides of the limit
-    assert _legend_texts(forces.get_legend())[-1:] == (["force limit"] if over else ["leg 6"])
+    limit = f"limit ±{actuator.max_force / 1e3:.0f} kN"
+    assert _legend_texts(forces.get_legend())[-1:] == ([f"force {limit}"] if over
+                                                       else ["leg 6"])
+    # the limit is said in the key, or under the axis's name when off the scale: no note
+    # inside the panel, where it sat on the curves of high forces
+    assert not forces.texts
+    assert (f"({limit}, off this scale)" in forces.get_ylabel()) == (not over)
     assert _legend_texts(lengths.get_legend()) == ["stroke limit"]  # no band: no band's key
     for panel in (forces, lengths):
         bottom, top = panel.get_ylim()

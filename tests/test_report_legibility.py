@@ -242,9 +242,10 @@ def test_the_cue_plot_names_the_six_legs_outside_their_panel(tmp_path, monkeypat
     (figure,) = figures
     renderer = figure._get_renderer()
     forces = figure.axes[2]
-    assert forces.get_ylabel() == "leg force [kN]"
+    # a gentle flight: the ±20 kN limit is off this panel's scale, so neither drawn nor keyed,
+    # and said under the axis's name
+    assert forces.get_ylabel() == "leg force [kN]\n(limit ±20 kN, off this scale)"
     legend = forces.get_legend()
-    # a gentle flight: the ±20 kN limit is off this panel's scale, so neither drawn nor keyed
     assert [text.get_text() for text in legend.get_texts()] == [
         f"leg {i}" for i in range(1, 7)]
     box = legend.get_window_extent(renderer)

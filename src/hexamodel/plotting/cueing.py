@@ -76,13 +76,14 @@ def cueing_figure(time, aircraft_force, aircraft_rate, cue_force, cue_rate, leg_
     # only the limit lines on this scale are drawn, and keyed (one off it had a key entry)
     drawn = [value for value in (actuator.max_force / 1e3, -actuator.max_force / 1e3)
              if bottom <= value <= top]
+    limit = f"limit ±{actuator.max_force / 1e3:.0f} kN"
     for value in drawn:
         axes[2].axhline(value, color="red", ls=":", lw=1.2,
-                        label="force limit" if value == drawn[0] else None)
-    shown = bool(drawn)
-    axes[2].annotate(f"limit ±{actuator.max_force / 1e3:.0f} kN"
-                     + (" (dotted)" if shown else ", off this scale"), (0.01, 0.9),
-                     xycoords="axes fraction", color="red")
+                        label=f"force {limit}" if value == drawn[0] else None)
+    # the limit is said in the key or under the axis's name, never over the curves (a note
+    # inside the panel sat on them when the forces were high)
+    if not drawn:
+        axes[2].set_ylabel(f"leg force [kN]\n({limit}, off this scale)")
     for leg in range(6):
         axes[3].plot(time, leg_length[:, leg], lw=1, color=LEG_COLOURS[leg])
     for value in (actuator.min_length, actuator.max_length):  # the panel's scale holds both
