@@ -25,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from docs_block import check_block, write_blocks  # noqa: E402
 from mpc_flights import add_variant_option, variants_of  # noqa: E402
-from mpc_tilt_rate_rule import DT, ONSET, STEPS, step_totals  # noqa: E402
+from mpc_tilt_rate_rule import DT, ONSET, STEPS, step_input, step_totals  # noqa: E402
 
 from hexamodel import MotionCueing, Platform  # noqa: E402
 
@@ -34,12 +34,8 @@ BLOCK = "mpc_steps"
 
 def largest_tilt(cueing, axis: int, amplitude: float, seconds: float) -> float:
     """The cab's largest tilt [°] (pitch for surge, roll for sway) on one step."""
-    gravity = Platform.default().gravity
-    samples = ONSET + round(seconds / DT)
-    force = np.tile([0.0, 0.0, -gravity], (samples, 1))
-    force[ONSET:, axis] = amplitude
     cueing.reset()
-    pose = cueing.run(force, np.zeros((samples, 3))).pose
+    pose = cueing.run(*step_input(axis, amplitude, ONSET + round(seconds / DT))).pose
     return math.degrees(float(np.max(np.abs(pose[:, 4 - axis]))))
 
 

@@ -32,16 +32,21 @@ SAMPLES, ONSET, DT = 600, 50, 0.01
 BLOCK = "mpc_tilt_rate_rule"
 
 
+def step_input(axis: int, amplitude: float, samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """One made-up step: ``samples`` of specific force at rest, ``amplitude`` [m/s²] added
+    on ``axis`` from :data:`ONSET` on, and no rotation ((samples, 3) each)."""
+    force = np.tile([0.0, 0.0, -Platform.default().gravity], (samples, 1))
+    force[ONSET:, axis] = amplitude
+    return force, np.zeros((samples, 3))
+
+
 def step_response(weight: float, axis: int, amplitude: float) -> dict:
     """The cue of one step with ``weight_tilt_rate = weight``."""
     from hexamodel.cueing.mpc import MpcCueing, MpcParameters
 
-    gravity = Platform.default().gravity
-    force = np.tile([0.0, 0.0, -gravity], (SAMPLES, 1))
-    force[ONSET:, axis] = amplitude
     cueing = MpcCueing(Platform.default(), dt=DT,
                        mpc=MpcParameters(compiled=True, budget=None, weight_tilt_rate=weight))
-    result = cueing.run(force, np.zeros((SAMPLES, 3)))
+    result = cueing.run(*step_input(axis, amplitude, SAMPLES))
     return {"rate": float(np.max(np.abs(result.cue_angular_rate[:, :2]))),
             "tilt": float(np.max(np.abs(result.pose[:, 3:5]))),
             "end": float(result.cue_specific_force[-1, axis]),
@@ -58,9 +63,7 @@ def step_totals(cueing, seconds: float) -> tuple[bool, list[float]]:
     samples = ONSET + round(seconds / DT)
     ok, totals = True, []
     for _, axis, amplitude in STEPS:
-        force = np.tile([0.0, 0.0, -gravity], (samples, 1))
-        force[ONSET:, axis] = amplitude
-        rate = np.zeros((samples, 3))
+        force, rate = step_input(axis, amplitude, samples)
         cueing.reset()
         result = cueing.run(force, rate)
         ok &= (not np.asarray(getattr(result, "fallback", False)).any()

@@ -55,7 +55,6 @@ def main() -> None:
                   flush=True)
 
 
-
 def trace(platform: Platform, flight, cache: Path, until: float) -> None:
     """The first ``until`` seconds of ``flight``, every 0.5 s (module docstring)."""
     from hexamodel import MotionCueing
