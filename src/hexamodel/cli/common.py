@@ -516,7 +516,8 @@ def check_scheduler(address: str) -> None:
 
 def nothing_left(out: Path, done: int, unit: str, option: str, asked: int) -> str:
     """The header's words for a ``--resume`` whose checkpoint in ``out`` already holds
-    ``done`` of the ``asked`` units (``unit``; ``option`` asks for them): nothing is evaluated."""
+    ``done`` of the ``asked`` units (``unit``; ``option`` asks for them): no trial or
+    generation is run (tune still evaluates its start, in process)."""
     return (f"nothing left to do, {out} holds {plural(done, unit)} ({option} {asked}); the "
             "results are written again from them")
 

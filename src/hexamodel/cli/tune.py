@@ -249,7 +249,7 @@ def run(args: argparse.Namespace) -> int:
         # everything checked (a study of another run is one line, nothing before it): the
         # work begins
         _note_variants(args)
-        if args.resume and done >= options.trials:  # evaluates none, starts no cluster
+        if args.resume and done >= options.trials:  # no trial run, no cluster started
             plan = f"seed {options.seed}: " + common.nothing_left(
                 args.out, done, "trial", "--trials", options.trials)
         else:
