@@ -374,22 +374,17 @@ def test_resume_through_the_command(dask_client, tmp_path, capsys):
     before = sorted((p.name, p.read_bytes()) for p in out.iterdir())
     # resumed with no more generations than it holds: the header says so (it said "4 designs
     # x 2 generations on ..."), and so does its bar, as tune's does (it was a bare "100%"),
-    # and the run's files stay as they were, byte for byte (the command in a subprocess)
-    finished = hexamodel(*options, "--generations", "2", "--resume", cwd=tmp_path)
-    assert finished.returncode == 0, finished.stderr
-    assert finished.stdout.splitlines()[0].endswith(
-        f"4 designs: nothing left to do, {out} holds 2 generations (--generations 2); the "
-        "results are written again from them")
-    assert finished.stderr.splitlines() == [f"design 4 x 2 [{'#' * 30}] 100%  nothing left to do"]
-    assert sorted((p.name, p.read_bytes()) for p in out.iterdir()) == before
-    # fewer generations asked than it holds: the bar names the 2 it holds (it said 4 x 1)
-    fewer = hexamodel(*options, "--generations", "1", "--resume", cwd=tmp_path)
-    assert fewer.returncode == 0, fewer.stderr
-    assert fewer.stdout.splitlines()[0].endswith(
-        f"4 designs: nothing left to do, {out} holds 2 generations (--generations 1); the "
-        "results are written again from them")
-    assert fewer.stderr.splitlines() == [f"design 4 x 2 [{'#' * 30}] 100%  nothing left to do"]
-    assert sorted((p.name, p.read_bytes()) for p in out.iterdir()) == before
+    # and the run's files stay as they were, byte for byte (the command in a subprocess);
+    # with fewer asked than it holds, the bar names the 2 it holds (it said "4 x 1")
+    for asked in ("2", "1"):
+        finished = hexamodel(*options, "--generations", asked, "--resume", cwd=tmp_path)
+        assert finished.returncode == 0, finished.stderr
+        assert finished.stdout.splitlines()[0].endswith(
+            f"4 designs: nothing left to do, {out} holds 2 generations (--generations "
+            f"{asked}); the results are written again from them")
+        assert finished.stderr.splitlines() == [
+            f"design 4 x 2 [{'#' * 30}] 100%  nothing left to do"]
+        assert sorted((p.name, p.read_bytes()) for p in out.iterdir()) == before
     for changed, named, again in (
             (["--seed", "9"], "--seed 2, not 9", "--seed 2"),
             (["--population", "6"], "--population 4, not 6", "--population 4"),
