@@ -58,6 +58,7 @@ SEARCH = {
     "weight_position": (0.3, 3.0), "weight_velocity": (0.3, 3.0),
     "weight_attitude.2": (0.3, 3.0), "weight_angular_velocity": (0.3, 3.0),
     "weight_jerk": (0.3, 3.0), "physical_share": (0.5, 2.0),
+    "weight_tilt_coordination": (0.3, 3.0), "tilt_coordination_time": (0.3, 3.0),
 }
 #: The OMCT's heave frequencies judged (indices of ``omct.FREQUENCIES``: 1 to 6.3 rad/s).
 HEAVE_FREQUENCIES = (5, 6, 7, 8, 9)

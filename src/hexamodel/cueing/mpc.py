@@ -76,6 +76,7 @@ from hexamodel.cueing.cues import pilot_cues
 from hexamodel.cueing.mpc_parameters import SOLVERS, TRACKINGS, MpcParameters
 from hexamodel.cueing.mpc_reference import OnsetFilter, PerceptionState, RateFilter, predict
 from hexamodel.cueing.mpc_result import MpcPlan, MpcResult, stack_results
+from hexamodel.cueing.mpc_tilt_coordination import TiltCoordination, tilt_cost
 from hexamodel.cueing.mpc_tilt_rate import slacks_for, with_tilt_rate_slacks
 from hexamodel.cueing.pipeline import CueingResult, MotionCueing
 from hexamodel.cueing.safety import limit_command
@@ -155,6 +156,10 @@ class MpcCueing:
         self._aircraft_perception = PerceptionState(dt, perception)
         self._check_braking_time()  # before the problem is built: a bad value fails at once
         self._build(ca)
+        # The coordinated tilt stops a tenth inside the tilt rows' bound: its pull never
+        # presses the plan onto the constraint.
+        self._coordination = TiltCoordination(m.tilt_coordination_time, dt, platform.gravity,
+                                              0.9 * self._bounds.tilt)
         self.reset()
 
     # -- construction -----------------------------------------------------------------------
@@ -264,6 +269,9 @@ class MpcCueing:
         self._blend = 0.0
         self._onset.reset()
         self._rate.reset()
+        self._coordination.reset()
+        self._tilt_targets = (np.zeros((N, 2)) if self.mpc.weight_tilt_coordination > 0.0
+                              else None)
         self._cue_perception.reset()
         self._aircraft_perception.reset()
         if self.reference is not None and hasattr(self.reference, "reset"):
@@ -380,6 +388,11 @@ class MpcCueing:
         QJ = c.Q @ J
         H = c.H_fixed + J.T @ QJ
         g = J.T @ (c.P_z @ z0 + c.Q @ error - QJ @ flat) + c.K_x @ x0 + c.K_u @ self._u_prev
+        if self._tilt_targets is not None:
+            rows = (12 * np.arange(N)[:, None] + np.array([3, 4])).reshape(-1)
+            H, g = tilt_cost(H, g, c.G_m2[rows], c.Phi_m2[rows] @ x0,
+                             self._tilt_targets.reshape(-1),
+                             self.mpc.weight_tilt_coordination * np.repeat(c.steps, 2))
         tilt = None
         if self._slacks:
             rows = (6 * np.arange(N)[:, None] + np.array([3, 4])).reshape(-1)
@@ -474,6 +487,7 @@ class MpcCueing:
             self.dt = _validate.positive("dt", dt)
             self._onset.set_step(self.dt)
             self._rate.set_step(self.dt)
+            self._coordination.set_step(self.dt)
             self._cue_perception.set_step(self.dt)
             self._aircraft_perception.set_step(self.dt)
         force = np.asarray(specific_force, dtype=float)
@@ -495,6 +509,10 @@ class MpcCueing:
                                                                - self._rest[:3])
         reference = predict(self.mpc.prediction, now, self._rest, condensing.tau,
                             self._decay, self.dt, future, self._rate.rate, self._extrapolation)
+        if self._tilt_targets is not None:
+            self._coordination.update(now[:2] - self._rest[:2])
+            self._tilt_targets = self._coordination.targets(reference[:, :2] - self._rest[:2],
+                                                            condensing.tau)
         plan, elapsed, iterations = self._solve(condensing, reference)
         if plan is not None:
             self._plan = plan

@@ -135,6 +135,16 @@ class MpcParameters:
         ``docs/mpc.md`` says); 0: none (and no slacks in the QP).
     tilt_rate_limit : float, optional
         That limit [rad/s], > 0; default ``washout.tilt_rate_limit``.
+    weight_tilt_coordination : float
+        Weight [1/rad² s], >= 0, of the tilt coordination
+        (:mod:`hexamodel.cueing.mpc_tilt_coordination`): the cab's roll and pitch over the
+        horizon are pulled toward the tilt whose gravity gives the reference's surge and sway
+        force after a low-pass, a deviation ``d`` costing ``weight_tilt_coordination * d^2 / 2``
+        per unit time. Without it the tracker hands a held force between the stroke and the
+        tilt, and the tilt swings beyond the force's and back, felt as rotation; 0: none.
+    tilt_coordination_time : float
+        The low-pass's time constant [s], > 0: how long a force must last to be given by the
+        tilt rather than the stroke.
     backoff : float
         Extra distance [m], >= 0, kept from the stroke ends beyond ``washout.stroke_margin``,
         so that the linearisation's error never reaches the safety layer's margin.
@@ -206,6 +216,8 @@ class MpcParameters:
     tilt_limit: float | None = None
     weight_tilt_rate: float = 1e5
     tilt_rate_limit: float | None = None
+    weight_tilt_coordination: float = 0.0
+    tilt_coordination_time: float = 2.0
     backoff: float = 3e-3
     speed_backoff: float = 0.01
     solver: str = "daqp"
@@ -231,7 +243,7 @@ class MpcParameters:
             raise ValueError(f"mpc.checked_middles must be at most mpc.horizon = "
                              f"{self.horizon}, got {self.checked_middles}")
         for name in ("trust_region", "step", "braking_time", "tolerance",
-                     "extrapolation_filter_time"):
+                     "extrapolation_filter_time", "tilt_coordination_time"):
             object.__setattr__(self, name, _validate.positive(f"mpc.{name}",
                                                               getattr(self, name)))
         for name in _NON_NEGATIVE3:
@@ -241,7 +253,7 @@ class MpcParameters:
             object.__setattr__(self, name, _three(name, getattr(self, name),
                                                   _validate.positive))
         for name in ("weight_jerk", "weight_terminal", "backoff", "fallback_hold",
-                     "fallback_blend", "weight_tilt_rate"):
+                     "fallback_blend", "weight_tilt_rate", "weight_tilt_coordination"):
             object.__setattr__(self, name,
                                _validate.non_negative(f"mpc.{name}", getattr(self, name)))
         _choice("prediction", self.prediction, PREDICTIONS)
