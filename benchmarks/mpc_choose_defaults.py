@@ -144,6 +144,8 @@ def changed(best: dict, defaults, key: str, factor: float) -> dict:
     """``best`` with field ``key`` (``name`` or ``name.i``, one element of a tuple) scaled."""
     name, _, index = key.partition(".")
     value = best.get(name, getattr(defaults, name))
+    if value is None:  # a default taken from elsewhere (the washout's): nothing to scale
+        raise ValueError(f"{name} has no value of its own to scale: give one with --start")
     if index:
         value = list(value)
         value[int(index)] *= factor

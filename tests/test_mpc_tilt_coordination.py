@@ -99,13 +99,28 @@ def held_step(platform, cache, axis, **changes):
 @pytest.mark.parametrize("axis", [0, 1])
 def test_a_held_step_is_tilted_for_once_not_beyond_the_force(platform, cache, axis):
     # Without it, the tracker hands the force between the stroke and the tilt and tilts
-    # beyond the need (1.18 times, documented in docs/mpc.md); weighted, the tilt goes once
-    # to what the force needs, and the force is still given at the end.
-    overshoot_off, _ = held_step(platform, cache, axis, weight_tilt_coordination=0.0)
-    overshoot_on, error = held_step(platform, cache, axis, weight_tilt_coordination=3000.0)
-    assert overshoot_off > 1.1
-    assert overshoot_on < 1.03
-    assert abs(error) < 0.05
+    # beyond the need (1.18 times, docs/mpc.md); weighted, the tilt goes once to what the
+    # force needs, and the force is still given at the end. The design rule of docs/mpc.md
+    # (the washout's tilt delay, the smallest power of ten within 1.05) gives 10 000.
+    overshoots = {}
+    for weight in (0.0, 1000.0, 10000.0):
+        overshoots[weight], error = held_step(platform, cache, axis,
+                                              weight_tilt_coordination=weight)
+        assert abs(error) < 0.05
+    assert overshoots[0.0] > 1.1
+    assert overshoots[1000.0] > 1.05 > overshoots[10000.0]
+
+
+def test_the_low_pass_defaults_to_the_washouts_tilt_delay(platform, cache):
+    # one source of truth: 2 zeta / omega of the washout's tilt low-pass (0.67 s by default)
+    from hexamodel import WashoutParameters
+
+    washout = WashoutParameters(tilt_break=2.0, tilt_damping=1.5)
+    cueing = MpcCueing(platform, washout, dt=DT, mpc=OFFLINE, cache_dir=cache)
+    assert cueing._coordination.time_constant == pytest.approx(1.5)
+    chosen = dataclasses.replace(OFFLINE, tilt_coordination_time=4.0)
+    cueing = MpcCueing(platform, washout, dt=DT, mpc=chosen, cache_dir=cache)
+    assert cueing._coordination.time_constant == 4.0
 
 
 def test_bad_parameters_are_refused_by_name():

@@ -158,7 +158,10 @@ class MpcCueing:
         self._build(ca)
         # The coordinated tilt stops a tenth inside the tilt rows' bound: its pull never
         # presses the plan onto the constraint.
-        self._coordination = TiltCoordination(m.tilt_coordination_time, dt, platform.gravity,
+        washout = self.parameters
+        lowpass = (2.0 * washout.tilt_damping / washout.tilt_break
+                   if m.tilt_coordination_time is None else m.tilt_coordination_time)
+        self._coordination = TiltCoordination(lowpass, dt, platform.gravity,
                                               0.9 * self._bounds.tilt)
         self.reset()
 

@@ -142,9 +142,10 @@ class MpcParameters:
         force after a low-pass, a deviation ``d`` costing ``weight_tilt_coordination * d^2 / 2``
         per unit time. Without it the tracker hands a held force between the stroke and the
         tilt, and the tilt swings beyond the force's and back, felt as rotation; 0: none.
-    tilt_coordination_time : float
+    tilt_coordination_time : float, optional
         The low-pass's time constant [s], > 0: how long a force must last to be given by the
-        tilt rather than the stroke.
+        tilt rather than the stroke; default the mean delay of the washout's tilt low-pass,
+        ``2 washout.tilt_damping / washout.tilt_break`` (0.67 s for its defaults).
     backoff : float
         Extra distance [m], >= 0, kept from the stroke ends beyond ``washout.stroke_margin``,
         so that the linearisation's error never reaches the safety layer's margin.
@@ -217,7 +218,7 @@ class MpcParameters:
     weight_tilt_rate: float = 1e5
     tilt_rate_limit: float | None = None
     weight_tilt_coordination: float = 0.0
-    tilt_coordination_time: float = 2.0
+    tilt_coordination_time: float | None = None
     backoff: float = 3e-3
     speed_backoff: float = 0.01
     solver: str = "daqp"
@@ -243,7 +244,7 @@ class MpcParameters:
             raise ValueError(f"mpc.checked_middles must be at most mpc.horizon = "
                              f"{self.horizon}, got {self.checked_middles}")
         for name in ("trust_region", "step", "braking_time", "tolerance",
-                     "extrapolation_filter_time", "tilt_coordination_time"):
+                     "extrapolation_filter_time"):
             object.__setattr__(self, name, _validate.positive(f"mpc.{name}",
                                                               getattr(self, name)))
         for name in _NON_NEGATIVE3:
@@ -267,6 +268,9 @@ class MpcParameters:
         if self.tilt_rate_limit is not None:
             object.__setattr__(self, "tilt_rate_limit",
                                _validate.positive("mpc.tilt_rate_limit", self.tilt_rate_limit))
+        if self.tilt_coordination_time is not None:
+            object.__setattr__(self, "tilt_coordination_time", _validate.positive(
+                "mpc.tilt_coordination_time", self.tilt_coordination_time))
         share = _validate.non_negative("mpc.physical_share", self.physical_share)
         if share > 1.0:
             raise ValueError(f"mpc.physical_share must be at most 1, got {share}")
