@@ -48,6 +48,12 @@ def test_the_coordinated_tilt_gives_the_force_through_gravity(platform):
     assert np.all(np.sign(angles[:, 0]) == -np.sign(force[:, 1]))
     # clipped to the limit
     assert np.all(np.abs(tilt_of(np.array([[9.0, -9.0]]), G, 0.2)) == 0.2)
+    # beyond the limit in surge (an F-16's takeoff: 13 m/s²), the roll is the sway force's at
+    # the pitch held, not a roll toward 90 degrees from the pitch the force would need
+    limit = 0.15
+    roll, pitch = tilt_of(np.array([13.0, 0.2]), G, limit)
+    assert pitch == -limit
+    assert roll == pytest.approx(-math.asin(0.2 / (G * math.cos(limit))), rel=1e-12)
 
 
 def test_the_low_pass_is_the_first_order_one_sample_by_sample_and_ahead():

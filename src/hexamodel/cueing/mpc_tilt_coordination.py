@@ -36,11 +36,13 @@ def tilt_of(force: np.ndarray, gravity: float, limit: float) -> np.ndarray:
     force ``force`` (..., 2) [m/s²] beyond rest (aircraft body axes, x forward, y right):
     ``f_x = -g sin(pitch)``, ``f_y = -g cos(pitch) sin(roll)`` (the cue at rest, the cab
     tilted; nose up is felt as a push back into the seat). Each angle clipped to
-    ``[-limit, limit]`` [rad]."""
+    ``[-limit, limit]`` [rad]; the roll is the one that gives the sway force at the clipped
+    pitch (the pitch the cab will hold: with the unclipped one, a surge force near ``g``
+    would ask for a roll toward 90 degrees)."""
     force = np.asarray(force, dtype=float)
-    pitch = -np.arcsin(np.clip(force[..., 0] / gravity, -1.0, 1.0))
+    pitch = np.clip(-np.arcsin(np.clip(force[..., 0] / gravity, -1.0, 1.0)), -limit, limit)
     roll = -np.arcsin(np.clip(force[..., 1] / (gravity * np.cos(pitch)), -1.0, 1.0))
-    return np.clip(np.stack([roll, pitch], axis=-1), -limit, limit)
+    return np.stack([np.clip(roll, -limit, limit), pitch], axis=-1)
 
 
 class TiltCoordination:
