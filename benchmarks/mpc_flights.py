@@ -36,6 +36,17 @@ OTHER_AIRCRAFT = (("737, rudder kick, 0-20 s", "rudder_kick", 0.0, 20.0),
                   ("737, steady turn, 0-60 s", "737_cruise_steady_turn", 0.0, 60.0),
                   ("C172, elevator doublet, 0-40 s", "c172_elevator_doublet", 0.0, 40.0),
                   ("C172, takeoff run, 0-60 s", "c1723", 0.0, 60.0))
+#: A second set of other aircraft, held out too, chosen by a rule written before any was cued
+#: (docs/mpc.md, "A second set of other aircraft"): the JSBSim scripts that name a flight or
+#: test of a piloted airplane not used above (B747_script1, c3101, f16_test, L410, T37, T38,
+#: p51d_tail_wind), each from 10 to 70 s (several start untrimmed: a free fall and 7-8 g in
+#: their first second), left out only if JSBSim does not fly it to 70 s (L410 ends at 10 s,
+#: p51d_tail_wind at 30 s) or the window's specific force passes 3 g (none does).
+FRESH_AIRCRAFT = (("747, script 1, 10-70 s", "B747_script1", 10.0, 60.0),
+                  ("Cessna 310, c3101, 10-70 s", "c3101", 10.0, 60.0),
+                  ("F-16, test, 10-70 s", "f16_test", 10.0, 60.0),
+                  ("T-37, 10-70 s", "T37", 10.0, 60.0),
+                  ("T-38, 10-70 s", "T38", 10.0, 60.0))
 STEP = 0.01
 
 
