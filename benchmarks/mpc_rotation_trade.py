@@ -5,7 +5,8 @@
 (the training windows, the AH-1S held-out ones and the other aircraft's) with the default and
 the tuned classical washout and with the MPC's defaults changed in one direction at a time
 (:data:`TRADES`: heavier roll- and pitch-rate weights, a lower tilt-rate limit, lighter surge
-and sway weights, surge and sway scaled by half as the washout scales them; with
+and sway weights, surge and sway scaled by half as the washout scales them, the tilt
+coordination; with
 ``--variant``, repeatable, one more row each) and prints, per cueing, the sum of the totals
 on each set of windows (against the tuned washout's on the held-out sets), the other
 aircraft's roll- and pitch-rate errors summed over their flights, the lift-off's
@@ -63,6 +64,10 @@ TRADES = {
     "MPC, surge and sway weights × 0.3": {"weight_force": _scaled("weight_force",
                                                                   (0.3, 0.3, 1.0))},
     "MPC, surge and sway scaled by 0.5": {"scale_force": (0.5, 0.5, 1.0)},
+    # the structure's handover, not a weight: the tilt pulled toward the force's, low-passed
+    **{f"MPC, tilt coordination {weight:g}, {time:g} s": {
+        "weight_tilt_coordination": weight, "tilt_coordination_time": time}
+       for weight, time in ((3000.0, 2.0), (3000.0, 6.0))},
 }
 SETS = (("training", TRAINING), ("AH-1S held out", HELD_OUT),
         ("other aircraft", OTHER_AIRCRAFT))
