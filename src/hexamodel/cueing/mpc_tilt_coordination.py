@@ -14,11 +14,11 @@ to the MPC's objective, over the horizon's intervals ``k`` (``h_k`` long) at the
 midpoints, where ``theta = (roll, pitch)`` is the plan's tilt relative to neutral and
 ``theta*`` the *coordinated tilt*: the tilt whose gravity gives the reference's surge and
 sway force beyond rest after a first-order low-pass ``y' = (x - y) / T``, the filter carried
-sample by sample and run on over the horizon through the reference's prediction, clipped to
-the tilt limit. The angles are linear in the plan's controls, so the cost is exactly
-quadratic in them: no linearisation and no new unknowns in the QP. The stroke keeps the
-onsets (the force the low-pass has not reached) and the tilt moves once, as far as the
-force needs.
+sample by sample and run on over the horizon through the reference's prediction, each angle
+clipped to a limit (the controller's: a tenth inside its tilt rows' bound). The angles are
+linear in the plan's controls, so the cost is exactly quadratic in them: no linearisation and
+no new unknowns in the QP. The stroke keeps the onsets (the force the low-pass has not
+reached) and the tilt moves once, as far as the force needs.
 
 Numbers only: the controller (:mod:`hexamodel.cueing.mpc`) keeps a :class:`TiltCoordination`
 and adds :func:`tilt_cost` to its QP.
