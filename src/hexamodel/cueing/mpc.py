@@ -156,8 +156,10 @@ class MpcCueing:
         self._aircraft_perception = PerceptionState(dt, perception)
         self._check_braking_time()  # before the problem is built: a bad value fails at once
         self._build(ca)
-        # The coordinated tilt stops a tenth inside the tilt rows' bound: its pull never
-        # presses the plan onto the constraint.
+        # The coordinated roll and pitch each stop a tenth inside the tilt rows' bound, so a
+        # force along one axis never pulls the plan onto the constraint. (Along both at once
+        # the target may lie beyond the octagon's diagonal rows; the washout's _tilt_target,
+        # which shortens the force keeping its direction, would not: not yet shared.)
         washout = self.parameters
         lowpass = (2.0 * washout.tilt_damping / washout.tilt_break
                    if m.tilt_coordination_time is None else m.tilt_coordination_time)
